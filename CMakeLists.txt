@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.25)
+project(vsrrt VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Warnings everywhere; errors on CI (CI=true in the environment) or with -DVSRRT_WERROR=ON.
+option(VSRRT_WERROR "Treat warnings as errors" OFF)
+if("$ENV{CI}" STREQUAL "true")
+  set(VSRRT_WERROR ON)
+endif()
+add_compile_options(-Wall -Wextra -Wno-deprecated-copy -Wno-class-memaccess)
+if(VSRRT_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+# Where the program finds models/ and scenes/ at run time (the env var VSRRT_DATA_DIR overrides).
+set(VSRRT_DATA_DIR "${CMAKE_SOURCE_DIR}" CACHE PATH "Folder holding models/ and scenes/")
+# Recorded third-party data for tests (CI has it there; tests skip when it is missing).
+set(VSRRT_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Recorded data for tests")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+include(GoogleTest)
+enable_testing()
+
+# vsrrt_add_test(NAME src.cc LIBS ...): one GoogleTest program, its tests registered with ctest.
+function(vsrrt_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    VSRRT_SHARED_DATA_DIR="${VSRRT_SHARED_DATA_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+add_subdirectory(vsrrt/common)
+add_subdirectory(vsrrt/robot)
+add_subdirectory(vsrrt/sim)
+foreach(stage perception planning servo pipeline)
+  if(EXISTS "${CMAKE_SOURCE_DIR}/vsrrt/${stage}/CMakeLists.txt")
+    add_subdirectory(vsrrt/${stage})
+  endif()
+endforeach()
+if(TARGET vsrrt_sim)
+  add_subdirectory(apps/vsrrt)
+endif()
+add_subdirectory(bench)

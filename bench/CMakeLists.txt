@@ -1,0 +1,7 @@
+# Google Benchmark programs: one per stage, each <stage>_bench.cc. Figures go to docs/BENCHMARKS.md.
+foreach(stage robot sim perception planning servo)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}_bench.cc AND TARGET vsrrt_${stage})
+    add_executable(${stage}_bench ${stage}_bench.cc)
+    target_link_libraries(${stage}_bench PRIVATE vsrrt_${stage} benchmark::benchmark)
+  endif()
+endforeach()

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Installs every Debian package vsrrt needs to build, test and run.
+# Idempotent: when everything is present it only checks (no network, under a second).
+# Usage: scripts/install-deps.sh            (as root, or with sudo available)
+set -euo pipefail
+
+packages=(
+  # toolchain
+  build-essential cmake pkg-config git
+  # core libraries
+  libeigen3-dev libfmt-dev libspdlog-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  # robot model: URDF parsing, KDL (test oracle), FCL (test oracle / baseline)
+  liburdfdom-dev liburdfdom-headers-dev liborocos-kdl-dev libfcl-dev
+  # simulation: MuJoCo with headless rendering through EGL (Mesa surfaceless) or OSMesa
+  libmujoco-dev libqhull-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libgles-dev libosmesa6-dev
+  # perception, planning, servo
+  libpcl-dev libompl-dev libvisp-dev libopencv-dev libopencv-contrib-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  status=$(dpkg-query -W -f='${db:Status-Status}' "$p" 2>/dev/null || true)
+  [ "$status" = "installed" ] || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "install-deps: need root (or sudo) to install: ${missing[*]}" >&2; exit 1; }
+  sudo="sudo"
+fi
+
+echo "install-deps: installing ${#missing[@]} packages: ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "install-deps: done"

@@ -1,0 +1,18 @@
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+
+add_library(vsrrt_common
+  camera.cc
+  geometry.cc
+  file_io.cc
+  image.cc
+)
+target_include_directories(vsrrt_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(vsrrt_common PRIVATE VSRRT_DATA_DIR="${VSRRT_DATA_DIR}")
+target_link_libraries(vsrrt_common
+  PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog yaml-cpp nlohmann_json::nlohmann_json
+  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
+set_target_properties(vsrrt_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+vsrrt_add_test(common_test
+  SOURCES test/camera_test.cc test/geometry_test.cc test/file_io_test.cc test/image_test.cc
+  LIBS vsrrt_common)

@@ -1,0 +1,105 @@
+#include "vsrrt/common/file_io.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+namespace vsrrt {
+namespace fs = std::filesystem;
+
+void WriteFileAtomic(const std::string& path, const std::string& contents) {
+  const fs::path target(path);
+  if (target.has_parent_path() && !fs::exists(target.parent_path()))
+    Throw("cannot write '{}': folder '{}' does not exist", path, target.parent_path().string());
+  const std::string temp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    if (!out) Throw("cannot open '{}' for writing", path);
+    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
+    if (!out.flush()) {
+      std::error_code ignored;
+      fs::remove(temp, ignored);
+      Throw("cannot write '{}' (disk full?)", path);
+    }
+  }
+  std::error_code ec;
+  fs::rename(temp, target, ec);
+  if (ec) {
+    fs::remove(temp, ec);
+    Throw("cannot move the written file into place at '{}'", path);
+  }
+}
+
+void WriteJson(const std::string& path, const nlohmann::json& value) { WriteFileAtomic(path, value.dump(2) + "\n"); }
+
+std::string ReadTextFile(const std::string& path) {
+  if (!fs::exists(path)) Throw("file '{}' does not exist", path);
+  if (fs::is_directory(path)) Throw("'{}' is a folder, not a file", path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Throw("cannot read '{}'", path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+YAML::Node LoadYamlFile(const std::string& path) {
+  const std::string text = ReadTextFile(path);
+  try {
+    YAML::Node node = YAML::Load(text);
+    if (!node || node.IsNull()) Throw("'{}' is empty", path);
+    return node;
+  } catch (const YAML::ParserException& e) {
+    Throw("'{}' is not valid YAML (line {}, column {}): {}", path, e.mark.line + 1, e.mark.column + 1, e.msg);
+  }
+}
+
+void MakeDirectories(const std::string& path) {
+  std::error_code ec;
+  fs::create_directories(path, ec);
+  if (ec || !fs::is_directory(path)) Throw("cannot create output folder '{}': {}", path, ec.message());
+}
+
+std::string DataDir() {
+  if (const char* env = std::getenv("VSRRT_DATA_DIR"); env && *env) return env;
+  return VSRRT_DATA_DIR;
+}
+
+std::string ResolveDataPath(const std::string& path) {
+  if (path.empty()) Throw("empty path");
+  const fs::path p(path);
+  if (p.is_absolute() || fs::exists(p)) return path;
+  const fs::path under = fs::path(DataDir()) / p;
+  if (fs::exists(under)) return under.string();
+  return path;  // let the reader report it missing, under the name the user gave
+}
+
+Vector3 ReadVector3(const YAML::Node& node, const std::string& key, const std::string& context) {
+  const YAML::Node child = node[key];
+  if (!child) Throw("{}: missing field '{}'", context, key);
+  if (!child.IsSequence() || child.size() != 3)
+    Throw("{}: field '{}' must be a list of 3 numbers, got '{}'", context, key, YAML::Dump(child));
+  Vector3 v;
+  for (int i = 0; i < 3; ++i) {
+    try {
+      v[i] = child[i].as<double>();
+    } catch (const YAML::Exception&) {
+      Throw("{}: field '{}' must be a list of 3 numbers, got '{}'", context, key, YAML::Dump(child));
+    }
+    if (!std::isfinite(v[i])) Throw("{}: field '{}' has a non-finite value {}", context, key, v[i]);
+  }
+  return v;
+}
+
+nlohmann::json ToJson(const Vector3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+
+nlohmann::json ToJson(const Pose& X) {
+  const Eigen::Quaterniond q(X.linear());
+  return {{"position", ToJson(Vector3(X.translation()))},
+          {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+          {"rpy", ToJson(RpyFromRotation(X.linear()))}};
+}
+
+}  // namespace vsrrt

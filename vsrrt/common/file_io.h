@@ -1,0 +1,72 @@
+#pragma once
+// Files, YAML and JSON with errors that name the file and field, and atomic writes.
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "vsrrt/common/error.h"
+#include "vsrrt/common/geometry.h"
+
+namespace vsrrt {
+
+/// Writes `contents` to `path` through a temporary file and a rename: whole or not at all.
+/// @throws vsrrt::Error naming the path when it cannot be written.
+void WriteFileAtomic(const std::string& path, const std::string& contents);
+
+/// Writes JSON (indented by 2) atomically.
+void WriteJson(const std::string& path, const nlohmann::json& value);
+
+/// Reads a whole text file. @throws vsrrt::Error naming the file when it is missing or unreadable.
+std::string ReadTextFile(const std::string& path);
+
+/// Parses a YAML file. @throws vsrrt::Error naming the file (and line) when it is missing or malformed.
+YAML::Node LoadYamlFile(const std::string& path);
+
+/// Creates a folder (and its parents). @throws vsrrt::Error naming it when that fails.
+void MakeDirectories(const std::string& path);
+
+/// Where models/ and scenes/ live: $VSRRT_DATA_DIR if set, else the source tree this was built from.
+std::string DataDir();
+
+/// Resolves a path: absolute or existing relative to the working folder as is, else under DataDir().
+std::string ResolveDataPath(const std::string& path);
+
+/// Reads `node[key]` as T; `context` names the file and parent field in the error message.
+/// @throws vsrrt::Error "FILE: field 'a.b' ..." when missing or of the wrong type.
+template <typename T>
+T ReadField(const YAML::Node& node, const std::string& key, const std::string& context);
+
+/// As ReadField, but returns `fallback` when the key is absent.
+template <typename T>
+T ReadFieldOr(const YAML::Node& node, const std::string& key, const std::string& context, const T& fallback);
+
+/// Reads a 3-vector from a YAML sequence of 3 finite numbers.
+Vector3 ReadVector3(const YAML::Node& node, const std::string& key, const std::string& context);
+
+/// JSON [x, y, z].
+nlohmann::json ToJson(const Vector3& v);
+
+/// JSON {"position": [..], "quaternion_wxyz": [..], "rpy": [..]} of a pose.
+nlohmann::json ToJson(const Pose& X);
+
+// ---- implementation of the templates ----
+template <typename T>
+T ReadField(const YAML::Node& node, const std::string& key, const std::string& context) {
+  const YAML::Node child = node[key];
+  if (!child) throw Error(context + ": missing field '" + key + "'");
+  try {
+    return child.as<T>();
+  } catch (const YAML::Exception&) {
+    throw Error(context + ": field '" + key + "' has an invalid value '" + YAML::Dump(child) + "'");
+  }
+}
+
+template <typename T>
+T ReadFieldOr(const YAML::Node& node, const std::string& key, const std::string& context, const T& fallback) {
+  if (!node || !node[key]) return fallback;
+  return ReadField<T>(node, key, context);
+}
+
+}  // namespace vsrrt

@@ -1,0 +1,63 @@
+#include "vsrrt/common/file_io.h"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+namespace vsrrt {
+namespace {
+
+std::string TempDir() {
+  const auto dir = std::filesystem::temp_directory_path() / ("vsrrt_file_io_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+TEST(FileIoTest, MissingYamlNamesTheFile) {
+  try {
+    LoadYamlFile("/nonexistent/scene.yaml");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/scene.yaml"), std::string::npos);
+  }
+}
+
+TEST(FileIoTest, MalformedYamlNamesFileAndLine) {
+  const std::string path = TempDir() + "/bad.yaml";
+  WriteFileAtomic(path, "a: [1, 2\nb: }\n");
+  try {
+    LoadYamlFile(path);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.yaml"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("line"), std::string::npos);
+  }
+}
+
+TEST(FileIoTest, FieldErrorsNameTheField) {
+  const YAML::Node node = YAML::Load("size: [1, 2]\nname: box\nx: abc\n");
+  EXPECT_THROW(ReadVector3(node, "size", "scene.yaml: objects[0]"), Error);
+  try {
+    ReadField<double>(node, "x", "scene.yaml: objects[0]");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'x'"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("abc"), std::string::npos);
+  }
+  EXPECT_EQ(ReadFieldOr<std::string>(node, "missing", "ctx", "dflt"), "dflt");
+  EXPECT_THROW(ReadField<double>(node, "missing", "ctx"), Error);
+}
+
+TEST(FileIoTest, AtomicWriteLeavesNoTemporaryAndRefusesMissingFolder) {
+  const std::string dir = TempDir();
+  WriteFileAtomic(dir + "/a.txt", "hello");
+  EXPECT_EQ(ReadTextFile(dir + "/a.txt"), "hello");
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) files += entry.is_regular_file();
+  EXPECT_GE(files, 1);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/a.txt.tmp." + std::to_string(::getpid())));
+  EXPECT_THROW(WriteFileAtomic(dir + "/no/such/folder/a.txt", "x"), Error);
+}
+
+}  // namespace
+}  // namespace vsrrt

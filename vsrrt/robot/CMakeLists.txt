@@ -1,0 +1,1 @@
+# vsrrt_robot: written with the robot kinematics

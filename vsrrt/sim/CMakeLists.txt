@@ -1,0 +1,1 @@
+# vsrrt_sim: written with the simulator
