@@ -14,10 +14,13 @@ Eigen::Matrix3d RotationFromRpy(const Vector3& rpy) {
 
 Vector3 RpyFromRotation(const Eigen::Matrix3d& R) {
   // R = Rz(y) Ry(p) Rx(r): R(2,0) = -sin(p).
-  const double pitch = std::atan2(-R(2, 0), std::hypot(R(0, 0), R(1, 0)));
-  const double roll = std::atan2(R(2, 1), R(2, 2));
-  const double yaw = std::atan2(R(1, 0), R(0, 0));
-  return {roll, pitch, yaw};
+  const double c = std::hypot(R(0, 0), R(1, 0));
+  const double pitch = std::atan2(-R(2, 0), c);
+  if (c < 1e-9) {
+    // Gimbal lock (pitch = +-pi/2): only roll -+ yaw is defined; put it all in roll.
+    return {std::atan2(-R(1, 2), R(1, 1)), pitch, 0.0};
+  }
+  return {std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0))};
 }
 
 Pose MakePose(const Vector3& xyz, const Vector3& rpy) {

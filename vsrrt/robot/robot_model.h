@@ -2,6 +2,7 @@
 // The robot as a tree of links and joints, loaded from URDF (urdfdom). Plain data: every stage and
 // the simulator read it; no urdfdom type leaks out of this header.
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -9,6 +10,8 @@
 #include "vsrrt/common/geometry.h"
 
 namespace vsrrt {
+
+struct KinematicErrorParams;
 
 /// Primitive shape of a collision or visual element.
 enum class ShapeType { kBox, kCylinder, kSphere };
@@ -21,6 +24,8 @@ struct Shape {
   Eigen::Vector4d rgba{0.7, 0.7, 0.7, 1.0};  ///< Visual colour (from the URDF material when given).
 };
 
+/// Joint types. URDF `continuous` joints load as kRevolute with infinite limits; prismatic, planar and
+/// floating joints are rejected by the loader.
 enum class JointType { kFixed, kRevolute };
 
 /// A joint between a parent and a child link (URDF semantics: the child frame is
@@ -58,6 +63,8 @@ class RobotModel {
   static RobotModel FromUrdfFile(const std::string& path);
 
   /// Loads URDF text; `source_name` is used in error messages.
+  /// @throws vsrrt::Error naming `source_name` (and the XML line, element or value) when the text is not
+  /// valid XML, not a URDF tree, or has an unsupported joint type, a zero axis or lower > upper.
   static RobotModel FromUrdfString(const std::string& xml, const std::string& source_name = "<string>");
 
   const std::string& name() const { return name_; }
@@ -74,16 +81,39 @@ class RobotModel {
 
   /// Indices (into joints()) of the revolute joints, in URDF order.
   const std::vector<int>& movable_joints() const { return movable_joints_; }
+  /// Number of movable (revolute) joints, i.e. the size of a full q.
+  int num_movable() const { return static_cast<int>(movable_joints_.size()); }
+  /// Names of the movable joints in q order.
+  std::vector<std::string> movable_joint_names() const;
+  /// Full q [rad] from values by joint name; joints not named get `fill`.
+  /// @throws vsrrt::Error naming a joint that is not a movable joint of the model.
+  VectorX PositionsFromMap(const std::map<std::string, double>& values, double fill = 0) const;
 
   /// Poses of every link in the root frame for a full map of movable joint values
   /// (q[k] is the value of joints()[movable_joints()[k]]).
   /// @pre q.size() == movable_joints().size()
+  /// @throws vsrrt::Error naming the sizes when q has the wrong size.
   std::vector<Pose> LinkPoses(const VectorX& q) const;
 
-  /// Source URDF text (kept so tools can rebuild the model, e.g. as an oracle with KDL).
+  /// Pose X_RL of one link in the root frame (walks only that link's path to the root).
+  /// @pre q.size() == num_movable() @throws vsrrt::Error on a wrong size or an unknown link.
+  Pose LinkPose(const VectorX& q, const std::string& link) const;
+
+  /// URDF text describing this model: the source text for a loaded model; for a model made by
+  /// ApplyKinematicError, ToUrdf() of the changed model (so a simulator can load the true robot).
   const std::string& urdf_xml() const { return urdf_xml_; }
 
+  /// Renders the model (links, primitives with colours, inertials with the diagonal inertia only,
+  /// joints) as URDF text that FromUrdfString loads back to the same model (to ~1e-15).
+  std::string ToUrdf() const;
+
  private:
+  friend RobotModel ApplyKinematicError(const RobotModel& nominal, const KinematicErrorParams& params);
+  // Joint indices ordered so that every parent link's pose is known before its children's.
+  std::vector<int> topological_joints_;
+  // For each joint, its position in movable_joints() or -1.
+  std::vector<int> movable_index_;
+
   std::string name_;
   std::vector<Link> links_;
   std::vector<Joint> joints_;

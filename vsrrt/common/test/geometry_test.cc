@@ -19,6 +19,14 @@ TEST(GeometryTest, RpyRoundTripsAwayFromGimbalLock) {
   }
 }
 
+TEST(GeometryTest, RpyRoundTripsAtGimbalLock) {
+  for (double pitch : {M_PI / 2, -M_PI / 2})
+    for (double roll : {-2.0, 0.0, 0.7}) {
+      const Eigen::Matrix3d R = RotationFromRpy({roll, pitch, 0.4});
+      EXPECT_LT((RotationFromRpy(RpyFromRotation(R)) - R).norm(), 1e-9) << roll << " " << pitch;
+    }
+}
+
 TEST(GeometryTest, RpyMatchesUrdfConvention) {
   // URDF: fixed-axis roll about x, then pitch about y, then yaw about z.
   const Eigen::Matrix3d R = RotationFromRpy({M_PI / 2, 0, 0});

@@ -1,0 +1,351 @@
+#include "vsrrt/robot/robot_model.h"
+
+#include <cmath>
+#include <limits>
+#include <mutex>
+
+#include <console_bridge/console.h>
+#include <fmt/format.h>
+#include <tinyxml.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include "vsrrt/common/error.h"
+#include "vsrrt/common/file_io.h"
+
+namespace vsrrt {
+namespace {
+
+// urdfdom reports problems through console_bridge; while it parses, this handler collects its
+// warnings and errors (instead of letting them reach the terminal) so they go into our message.
+class CollectingOutput : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level < console_bridge::CONSOLE_BRIDGE_LOG_WARN) return;
+    if (!messages.empty()) messages += "; ";
+    messages += text;
+  }
+  std::string messages;
+};
+
+std::mutex& ParserMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+Pose ToPose(const urdf::Pose& p) {
+  double x, y, z, w;
+  p.rotation.getQuaternion(x, y, z, w);
+  Pose X = Pose::Identity();
+  X.linear() = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
+  X.translation() = Vector3(p.position.x, p.position.y, p.position.z);
+  return X;
+}
+
+// A primitive from urdfdom geometry; nullopt for meshes (ignored).
+std::optional<Shape> ToShape(const urdf::GeometrySharedPtr& geometry, const urdf::Pose& origin) {
+  if (!geometry) return std::nullopt;
+  Shape shape;
+  shape.X_LS = ToPose(origin);
+  switch (geometry->type) {
+    case urdf::Geometry::BOX: {
+      const auto& box = static_cast<const urdf::Box&>(*geometry);
+      shape.type = ShapeType::kBox;
+      shape.size = Vector3(box.dim.x, box.dim.y, box.dim.z);
+      return shape;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& cylinder = static_cast<const urdf::Cylinder&>(*geometry);
+      shape.type = ShapeType::kCylinder;
+      shape.size = Vector3(cylinder.radius, cylinder.length, 0);
+      return shape;
+    }
+    case urdf::Geometry::SPHERE: {
+      shape.type = ShapeType::kSphere;
+      shape.size = Vector3(static_cast<const urdf::Sphere&>(*geometry).radius, 0, 0);
+      return shape;
+    }
+    default:
+      return std::nullopt;
+  }
+}
+
+// Names of the <link> or <joint> children of <robot> in document order.
+std::vector<std::string> ElementNames(const TiXmlElement* robot, const char* tag) {
+  std::vector<std::string> names;
+  for (const TiXmlElement* e = robot->FirstChildElement(tag); e; e = e->NextSiblingElement(tag)) {
+    if (const char* name = e->Attribute("name")) names.emplace_back(name);
+  }
+  return names;
+}
+
+// Roll-pitch-yaw (URDF convention) that reproduces R to rounding even at and near gimbal lock
+// (pitch = +-pi/2, e.g. Baxter's e1 and w1 origins): yaw first, then roll and pitch from Rz(-yaw) R,
+// whose middle row is (0, cos roll, -sin roll) whatever the pitch.
+Vector3 RpyOf(const Eigen::Matrix3d& R) {
+  const double c = std::hypot(R(0, 0), R(1, 0));
+  const double yaw = c < 1e-12 ? 0.0 : std::atan2(R(1, 0), R(0, 0));
+  const Eigen::Matrix3d Rp = Eigen::AngleAxisd(-yaw, Vector3::UnitZ()).toRotationMatrix() * R;
+  return {std::atan2(-Rp(1, 2), Rp(1, 1)), std::atan2(-Rp(2, 0), Rp(0, 0)), yaw};
+}
+
+std::string OriginXml(const Pose& X) {
+  const Vector3 p = X.translation();
+  const Vector3 rpy = RpyOf(X.linear());
+  return fmt::format(R"(<origin xyz="{} {} {}" rpy="{} {} {}"/>)", p.x(), p.y(), p.z(), rpy.x(), rpy.y(), rpy.z());
+}
+
+std::string GeometryXml(const Shape& s) {
+  switch (s.type) {
+    case ShapeType::kBox:
+      return fmt::format(R"(<box size="{} {} {}"/>)", s.size.x(), s.size.y(), s.size.z());
+    case ShapeType::kCylinder:
+      return fmt::format(R"(<cylinder radius="{}" length="{}"/>)", s.size.x(), s.size.y());
+    case ShapeType::kSphere:
+      break;
+  }
+  return fmt::format(R"(<sphere radius="{}"/>)", s.size.x());
+}
+
+}  // namespace
+
+RobotModel RobotModel::FromUrdfFile(const std::string& path) {
+  return FromUrdfString(ReadTextFile(path), path);
+}
+
+RobotModel RobotModel::FromUrdfString(const std::string& xml, const std::string& source_name) {
+  // XML first, for a message with the line; also gives the document order of links and joints.
+  TiXmlDocument document;
+  document.Parse(xml.c_str());
+  if (document.Error())
+    Throw("'{}' is not valid XML (line {}, column {}): {}", source_name, document.ErrorRow(), document.ErrorCol(),
+          document.ErrorDesc());
+  const TiXmlElement* robot = document.RootElement();
+  if (!robot || std::string(robot->Value()) != "robot")
+    Throw("'{}' is not a URDF: its root element is not <robot>", source_name);
+
+  urdf::ModelInterfaceSharedPtr urdf_model;
+  std::string parser_messages;
+  {
+    std::lock_guard<std::mutex> lock(ParserMutex());
+    CollectingOutput output;
+    console_bridge::useOutputHandler(&output);
+    try {
+      urdf_model = urdf::parseURDF(xml);
+    } catch (const std::exception& e) {
+      output.messages += e.what();
+    }
+    console_bridge::restorePreviousOutputHandler();
+    parser_messages = output.messages;
+  }
+  if (!urdf_model)
+    Throw("'{}' is not a valid URDF: {}", source_name, parser_messages.empty() ? "urdfdom rejected it" : parser_messages);
+
+  RobotModel model;
+  model.name_ = urdf_model->getName();
+  model.urdf_xml_ = xml;
+
+  // Links: the root first, then the others in document order.
+  const std::string root = urdf_model->getRoot()->name;
+  std::vector<std::string> link_names{root};
+  for (const std::string& name : ElementNames(robot, "link"))
+    if (name != root && urdf_model->getLink(name)) link_names.push_back(name);
+  for (const std::string& name : link_names) {
+    const urdf::LinkConstSharedPtr u = urdf_model->getLink(name);
+    Link link;
+    link.name = name;
+    for (const auto& collision : u->collision_array)
+      if (collision)
+        if (auto shape = ToShape(collision->geometry, collision->origin)) link.collision.push_back(*shape);
+    for (const auto& visual : u->visual_array) {
+      if (!visual) continue;
+      auto shape = ToShape(visual->geometry, visual->origin);
+      if (!shape) continue;
+      if (visual->material) {
+        const urdf::Color& c = visual->material->color;
+        shape->rgba = Eigen::Vector4d(c.r, c.g, c.b, c.a);
+      }
+      link.visual.push_back(*shape);
+    }
+    if (u->inertial) {
+      link.mass = u->inertial->mass;
+      const auto& p = u->inertial->origin.position;
+      link.com = Vector3(p.x, p.y, p.z);
+      link.inertia_diag = Vector3(u->inertial->ixx, u->inertial->iyy, u->inertial->izz);
+    }
+    model.links_.push_back(std::move(link));
+  }
+
+  // Joints in document order.
+  for (const std::string& name : ElementNames(robot, "joint")) {
+    const urdf::JointConstSharedPtr u = urdf_model->getJoint(name);
+    if (!u) continue;
+    Joint joint;
+    joint.name = name;
+    joint.parent_link = model.LinkIndex(u->parent_link_name);
+    joint.child_link = model.LinkIndex(u->child_link_name);
+    joint.origin = ToPose(u->parent_to_joint_origin_transform);
+    switch (u->type) {
+      case urdf::Joint::FIXED:
+        joint.type = JointType::kFixed;
+        break;
+      case urdf::Joint::REVOLUTE:
+      case urdf::Joint::CONTINUOUS: {
+        joint.type = JointType::kRevolute;
+        const Vector3 axis(u->axis.x, u->axis.y, u->axis.z);
+        if (!axis.allFinite() || axis.norm() < 1e-9)
+          Throw("'{}': joint '{}' has an invalid axis {}", source_name, name, ToString(axis));
+        joint.axis = axis.normalized();
+        if (u->limits) {
+          joint.velocity = u->limits->velocity;
+          joint.effort = u->limits->effort;
+          joint.lower = u->limits->lower;
+          joint.upper = u->limits->upper;
+        }
+        if (u->type == urdf::Joint::CONTINUOUS) {
+          joint.lower = -std::numeric_limits<double>::infinity();
+          joint.upper = std::numeric_limits<double>::infinity();
+        } else if (!(joint.lower <= joint.upper)) {
+          Throw("'{}': joint '{}' has lower limit {} > upper limit {}", source_name, name, joint.lower, joint.upper);
+        }
+        break;
+      }
+      default:
+        Throw("'{}': joint '{}' is of a type vsrrt does not support (only fixed, revolute and continuous)",
+              source_name, name);
+    }
+    model.joints_.push_back(std::move(joint));
+  }
+
+  // Cross references and the order in which LinkPoses visits joints.
+  model.movable_index_.assign(model.joints_.size(), -1);
+  for (int j = 0; j < static_cast<int>(model.joints_.size()); ++j) {
+    Joint& joint = model.joints_[j];
+    model.links_[joint.child_link].parent_joint = j;
+    model.links_[joint.parent_link].child_joints.push_back(j);
+    if (joint.type == JointType::kRevolute) {
+      model.movable_index_[j] = static_cast<int>(model.movable_joints_.size());
+      model.movable_joints_.push_back(j);
+    }
+  }
+  std::vector<int> stack{0};
+  while (!stack.empty()) {
+    const int link = stack.back();
+    stack.pop_back();
+    const auto& children = model.links_[link].child_joints;
+    for (auto it = children.rbegin(); it != children.rend(); ++it) {
+      model.topological_joints_.push_back(*it);
+      stack.push_back(model.joints_[*it].child_link);
+    }
+  }
+  if (model.topological_joints_.size() != model.joints_.size())
+    Throw("'{}' is not a single tree of links rooted at '{}'", source_name, root);
+  return model;
+}
+
+std::optional<int> RobotModel::FindLink(const std::string& name) const {
+  for (int i = 0; i < static_cast<int>(links_.size()); ++i)
+    if (links_[i].name == name) return i;
+  return std::nullopt;
+}
+
+std::optional<int> RobotModel::FindJoint(const std::string& name) const {
+  for (int i = 0; i < static_cast<int>(joints_.size()); ++i)
+    if (joints_[i].name == name) return i;
+  return std::nullopt;
+}
+
+int RobotModel::LinkIndex(const std::string& name) const {
+  if (auto i = FindLink(name)) return *i;
+  Throw("robot '{}' has no link '{}'", name_, name);
+}
+
+int RobotModel::JointIndex(const std::string& name) const {
+  if (auto i = FindJoint(name)) return *i;
+  Throw("robot '{}' has no joint '{}'", name_, name);
+}
+
+std::vector<std::string> RobotModel::movable_joint_names() const {
+  std::vector<std::string> names;
+  for (int j : movable_joints_) names.push_back(joints_[j].name);
+  return names;
+}
+
+VectorX RobotModel::PositionsFromMap(const std::map<std::string, double>& values, double fill) const {
+  VectorX q = VectorX::Constant(num_movable(), fill);
+  for (const auto& [name, value] : values) {
+    const auto j = FindJoint(name);
+    if (!j || movable_index_[*j] < 0) Throw("robot '{}' has no movable joint '{}'", name_, name);
+    q[movable_index_[*j]] = value;
+  }
+  return q;
+}
+
+std::vector<Pose> RobotModel::LinkPoses(const VectorX& q) const {
+  if (q.size() != num_movable())
+    Throw("robot '{}': LinkPoses needs {} joint values, got {}", name_, num_movable(), q.size());
+  std::vector<Pose> poses(links_.size(), Pose::Identity());
+  for (int j : topological_joints_) {
+    const Joint& joint = joints_[j];
+    Pose X = poses[joint.parent_link] * joint.origin;
+    if (joint.type == JointType::kRevolute) X.linear() *= AxisAngle(joint.axis, q[movable_index_[j]]);
+    poses[joint.child_link] = X;
+  }
+  return poses;
+}
+
+Pose RobotModel::LinkPose(const VectorX& q, const std::string& link) const {
+  if (q.size() != num_movable())
+    Throw("robot '{}': LinkPose needs {} joint values, got {}", name_, num_movable(), q.size());
+  Pose X = Pose::Identity();
+  for (int l = LinkIndex(link); links_[l].parent_joint >= 0;) {
+    const int j = links_[l].parent_joint;
+    const Joint& joint = joints_[j];
+    Pose X_PC = joint.origin;
+    if (joint.type == JointType::kRevolute) X_PC.linear() *= AxisAngle(joint.axis, q[movable_index_[j]]);
+    X = X_PC * X;
+    l = joint.parent_link;
+  }
+  return X;
+}
+
+std::string RobotModel::ToUrdf() const {
+  std::string out = fmt::format("<?xml version=\"1.0\"?>\n<robot name=\"{}\">\n", name_);
+  for (const Link& link : links_) {
+    out += fmt::format("  <link name=\"{}\">\n", link.name);
+    for (size_t i = 0; i < link.visual.size(); ++i) {
+      const Shape& s = link.visual[i];
+      out += fmt::format(
+          "    <visual>{}<geometry>{}</geometry><material name=\"{}_{}\"><color rgba=\"{} {} {} {}\"/></material>"
+          "</visual>\n",
+          OriginXml(s.X_LS), GeometryXml(s), link.name, i, s.rgba[0], s.rgba[1], s.rgba[2], s.rgba[3]);
+    }
+    for (const Shape& s : link.collision)
+      out += fmt::format("    <collision>{}<geometry>{}</geometry></collision>\n", OriginXml(s.X_LS), GeometryXml(s));
+    if (link.mass > 0)
+      out += fmt::format(
+          "    <inertial><origin xyz=\"{} {} {}\"/><mass value=\"{}\"/>"
+          "<inertia ixx=\"{}\" ixy=\"0\" ixz=\"0\" iyy=\"{}\" iyz=\"0\" izz=\"{}\"/></inertial>\n",
+          link.com.x(), link.com.y(), link.com.z(), link.mass, link.inertia_diag.x(), link.inertia_diag.y(),
+          link.inertia_diag.z());
+    out += "  </link>\n";
+  }
+  for (const Joint& joint : joints_) {
+    const bool continuous = joint.type == JointType::kRevolute && !std::isfinite(joint.lower);
+    const char* type = joint.type == JointType::kFixed ? "fixed" : continuous ? "continuous" : "revolute";
+    out += fmt::format("  <joint name=\"{}\" type=\"{}\"><parent link=\"{}\"/><child link=\"{}\"/>{}", joint.name, type,
+                       links_[joint.parent_link].name, links_[joint.child_link].name, OriginXml(joint.origin));
+    if (joint.type == JointType::kRevolute) {
+      out += fmt::format("<axis xyz=\"{} {} {}\"/>", joint.axis.x(), joint.axis.y(), joint.axis.z());
+      if (continuous)
+        out += fmt::format("<limit effort=\"{}\" velocity=\"{}\"/>", joint.effort, joint.velocity);
+      else
+        out += fmt::format("<limit lower=\"{}\" upper=\"{}\" effort=\"{}\" velocity=\"{}\"/>", joint.lower, joint.upper,
+                           joint.effort, joint.velocity);
+    }
+    out += "</joint>\n";
+  }
+  out += "</robot>\n";
+  return out;
+}
+
+}  // namespace vsrrt
