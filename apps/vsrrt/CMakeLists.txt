@@ -1,7 +1,7 @@
 find_package(CLI11 REQUIRED)
 # Each subcommand is one <name>_command.cc that registers itself (see command.h).
 file(GLOB VSRRT_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_command.cc)
-add_executable(vsrrt main.cc ${VSRRT_COMMAND_SOURCES})
+add_executable(vsrrt main.cc scene_options.cc sim_outputs.cc ${VSRRT_COMMAND_SOURCES})
 target_compile_definitions(vsrrt PRIVATE VSRRT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(vsrrt PRIVATE vsrrt_common vsrrt_robot vsrrt_sim CLI11::CLI11)
 foreach(stage perception planning servo pipeline)

@@ -87,7 +87,14 @@ struct Scene {
 /// @throws vsrrt::Error naming the file, the field and the value on any problem.
 Scene LoadScene(const std::string& path);
 
-/// The default scene (scenes/tabletop.yaml under DataDir()).
+/// The default scene file (scenes/tabletop.yaml under DataDir()).
 std::string DefaultScenePath();
+
+/// A Scene with every struct at its default (cameras, robot error model), no table objects.
+Scene DefaultSceneStructs();
+
+/// Goal pose of the wrist camera looking straight down at the top of `target` from `standoff` [m]
+/// above it, turned by `yaw` [rad] about the world z axis.
+Pose TopDownView(const SceneObject& target, double standoff, double yaw);
 
 }  // namespace vsrrt

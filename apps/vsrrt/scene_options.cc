@@ -1,0 +1,22 @@
+#include "apps/vsrrt/scene_options.h"
+
+#include "vsrrt/sim/scene_generator.h"
+
+namespace vsrrt::app {
+
+void AddSceneOptions(CLI::App& sub, SceneOptions* options, bool out_required) {
+  sub.add_option("--scene", options->scene_file,
+                 "Scene file (YAML, see scenes/tabletop.yaml); default: the built-in tabletop scene");
+  sub.add_option("--seed", options->seed,
+                 "Draw a random cluttered tabletop from this seed (objects, target, goal, kinematic error), "
+                 "on top of --scene's robot, table and cameras");
+  auto* out = sub.add_option("--out", options->out, "Output folder (created if missing)");
+  if (out_required) out->required();
+}
+
+Scene ResolveScene(const SceneOptions& options) {
+  const Scene base = LoadScene(options.scene_file.empty() ? DefaultScenePath() : options.scene_file);
+  return options.seed ? GenerateScene(*options.seed, base) : base;
+}
+
+}  // namespace vsrrt::app
