@@ -1,0 +1,120 @@
+#pragma once
+// The perception stage (paper section III-A): a depth image or a cloud -> crop -> RANSAC table plane
+// -> table box -> self-filter (arm capsules) -> Euclidean clusters -> boxes ==> obstacles.
+//
+//   Segmenter segmenter(LoadSegmentationParams("perception.yaml"));
+//   SegmentationResult r = segmenter.SegmentDepth(depth_m, intrinsics, X_WC, &robot_model, &q);
+//   if (r.ok()) planning_scene.ReplaceObstacles(r.obstacles);
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "vsrrt/common/camera.h"
+#include "vsrrt/common/geometry.h"
+#include "vsrrt/common/image.h"
+#include "vsrrt/perception/box_fitting.h"
+#include "vsrrt/perception/obstacle.h"
+#include "vsrrt/perception/organized_clustering.h"
+#include "vsrrt/perception/oriented_box.h"
+#include "vsrrt/perception/plane_fit.h"
+#include "vsrrt/perception/point_cloud.h"
+#include "vsrrt/perception/segmentation_params.h"
+#include "vsrrt/perception/self_filter.h"
+
+namespace vsrrt {
+
+class RobotModel;
+
+/// How a segmentation ended.
+enum class SegmentationStatus {
+  kOk,                      ///< A table plane was found (zero objects is still kOk).
+  kEmptyCloud,              ///< The input has no points, or none with finite coordinates.
+  kAllCropped,              ///< Every finite point lies outside the crop box.
+  kNoPlane,                 ///< No plane with enough inliers (within the normal constraint).
+  kInvalidPose,             ///< The camera pose is not finite or not a rotation.
+  kInvalidJointPositions,   ///< A joint position for the self-filter is not finite.
+};
+
+std::string to_string(SegmentationStatus status);
+
+/// What each point became (per input point, in input order).
+enum class PointLabel : std::uint8_t {
+  kInvalid,     ///< Non-finite coordinates.
+  kCropped,     ///< Outside the crop box.
+  kTable,       ///< Plane inlier.
+  kBelowTable,  ///< Below the plane by more than below_margin (table edge, legs, floor).
+  kRobot,       ///< Removed by the self-filter.
+  kObject,      ///< In a kept cluster (see SegmentationResult::cluster).
+  kNoise,       ///< In a cluster dropped for its size.
+};
+
+/// Wall-clock time of each step [ms] (measured, for reports; never asserted).
+struct StepTimes {
+  double to_cloud_ms = 0, crop_ms = 0, plane_ms = 0, table_ms = 0, self_filter_ms = 0, cluster_ms = 0,
+         boxes_ms = 0, total_ms = 0;
+  nlohmann::json ToJson() const;
+};
+
+/// Everything a segmentation found, in the input cloud's frame (the world for depth images).
+struct SegmentationResult {
+  SegmentationStatus status = SegmentationStatus::kOk;
+  std::string message;                  ///< Why, when status != kOk.
+  bool ok() const { return status == SegmentationStatus::kOk; }
+
+  Plane table_plane;                    ///< Oriented up.
+  OrientedBox table_box;                ///< The table obstacle.
+  int table_inliers = 0;                ///< Points labelled kTable.
+  std::vector<ObjectCluster> objects;   ///< By decreasing size; objects[k].id == k + 1.
+  std::vector<Obstacle> obstacles;      ///< Replace-all: the table (id 0), then one box per object.
+  std::vector<Capsule> robot_capsules;  ///< The self-filter's capsules (radius without padding).
+
+  std::vector<PointLabel> labels;       ///< Per input point.
+  std::vector<int> cluster;             ///< Per input point: index into objects, or -1.
+  int num_points = 0, num_finite = 0, num_in_crop = 0, num_robot = 0, num_noise = 0;
+  StepTimes times;
+
+  /// Summary (status, plane, boxes, counts, times) without the per-point arrays.
+  nlohmann::json ToJson() const;
+};
+
+/// The segmentation pipeline. Keeps scratch buffers between calls (not thread-safe; one per thread).
+class Segmenter {
+ public:
+  /// @throws vsrrt::Error when params fail SegmentationParams::Validate().
+  explicit Segmenter(SegmentationParams params = {});
+
+  const SegmentationParams& params() const { return params_; }
+
+  /// Segments a cloud (any frame; params are in that frame). `robot_capsules` (same frame, radius
+  /// without padding) drive the self-filter; empty or params.self_filter.enabled == false skips it.
+  SegmentationResult Segment(const PointCloud& cloud, const std::vector<Capsule>& robot_capsules = {});
+
+  /// As above with the self-filter's capsules from the nominal `model` at joint positions `q` (the
+  /// cloud must be in the model's root frame = world).
+  /// @throws vsrrt::Error when q.size() differs from the model's movable joints or an arm link is unknown.
+  SegmentationResult Segment(const PointCloud& cloud_W, const RobotModel& model, const VectorX& q);
+
+  /// Back-projects a metric depth image [m] (NaN = none) from a camera at X_WC in the world and
+  /// segments it; with `model` and `q` (both or neither) the self-filter runs. A non-finite or
+  /// non-rotation X_WC gives kInvalidPose. The cloud is kept: cloud().
+  /// @throws vsrrt::Error when the depth image's size differs from the intrinsics, or as Segment.
+  SegmentationResult SegmentDepth(const ImageF& depth_m, const CameraIntrinsics& intrinsics, const Pose& X_WC,
+                                  const RobotModel* model = nullptr, const VectorX* q = nullptr);
+
+  /// The world-frame cloud built by the last SegmentDepth call.
+  const PointCloud& cloud() const { return cloud_; }
+
+ private:
+  SegmentationParams params_;
+  PointCloud cloud_;
+  CameraIntrinsics rays_intrinsics_;
+  std::vector<Eigen::Vector2f> rays_;
+  std::vector<int> candidates_, table_, rest_;
+  std::vector<std::uint8_t> mask_;
+  OrganizedClusterer clusterer_;
+};
+
+}  // namespace vsrrt

@@ -1,0 +1,147 @@
+#include "vsrrt/perception/pcd_io.h"
+
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "vsrrt/common/error.h"
+#include "vsrrt/common/file_io.h"
+
+namespace vsrrt {
+namespace {
+
+std::string TempDir() {
+  const auto dir = std::filesystem::temp_directory_path() / ("vsrrt_pcd_io_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+PointCloud MakeCloud() {
+  PointCloud c;
+  c.width = 4;
+  c.height = 3;
+  for (int i = 0; i < 12; ++i) {
+    c.points.emplace_back(0.1f * i, -0.2f * i, 1.0f + 0.01f * i);
+    c.rgb.push_back({std::uint8_t(10 * i), std::uint8_t(200 - i), std::uint8_t(i)});
+    c.labels.push_back(std::uint32_t(i % 3 == 0 ? 1 : 20 + i));
+  }
+  c.points[5] = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+  c.sensor_origin = Vector3(0.5, 0.25, -1);
+  return c;
+}
+
+void ExpectSame(const PointCloud& a, const PointCloud& b) {
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.width, b.width);
+  EXPECT_EQ(a.height, b.height);
+  EXPECT_TRUE(a.sensor_origin.isApprox(b.sensor_origin, 1e-6));
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(IsFinitePoint(a.points[i]), IsFinitePoint(b.points[i]));
+    if (IsFinitePoint(a.points[i])) {
+      EXPECT_TRUE(a.points[i].isApprox(b.points[i], 1e-6f)) << i;
+    }
+  }
+  EXPECT_EQ(a.rgb, b.rgb);
+  EXPECT_EQ(a.labels, b.labels);
+}
+
+void ExpectErrorMentions(const std::string& path, const std::string& word) {
+  try {
+    LoadPcd(path);
+    FAIL() << "expected an error for " << path;
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(word), std::string::npos) << e.what();
+  }
+}
+
+TEST(PcdIoTest, RoundTripsEveryFormatWithColourLabelsAndNaN) {
+  const PointCloud c = MakeCloud();
+  for (PcdFormat f : {PcdFormat::kAscii, PcdFormat::kBinary, PcdFormat::kBinaryCompressed}) {
+    const std::string path = TempDir() + "/cloud_" + std::to_string(int(f)) + ".pcd";
+    SavePcd(path, c, f);
+    ExpectSame(c, LoadPcd(path));
+  }
+}
+
+TEST(PcdIoTest, UnorganizedWithoutColourLoads) {
+  PointCloud c;
+  c.width = 3;
+  c.height = 1;
+  c.points = {Eigen::Vector3f(1, 2, 3), Eigen::Vector3f(4, 5, 6), Eigen::Vector3f(7, 8, 9)};
+  const std::string path = TempDir() + "/plain.pcd";
+  SavePcd(path, c, PcdFormat::kBinary);
+  const PointCloud d = LoadPcd(path);
+  EXPECT_FALSE(d.organized());
+  EXPECT_FALSE(d.has_rgb());
+  EXPECT_FALSE(d.has_labels());
+  ExpectSame(c, d);
+}
+
+TEST(PcdIoTest, TruncatedFilesAreErrorsNotCrashes) {
+  const PointCloud c = MakeCloud();
+  for (PcdFormat f : {PcdFormat::kAscii, PcdFormat::kBinary, PcdFormat::kBinaryCompressed}) {
+    const std::string path = TempDir() + "/whole.pcd";
+    SavePcd(path, c, f);
+    const std::string text = ReadTextFile(path);
+    const std::size_t body = text.find("\n", text.find("DATA ")) + 1;
+    const std::string cut = TempDir() + "/cut_" + std::to_string(int(f)) + ".pcd";
+    // Binary bodies are cut inside the data (PCL pads binary files to a page); ascii mid-line, then
+    // by whole lines.
+    WriteFileAtomic(cut, text.substr(0, f == PcdFormat::kAscii ? text.size() - 5 : body + 20));
+    ExpectErrorMentions(cut, "truncated");
+    if (f == PcdFormat::kAscii) {
+      WriteFileAtomic(cut, text.substr(0, text.rfind("\n", text.size() - 2) + 1));
+      ExpectErrorMentions(cut, "truncated");
+    }
+  }
+}
+
+TEST(PcdIoTest, MissingGarbageAndBadHeadersNameTheProblem) {
+  ExpectErrorMentions("/nonexistent/cloud.pcd", "does not exist");
+  const std::string dir = TempDir();
+  WriteFileAtomic(dir + "/garbage.pcd", "garbage\n");
+  ExpectErrorMentions(dir + "/garbage.pcd", "garbage");
+  WriteFileAtomic(dir + "/nodata.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\n");
+  ExpectErrorMentions(dir + "/nodata.pcd", "DATA");
+  WriteFileAtomic(dir + "/noz.pcd", "FIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2\n");
+  ExpectErrorMentions(dir + "/noz.pcd", "'z'");
+  WriteFileAtomic(dir + "/count.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 2\nPOINTS 3\nDATA ascii\n");
+  ExpectErrorMentions(dir + "/count.pcd", "POINTS 3");
+  WriteFileAtomic(dir + "/sizes.pcd", "FIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  ExpectErrorMentions(dir + "/sizes.pcd", "SIZE");
+  WriteFileAtomic(dir + "/type.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F Q\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  ExpectErrorMentions(dir + "/type.pcd", "TYPE");
+  WriteFileAtomic(dir + "/data.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA zip\n1 2 3\n");
+  ExpectErrorMentions(dir + "/data.pcd", "zip");
+}
+
+TEST(PcdIoTest, ZeroPointsGiveAnEmptyCloud) {
+  const std::string path = TempDir() + "/empty.pcd";
+  WriteFileAtomic(path, "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 0\nHEIGHT 1\nPOINTS 0\nDATA ascii\n");
+  EXPECT_TRUE(LoadPcd(path).empty());
+}
+
+TEST(PcdIoTest, WritingIntoAMissingFolderThrows) {
+  EXPECT_THROW(SavePcd("/nonexistent/folder/x.pcd", MakeCloud()), Error);
+}
+
+TEST(PcdIoTest, RecordedMugCloudLoads) {
+  const std::string path = std::string(VSRRT_SHARED_DATA_DIR) + "/pcl/table_scene_mug_stereo_textured.pcd";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "recorded data not found: " << path;
+  const PointCloud c = LoadPcd(path);
+  EXPECT_EQ(c.width, 640);
+  EXPECT_EQ(c.height, 480);
+  EXPECT_TRUE(c.organized());
+  EXPECT_TRUE(c.has_rgb());
+  EXPECT_FALSE(c.has_labels());
+  const std::size_t finite = CountFinite(c);
+  EXPECT_GT(finite, 100000u);
+  EXPECT_LT(finite, c.size());  // stereo holes are NaN
+}
+
+}  // namespace
+}  // namespace vsrrt
