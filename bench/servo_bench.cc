@@ -1,5 +1,6 @@
 // Speed of the servo stage's features and matching: detect + describe per detector on graf1 (400 x 320) and on
 // a 640 x 400 image (graf1 resized: the wrist camera's size), SURF's stages, and matching.
+// Also one whole servo iteration per detector (ServoIteration/...), and the IBVS law + joint mapping alone.
 // Run: build/bench/servo_bench [--benchmark_filter=...]; data from $VSRRT_SHARED_DATA_DIR or ../shared/data.
 #include <cstdlib>
 #include <filesystem>
@@ -12,7 +13,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "vsrrt/common/file_io.h"
+#include "vsrrt/robot/robot_model.h"
 #include "vsrrt/servo/features.h"
+#include "vsrrt/servo/ibvs_controller.h"
 #include "vsrrt/servo/matcher.h"
 #include "vsrrt/servo/surf.h"
 
@@ -120,3 +123,80 @@ int main(int argc, char** argv) {
   benchmark::Shutdown();
   return 0;
 }
+
+// ---- One servo iteration (IbvsController::Step): detect + describe + match + outlier rule + IBVS law +
+// joint mapping, per detector, at the wrist camera's 640 x 400. The reference is graf1 resized; the live
+// image is it turned by 2 degrees and shifted by (8, -5) px (a servo a few iterations from the goal).
+namespace {
+
+ImageU8 ToRgbImage(const cv::Mat& grey) {
+  ImageU8 out(grey.cols, grey.rows, 3);
+  for (int v = 0; v < grey.rows; ++v)
+    for (int u = 0; u < grey.cols; ++u)
+      for (int c = 0; c < 3; ++c) out.at(u, v, c) = grey.at<std::uint8_t>(v, u);
+  return out;
+}
+
+void BM_ServoIteration(benchmark::State& state, std::string detector, int max_features) {
+  const cv::Mat reference = LoadGrey("graf1.png", cv::Size(640, 400));
+  if (reference.empty()) return state.SkipWithError(("missing " + GrafDir() + "/graf1.png").c_str());
+  cv::Mat M = cv::getRotationMatrix2D(cv::Point2f(319.5f, 199.5f), 2.0, 1.0), live;
+  M.at<double>(0, 2) += 8;
+  M.at<double>(1, 2) -= 5;
+  cv::warpAffine(reference, live, M, reference.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
+  CameraIntrinsics K;
+  K.width = 640, K.height = 400, K.fx = K.fy = 404, K.cx = 319.5, K.cy = 199.5;
+  ServoParams params;
+  params.features.detector = detector;
+  params.features.max_features = max_features;
+  const RobotModel baxter = RobotModel::FromUrdfFile(DataDir() + "/models/baxter/baxter.urdf");
+  const KinematicChain chain(baxter, "base", "left_hand_camera");
+  VectorX q(7);
+  q << -0.08, -1.0, -1.19, 1.94, 0.67, 1.03, -0.50;
+  IbvsController controller(MakeServoReference(ToRgbImage(reference), K, params.features), chain, params);
+  const ImageU8 live_rgb = ToRgbImage(live);
+  ServoStep step;
+  for (auto _ : state) {
+    controller.Reset(q);
+    step = controller.Step(live_rgb, q);
+    benchmark::DoNotOptimize(step.q_command.data());
+  }
+  if (step.status != ServoStatus::kRunning) state.SkipWithError(("status " + to_string(step.status)).c_str());
+  state.counters["live_keypoints"] = step.live_keypoints;
+  state.counters["matches"] = step.matches;
+  state.counters["inliers"] = step.inliers;
+  state.counters["error_px"] = step.mean_error_px;
+}
+
+// The law and the joint mapping alone, for 200 matched points.
+void BM_ServoLawAndJoints(benchmark::State& state) {
+  std::vector<PointPair> pairs(200);
+  cv::RNG rng(1);
+  for (PointPair& p : pairs) {
+    p.s_star = {rng.uniform(-0.7, 0.7), rng.uniform(-0.45, 0.45)};
+    p.s = p.s_star + Eigen::Vector2d(rng.uniform(-0.02, 0.02), rng.uniform(-0.02, 0.02));
+  }
+  const ServoParams params;
+  const RobotModel baxter = RobotModel::FromUrdfFile(DataDir() + "/models/baxter/baxter.urdf");
+  const KinematicChain chain(baxter, "base", "left_hand_camera");
+  VectorX q(7);
+  q << -0.08, -1.0, -1.19, 1.94, 0.67, 1.03, -0.50;
+  for (auto _ : state) {
+    const IbvsLawResult law = ComputeIbvsLaw(pairs, params);
+    const JointMotion m = MapCameraTwistToJoints(chain, q, q, Pose::Identity(), law.v_c, params.control_period, params);
+    benchmark::DoNotOptimize(m.q_next.data());
+  }
+}
+
+}  // namespace
+
+// Every detector at its default budget (SURF, SIFT, AKAZE, BRISK: all keypoints; ORB: 1000), then with 500.
+BENCHMARK_CAPTURE(BM_ServoIteration, surf/640x400, std::string("surf"), 0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ServoIteration, sift/640x400, std::string("sift"), 0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ServoIteration, orb/640x400, std::string("orb"), 0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ServoIteration, akaze/640x400, std::string("akaze"), 0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ServoIteration, brisk/640x400, std::string("brisk"), 0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ServoIteration, surf_500/640x400, std::string("surf"), 500)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ServoIteration, sift_500/640x400, std::string("sift"), 500)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ServoIteration, orb_500/640x400, std::string("orb"), 500)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ServoLawAndJoints)->Unit(benchmark::kMicrosecond);

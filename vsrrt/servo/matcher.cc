@@ -9,6 +9,8 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/flann.hpp>
 
+#include "vsrrt/servo/hamming_knn.h"
+
 #include "vsrrt/common/error.h"
 #include "vsrrt/common/file_io.h"
 
@@ -46,9 +48,13 @@ void MatchGroup(const Group& query, const Group& train, const MatchParams& param
   if (query.descriptors.empty() || train.descriptors.empty()) return;
   // FLANN's indices want at least as many points as neighbours asked for; tiny sets go brute force.
   const bool flann = params.matcher == "flann" && train.descriptors.rows >= 2;
-  const cv::Ptr<cv::DescriptorMatcher> matcher = MakeMatcher(flann ? "flann" : "bf", binary);
   std::vector<std::vector<cv::DMatch>> knn;  // fresh for each call
-  matcher->knnMatch(query.descriptors, train.descriptors, knn, 2);
+  if (binary && !flann) {
+    knn = HammingKnn2(query.descriptors, train.descriptors);  // same answer as BFMatcher, faster
+  } else {
+    const cv::Ptr<cv::DescriptorMatcher> matcher = MakeMatcher(flann ? "flann" : "bf", binary);
+    matcher->knnMatch(query.descriptors, train.descriptors, knn, 2);
+  }
 
   std::vector<FeatureMatch> candidates;
   for (const auto& neighbours : knn) {

@@ -1,0 +1,20 @@
+# vsrrt_pipeline: the stages put together on the simulator. For now: a visual-servo run in simulation
+# (calibration, open loop, closed loop, scoring against ground truth) and its figures.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
+
+add_library(vsrrt_pipeline
+  robot_pixels.cc
+  servo_simulation.cc
+  servo_figures.cc
+)
+target_include_directories(vsrrt_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(vsrrt_pipeline
+  PUBLIC vsrrt_sim vsrrt_servo vsrrt_robot vsrrt_common
+  PRIVATE opencv_core opencv_imgproc)
+set_target_properties(vsrrt_pipeline PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Closed loops in the MuJoCo simulation (render with EGL or OSMesa): a few minutes on 2 cores at most.
+vsrrt_add_test(pipeline_test
+  SOURCES test/robot_pixels_test.cc test/servo_simulation_test.cc test/servo_figures_test.cc
+  LIBS vsrrt_pipeline)
+

@@ -1,0 +1,288 @@
+#include "vsrrt/pipeline/servo_simulation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <set>
+
+#include "vsrrt/common/error.h"
+#include "vsrrt/common/file_io.h"
+#include "vsrrt/pipeline/robot_pixels.h"
+#include "vsrrt/robot/inverse_kinematics.h"
+#include "vsrrt/robot/kinematic_chain.h"
+#include "vsrrt/servo/masked_feature_extractor.h"
+
+namespace vsrrt {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+constexpr double kLimitTolerance = 1e-6;  // [rad] measured joints may overshoot a limit by this much
+
+// The arm entries of a full q replaced by the chain's.
+VectorX WithArm(const KinematicChain& chain, VectorX q_full, const VectorX& q_arm) {
+  for (int i = 0; i < chain.num_joints(); ++i) q_full[chain.movable_indices()[i]] = q_arm[i];
+  return q_full;
+}
+
+double LimitDistance(const KinematicChain& chain, const VectorX& q) {
+  double d = INFINITY;
+  for (int i = 0; i < q.size(); ++i) d = std::min({d, q[i] - chain.lower()[i], chain.upper()[i] - q[i]});
+  return d;
+}
+
+// Keeps at most `cap` frames spread over the run: every stride-th image, the stride doubling when full.
+class FrameKeeper {
+ public:
+  explicit FrameKeeper(int cap) : cap_(cap) {}
+  void Offer(int iteration, const ImageU8& image, const ServoStep& step) {
+    last_ = MakeFrame(iteration, image, step);
+    if ((iteration - 1) % stride_ != 0) return;
+    frames_.push_back(last_);
+    if (int(frames_.size()) > cap_ - 1) {  // leave room for the last frame
+      std::vector<ServoFrame> thinned;
+      for (std::size_t i = 0; i < frames_.size(); i += 2) thinned.push_back(std::move(frames_[i]));
+      frames_ = std::move(thinned);
+      stride_ *= 2;
+    }
+  }
+  std::vector<ServoFrame> Take() {
+    if (last_.iteration > 0 && (frames_.empty() || frames_.back().iteration != last_.iteration))
+      frames_.push_back(std::move(last_));
+    return std::move(frames_);
+  }
+
+ private:
+  static ServoFrame MakeFrame(int iteration, const ImageU8& image, const ServoStep& step) {
+    ServoFrame f;
+    f.iteration = iteration;
+    f.image = image;
+    f.current_px = step.current_px;
+    f.desired_px = step.desired_px;
+    f.inliers = step.inliers;
+    f.mean_error_px = step.mean_error_px;
+    return f;
+  }
+  int cap_;
+  int stride_ = 1;
+  std::vector<ServoFrame> frames_;
+  ServoFrame last_;
+};
+
+const std::set<std::string>& KnownFields() {
+  static const std::set<std::string> kFields = {"servo", "mask_robot", "robot_mask_margin_px", "robot_mask_stride",
+                                                "start_settle_time", "final_settle_time", "max_frames_kept"};
+  return kFields;
+}
+
+}  // namespace
+
+void ServoSimulationParams::Validate() const {
+  servo.Validate();
+  if (robot_mask_margin_px < 0) Throw("robot_mask_margin_px = {} must be >= 0", robot_mask_margin_px);
+  if (robot_mask_stride < 1) Throw("robot_mask_stride = {} must be >= 1", robot_mask_stride);
+  if (!std::isfinite(start_settle_time) || start_settle_time <= 0)
+    Throw("start_settle_time = {} s must be > 0", start_settle_time);
+  if (!std::isfinite(final_settle_time) || final_settle_time < 0)
+    Throw("final_settle_time = {} s must be >= 0", final_settle_time);
+  if (max_frames_kept < 3) Throw("max_frames_kept = {} must be >= 3", max_frames_kept);
+}
+
+ServoSimulationParams ServoSimulationParams::FromYaml(const YAML::Node& node, const std::string& context) {
+  ServoSimulationParams p;
+  if (!node || node.IsNull()) return p;
+  if (!node.IsMap()) Throw("{}: servo simulation parameters must be a map", context);
+  for (const auto& entry : node) {
+    const std::string key = entry.first.as<std::string>();
+    if (!KnownFields().count(key)) Throw("{}: unknown field '{}'", context, key);
+  }
+  p.servo = ServoParams::FromYaml(node["servo"], context + ": servo");
+  p.mask_robot = ReadFieldOr(node, "mask_robot", context, p.mask_robot);
+  p.robot_mask_margin_px = ReadFieldOr(node, "robot_mask_margin_px", context, p.robot_mask_margin_px);
+  p.robot_mask_stride = ReadFieldOr(node, "robot_mask_stride", context, p.robot_mask_stride);
+  p.start_settle_time = ReadFieldOr(node, "start_settle_time", context, p.start_settle_time);
+  p.final_settle_time = ReadFieldOr(node, "final_settle_time", context, p.final_settle_time);
+  p.max_frames_kept = ReadFieldOr(node, "max_frames_kept", context, p.max_frames_kept);
+  try {
+    p.Validate();
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    throw Error(what.rfind(context, 0) == 0 ? what : context + ": " + what);
+  }
+  return p;
+}
+
+nlohmann::json ServoSimulationParams::ToJson() const {
+  return {{"servo", servo.ToJson()},
+          {"mask_robot", mask_robot},
+          {"robot_mask_margin_px", robot_mask_margin_px},
+          {"robot_mask_stride", robot_mask_stride},
+          {"start_settle_time", start_settle_time},
+          {"final_settle_time", final_settle_time},
+          {"max_frames_kept", max_frames_kept}};
+}
+
+nlohmann::json ServoSimulationResult::ToJson() const {
+  nlohmann::json error_px = nlohmann::json::array(), normalized = nlohmann::json::array(),
+                 matches = nlohmann::json::array(), inliers = nlohmann::json::array(),
+                 position = nlohmann::json::array(), orientation = nlohmann::json::array(),
+                 statuses = nlohmann::json::array(), controller_ms = nlohmann::json::array();
+  int limited = 0, scaled = 0;
+  for (const ServoIterationRecord& r : history) {
+    error_px.push_back(r.mean_error_px);
+    normalized.push_back(r.normalized_error);
+    matches.push_back(r.matches);
+    inliers.push_back(r.inliers);
+    position.push_back(r.position_error_mm);
+    orientation.push_back(r.orientation_error_deg);
+    statuses.push_back(to_string(r.status));
+    controller_ms.push_back(r.controller_ms);
+    limited += r.joint_limited;
+    scaled += r.velocity_scale < 1;
+  }
+  auto vec = [](const VectorX& q) { return std::vector<double>(q.data(), q.data() + q.size()); };
+  return {{"status", to_string(status)},
+          {"converged", converged()},
+          {"iterations", iterations},
+          {"control_period_s", control_period},
+          {"physics_steps_per_period", physics_steps_per_period},
+          {"reference_position_error_mm", reference_position_error_mm},
+          {"initial_position_error_mm", initial_position_error_mm},
+          {"initial_orientation_error_deg", initial_orientation_error_deg},
+          {"final_position_error_mm", final_position_error_mm},
+          {"final_orientation_error_deg", final_orientation_error_deg},
+          {"goal_camera_pose", vsrrt::ToJson(X_goal)},
+          {"start_camera_pose", vsrrt::ToJson(X_start)},
+          {"final_camera_pose", vsrrt::ToJson(X_final)},
+          {"arm_joints", arm_joints},
+          {"q_reference", vec(q_reference)},
+          {"q_start", vec(q_start)},
+          {"q_final", vec(q_final)},
+          {"within_joint_limits", within_joint_limits},
+          {"min_joint_limit_distance_rad", min_joint_limit_distance},
+          {"iterations_joint_limited", limited},
+          {"iterations_velocity_scaled", scaled},
+          {"robot_contacts", robot_contacts},
+          {"contact_summary", contact_summary},
+          {"robot_mask_pixels", robot_mask_pixels},
+          {"reference_keypoints", reference.features.keypoints.size()},
+          {"error_px", error_px},
+          {"normalized_error", normalized},
+          {"matches", matches},
+          {"inliers", inliers},
+          {"position_error_mm", position},
+          {"orientation_error_deg", orientation},
+          {"step_status", statuses},
+          {"controller_ms", controller_ms}};
+}
+
+std::optional<VectorX> SolveGoal(const RobotModel& robot, const std::string& base, const std::string& tip,
+                                 const Pose& X_target, const VectorX& q_full) {
+  const KinematicChain chain(robot, base, tip);
+  const IkResult ik = SolveIk(chain, X_target, chain.FromModelPositions(q_full));
+  if (!ik.ok()) return std::nullopt;
+  return WithArm(chain, q_full, ik.q);
+}
+
+ServoSimulationResult RunServoInSimulation(Simulator& sim, const ServoSimulationParams& params) {
+  params.Validate();
+  const Scene& scene = sim.scene();
+  const std::string& base = scene.robot.arm_chain_base;
+  const std::string& tip = scene.robot.arm_chain_tip;
+  const KinematicChain nominal(sim.nominal_robot(), base, tip);
+  ServoSimulationResult result;
+  result.X_goal = scene.goal_X_WC;
+  result.arm_joints = nominal.joint_names();
+
+  // The goal in both models: the nominal solution first, the true one seeded from it (same branch).
+  const VectorX q0 = sim.JointPositions();
+  const auto q_nominal_goal = SolveGoal(sim.nominal_robot(), base, tip, scene.goal_X_WC, q0);
+  if (!q_nominal_goal) Throw("servo: the goal {} is out of reach of the nominal model's IK", ToString(scene.goal_X_WC));
+  const auto q_true_goal = SolveGoal(sim.true_robot(), base, tip, scene.goal_X_WC, *q_nominal_goal);
+  if (!q_true_goal) Throw("servo: the goal {} is out of reach of the true model's IK", ToString(scene.goal_X_WC));
+
+  // Calibration: the true robot at the goal takes the reference image (and its robot mask and depth).
+  sim.SetJointPositions(*q_true_goal);
+  sim.Step(10);
+  result.X_reference = sim.TrueEndEffectorPose();
+  result.q_reference = nominal.FromModelPositions(sim.JointPositions());
+  ImageU8 mask;
+  if (params.mask_robot) {
+    mask = MaskExcluding(RobotPixels(sim, SimCamera::kWrist, params.robot_mask_stride), params.robot_mask_margin_px);
+    for (std::uint8_t v : mask.data) result.robot_mask_pixels += v == 0;
+  }
+  result.reference = MakeServoReference(sim.RenderRgb(SimCamera::kWrist), sim.Intrinsics(SimCamera::kWrist),
+                                        params.servo.features, std::move(mask),
+                                        sim.RenderDepth(SimCamera::kWrist, /*with_noise=*/false));
+  result.reference_position_error_mm = 1e3 * PositionError(result.X_reference, scene.goal_X_WC);
+
+  // Open loop: the nominal solution on the true robot (placed there: no path planning in this run).
+  sim.SetJointPositions(*q_nominal_goal);
+  sim.SettleAt(*q_nominal_goal, params.start_settle_time);
+  result.X_start = sim.TrueEndEffectorPose();
+  result.q_start = nominal.FromModelPositions(sim.JointPositions());
+  result.initial_position_error_mm = 1e3 * PositionError(result.X_start, scene.goal_X_WC);
+  result.initial_orientation_error_deg = kRadToDeg * OrientationError(result.X_start, scene.goal_X_WC);
+
+  // The controller runs at a whole number of physics steps per image.
+  ServoParams servo = params.servo;
+  result.physics_steps_per_period = std::max(1, int(std::lround(servo.control_period / sim.timestep())));
+  servo.control_period = result.physics_steps_per_period * sim.timestep();
+  result.control_period = servo.control_period;
+  IbvsController controller(result.reference, nominal, servo);
+  controller.Reset(nominal.FromModelPositions(sim.CommandedJointPositions()));
+
+  // Closed loop.
+  sim.ResetCollisionMonitor();
+  const double t0 = sim.time();
+  FrameKeeper keeper(params.max_frames_kept);
+  result.min_joint_limit_distance = LimitDistance(nominal, result.q_start);
+  for (;;) {
+    const ImageU8 image = sim.RenderRgb(SimCamera::kWrist);
+    const VectorX q = nominal.FromModelPositions(sim.JointPositions());
+    const Pose X = sim.TrueEndEffectorPose();
+    const auto clock = std::chrono::steady_clock::now();
+    const ServoStep step = controller.Step(image, q);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - clock).count();
+
+    ServoIterationRecord r;
+    r.iteration = step.iteration;
+    r.time = sim.time() - t0;
+    r.status = step.status;
+    r.live_keypoints = step.live_keypoints;
+    r.matches = step.matches;
+    r.inliers = step.inliers;
+    r.mean_error_px = step.mean_error_px;
+    r.normalized_error = step.normalized_error;
+    r.max_error_px = step.max_error_px;
+    r.position_error_mm = 1e3 * PositionError(X, scene.goal_X_WC);
+    r.orientation_error_deg = kRadToDeg * OrientationError(X, scene.goal_X_WC);
+    r.camera_twist = step.camera_twist;
+    r.velocity_scale = step.motion.velocity_scale;
+    r.joint_limited = step.motion.joint_limited;
+    r.controller_ms = ms;
+    result.history.push_back(r);
+    keeper.Offer(step.iteration, image, step);
+    result.min_joint_limit_distance = std::min(result.min_joint_limit_distance, LimitDistance(nominal, q));
+    if (!nominal.WithinLimits(q, kLimitTolerance) || !nominal.WithinLimits(step.q_command)) result.within_joint_limits = false;
+    if (step.finished) break;
+
+    sim.CommandJointPositions(WithArm(nominal, sim.CommandedJointPositions(), step.q_command));
+    sim.Step(result.physics_steps_per_period);
+  }
+  result.status = controller.status();
+  result.iterations = controller.iterations();
+  result.frames = keeper.Take();
+
+  // Score at rest.
+  if (params.final_settle_time > 0) sim.SettleAt(sim.CommandedJointPositions(), params.final_settle_time);
+  result.X_final = sim.TrueEndEffectorPose();
+  result.q_final = nominal.FromModelPositions(sim.JointPositions());
+  if (!nominal.WithinLimits(result.q_final, kLimitTolerance)) result.within_joint_limits = false;
+  result.final_position_error_mm = 1e3 * PositionError(result.X_final, scene.goal_X_WC);
+  result.final_orientation_error_deg = kRadToDeg * OrientationError(result.X_final, scene.goal_X_WC);
+  result.robot_contacts = sim.collision_monitor().num_contacts();
+  result.contact_summary = sim.collision_monitor().Summary();
+  return result;
+}
+
+}  // namespace vsrrt

@@ -1,0 +1,206 @@
+#include "vsrrt/servo/ibvs_controller.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "vsrrt/common/error.h"
+
+namespace vsrrt {
+namespace {
+
+void CheckJointVector(const KinematicChain& chain, const VectorX& q, const char* what) {
+  if (q.size() != chain.num_joints())
+    Throw("servo: {} has {} values, the chain '{}' -> '{}' has {} joints", what, q.size(), chain.base_link(),
+          chain.tip_link(), chain.num_joints());
+  for (int i = 0; i < q.size(); ++i)
+    if (!std::isfinite(q[i])) Throw("servo: {}: joint '{}' = {} is not finite", what, chain.joint_names()[i], q[i]);
+}
+
+// Hampel's X84 rule: median + max(k 1.4826 MAD, floor).
+double OutlierThreshold(std::vector<double> errors, const ServoParams& params) {
+  if (errors.empty()) return INFINITY;
+  auto median = [](std::vector<double>& v) {
+    const std::size_t mid = v.size() / 2;
+    std::nth_element(v.begin(), v.begin() + mid, v.end());
+    double m = v[mid];
+    if (v.size() % 2 == 0) m = 0.5 * (m + *std::max_element(v.begin(), v.begin() + mid));
+    return m;
+  };
+  const double med = median(errors);
+  for (double& e : errors) e = std::abs(e - med);
+  const double mad = median(errors);
+  return med + std::max(params.outlier_mad_factor * 1.4826 * mad, params.outlier_floor_px);
+}
+
+}  // namespace
+
+std::string to_string(ServoStatus status) {
+  switch (status) {
+    case ServoStatus::kRunning: return "running";
+    case ServoStatus::kConverged: return "converged";
+    case ServoStatus::kTooFewMatches: return "too_few_matches";
+    case ServoStatus::kDiverging: return "diverging";
+    case ServoStatus::kIterationLimit: return "iteration_limit";
+  }
+  return "unknown";
+}
+
+IbvsController::IbvsController(ServoReference reference, const KinematicChain& chain, const ServoParams& params,
+                               const Pose& X_TC)
+    : reference_(std::move(reference)), chain_(chain), params_(params), X_TC_(X_TC), extractor_(params.features) {
+  params_.Validate();
+  if (!IsValidPose(X_TC_)) Throw("servo: the hand-camera transform X_TC is not a rigid transform: {}", ToString(X_TC_));
+  CheckIntrinsics(reference_.intrinsics, "servo reference");
+  CheckImageFits(reference_.image, reference_.intrinsics, "servo reference");
+  // Describe the reference as the live images will be described.
+  if (reference_.features.empty() || reference_.feature_params.ToJson() != extractor_.params().ToJson() ||
+      reference_.features.image_width != reference_.image.width ||
+      reference_.features.image_height != reference_.image.height)
+    reference_ = MakeServoReference(std::move(reference_.image), reference_.intrinsics, params_.features,
+                                    std::move(reference_.mask), std::move(reference_.depth));
+}
+
+void IbvsController::Reset(const VectorX& q_command) {
+  CheckJointVector(chain_, q_command, "initial command");
+  q_command_ = chain_.Clamp(q_command);
+  started_ = true;
+  finished_ = false;
+  status_ = ServoStatus::kRunning;
+  iteration_ = 0;
+  too_few_in_a_row_ = 0;
+  growing_in_a_row_ = 0;
+  first_error_px_ = -1;
+  best_error_px_ = -1;
+}
+
+ServoStep IbvsController::Hold(ServoStep step) const {
+  step.motion = JointMotion{};
+  step.motion.q_dot = VectorX::Zero(chain_.num_joints());
+  step.motion.q_next = q_command_;
+  step.camera_twist.setZero();
+  step.law = IbvsLawResult{};
+  step.q_command = q_command_;
+  return step;
+}
+
+double IbvsController::DepthAt(const Keypoint& k) const {
+  if (params_.depth_source != DepthSource::kReferenceDepth || reference_.depth.empty()) return params_.desired_depth;
+  const int u = std::clamp(int(std::lround(k.x)), 0, reference_.depth.width - 1);
+  const int v = std::clamp(int(std::lround(k.y)), 0, reference_.depth.height - 1);
+  const float z = reference_.depth.at(u, v);
+  return std::isfinite(z) && z > 0 ? double(z) : params_.desired_depth;
+}
+
+ServoStep IbvsController::Step(const ImageU8& image, const VectorX& q_measured) {
+  CheckImageFits(image, reference_.intrinsics, "servo live image");
+  CheckJointVector(chain_, q_measured, "measured joint positions");
+  if (!started_) Reset(q_measured);
+
+  ServoStep step;
+  if (finished_) {
+    step.status = status_;
+    step.finished = true;
+    step.iteration = iteration_;
+    return Hold(step);
+  }
+  step.iteration = ++iteration_;
+  auto finish = [&](ServoStatus status) {
+    status_ = status;
+    finished_ = status != ServoStatus::kRunning && status != ServoStatus::kTooFewMatches;
+    step.status = status;
+    step.finished = finished_;
+    return Hold(step);
+  };
+
+  // Features of the live image, matched to the reference (live = query, reference = train).
+  const Features live = extractor_.Extract(image, reference_.mask);
+  step.live_keypoints = int(live.keypoints.size());
+  const MatchResult matched = MatchFeatures(live, reference_.features, params_.matching);
+  step.match_counts = matched.counts;
+  step.matches = matched.ok() ? int(matched.matches.size()) : 0;
+  if (!matched.ok()) {
+    ++too_few_in_a_row_;
+    ServoStep held = finish(ServoStatus::kTooFewMatches);
+    if (too_few_in_a_row_ >= params_.too_few_matches_patience) {
+      finished_ = true;
+      held.finished = true;
+    }
+    return held;
+  }
+
+  // Image errors of the matches, and the outlier rule on them.
+  const std::size_t n_matches = matched.matches.size();
+  std::vector<double> errors(n_matches);
+  for (std::size_t i = 0; i < n_matches; ++i) {
+    const Keypoint& a = live.keypoints[matched.matches[i].query_idx];
+    const Keypoint& b = reference_.features.keypoints[matched.matches[i].train_idx];
+    errors[i] = std::hypot(double(a.x) - b.x, double(a.y) - b.y);
+  }
+  step.outlier_threshold_px = params_.reject_outliers ? OutlierThreshold(errors, params_) : INFINITY;
+  std::vector<std::size_t> order;  // inliers first, then outliers, each in match order
+  for (int pass = 0; pass < 2; ++pass)
+    for (std::size_t i = 0; i < n_matches; ++i)
+      if ((errors[i] <= step.outlier_threshold_px) == (pass == 0)) order.push_back(i);
+
+  // Point features of the inliers.
+  std::vector<PointPair> pairs;
+  pairs.reserve(n_matches);
+  double sum = 0, sum_sq = 0, max_err = 0;
+  for (std::size_t i : order) {
+    const Keypoint& a = live.keypoints[matched.matches[i].query_idx];
+    const Keypoint& b = reference_.features.keypoints[matched.matches[i].train_idx];
+    step.current_px.emplace_back(a.x, a.y);
+    step.desired_px.emplace_back(b.x, b.y);
+    if (errors[i] > step.outlier_threshold_px) continue;
+    sum += errors[i];
+    sum_sq += errors[i] * errors[i];
+    max_err = std::max(max_err, errors[i]);
+    PointPair p;
+    p.s = reference_.intrinsics.PixelToNormalized(Eigen::Vector2d(a.x, a.y));
+    p.s_star = reference_.intrinsics.PixelToNormalized(Eigen::Vector2d(b.x, b.y));
+    p.Z_star = DepthAt(b);
+    pairs.push_back(p);
+  }
+  step.inliers = int(pairs.size());
+  if (step.inliers < params_.matching.min_matches) {
+    ++too_few_in_a_row_;
+    ServoStep held = finish(ServoStatus::kTooFewMatches);
+    if (too_few_in_a_row_ >= params_.too_few_matches_patience) {
+      finished_ = true;
+      held.finished = true;
+    }
+    return held;
+  }
+  too_few_in_a_row_ = 0;
+  const double n = double(pairs.size());
+  step.mean_error_px = sum / n;
+  step.normalized_error = sum_sq / n;
+  step.max_error_px = max_err;
+
+  // Stopping rules: converged, blown up or growing, out of iterations.
+  if (step.mean_error_px < params_.convergence_threshold_px) return finish(ServoStatus::kConverged);
+  if (first_error_px_ < 0) first_error_px_ = step.mean_error_px;
+  if (best_error_px_ < 0 || step.mean_error_px < best_error_px_) best_error_px_ = step.mean_error_px;
+  if (step.mean_error_px > params_.divergence_blowup * first_error_px_) return finish(ServoStatus::kDiverging);
+  growing_in_a_row_ = step.mean_error_px > params_.divergence_growth * best_error_px_ ? growing_in_a_row_ + 1 : 0;
+  if (growing_in_a_row_ >= params_.divergence_patience) return finish(ServoStatus::kDiverging);
+  if (iteration_ >= params_.max_iterations) return finish(ServoStatus::kIterationLimit);
+
+  // The law, its speed caps (uniform, so the direction is kept), and the joints.
+  step.law = ComputeIbvsLaw(pairs, params_);
+  Vector6 v_c = step.law.v_c;
+  const double lin = v_c.head<3>().norm(), ang = v_c.tail<3>().norm();
+  double cap = 1;
+  if (lin > params_.max_linear_speed) cap = std::min(cap, params_.max_linear_speed / lin);
+  if (ang > params_.max_angular_speed) cap = std::min(cap, params_.max_angular_speed / ang);
+  v_c *= cap;
+  step.camera_twist = v_c;
+  step.motion = MapCameraTwistToJoints(chain_, q_measured, q_command_, X_TC_, v_c, params_.control_period, params_);
+  q_command_ = step.motion.q_next;
+  step.q_command = q_command_;
+  status_ = ServoStatus::kRunning;
+  step.status = ServoStatus::kRunning;
+  return step;
+}
+
+}  // namespace vsrrt

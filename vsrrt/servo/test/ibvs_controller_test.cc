@@ -1,0 +1,335 @@
+#include "vsrrt/servo/ibvs_controller.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "vsrrt/common/error.h"
+#include "vsrrt/robot/inverse_kinematics.h"
+#include "vsrrt/robot/kinematic_error.h"
+#include "vsrrt/servo/test/plane_scene.h"
+
+namespace vsrrt {
+namespace {
+
+constexpr double kDeg = M_PI / 180;
+
+const RobotModel& Nominal() {
+  static const RobotModel model = RobotModel::FromUrdfFile(VSRRT_BAXTER_URDF);
+  return model;
+}
+
+// The "true" robot of the tests: the nominal one with the default kinematic error.
+const RobotModel& Truth() {
+  static const RobotModel model = ApplyKinematicError(Nominal(), DefaultKinematicError());
+  return model;
+}
+
+// Straight down at (x, y) from `height` above the plane (image top towards +x of the world).
+Pose LookingDown(double x, double y, double z) {
+  Pose X = Pose::Identity();
+  X.linear() << 0, 1, 0, 1, 0, 0, 0, 0, -1;
+  X.translation() = Vector3(x, y, z);
+  return X;
+}
+
+VectorX ReadyPose() {
+  VectorX q(7);
+  q << -0.08, -1.0, -1.19, 1.94, 0.67, 1.03, -0.50;
+  return q;
+}
+
+// A kinematic world: the true arm tracks every command exactly; the camera sees a textured plane.
+struct PlaneWorld {
+  KinematicChain nominal{Nominal(), "base", "left_hand_camera"};
+  KinematicChain truth{Truth(), "base", "left_hand_camera"};
+  test::TexturedPlane plane = test::MakeTexturedPlane(7);
+  CameraIntrinsics K = test::WristIntrinsics();
+  Pose X_goal = LookingDown(0.65, 0.2, -0.19 + 0.3);
+  VectorX q_goal_true, q_start;
+
+  PlaneWorld() {
+    const IkResult nominal_ik = SolveIk(nominal, X_goal, ReadyPose());
+    EXPECT_TRUE(nominal_ik.ok());
+    q_start = nominal_ik.q;  // open loop: the nominal solution run on the true arm
+    const IkResult true_ik = SolveIk(truth, X_goal, q_start);
+    EXPECT_TRUE(true_ik.ok());
+    q_goal_true = true_ik.q;
+  }
+  ImageU8 See(const VectorX& q) const { return test::RenderPlane(plane, truth.ForwardKinematics(q), K); }
+  ServoReference Reference(const ServoParams& p) const {
+    return MakeServoReference(See(q_goal_true), K, p.features);
+  }
+};
+
+struct LoopOutcome {
+  ServoStep last;
+  int steps = 0;
+  double position_error = 0, orientation_error = 0;
+  bool always_within_limits = true;
+  double largest_joint_step = 0;
+};
+
+LoopOutcome RunLoop(const PlaneWorld& world, IbvsController& controller, VectorX q, int max_steps = 400) {
+  LoopOutcome out;
+  for (int k = 0; k < max_steps; ++k) {
+    out.last = controller.Step(world.See(q), q);
+    ++out.steps;
+    out.largest_joint_step = std::max(out.largest_joint_step, (out.last.q_command - q).cwiseAbs().maxCoeff());
+    q = out.last.q_command;
+    if (!world.nominal.WithinLimits(q)) out.always_within_limits = false;
+    if (out.last.finished) break;
+  }
+  const Pose X = world.truth.ForwardKinematics(q);
+  out.position_error = PositionError(X, world.X_goal);
+  out.orientation_error = OrientationError(X, world.X_goal);
+  return out;
+}
+
+TEST(IbvsControllerTest, StatusNames) {
+  EXPECT_EQ(to_string(ServoStatus::kRunning), "running");
+  EXPECT_EQ(to_string(ServoStatus::kConverged), "converged");
+  EXPECT_EQ(to_string(ServoStatus::kTooFewMatches), "too_few_matches");
+  EXPECT_EQ(to_string(ServoStatus::kDiverging), "diverging");
+  EXPECT_EQ(to_string(ServoStatus::kIterationLimit), "iteration_limit");
+}
+
+TEST(IbvsControllerTest, ConvergesOnThePlaneAgainstGroundTruth) {
+  const PlaneWorld world;
+  const Pose X_start = world.truth.ForwardKinematics(world.q_start);
+  ASSERT_GT(PositionError(X_start, world.X_goal), 0.005);  // the open loop leaves a real error
+  const ServoParams params;
+  IbvsController controller(world.Reference(params), world.nominal, params);
+  const LoopOutcome out = RunLoop(world, controller, world.q_start);
+  EXPECT_EQ(out.last.status, ServoStatus::kConverged) << to_string(out.last.status);
+  EXPECT_TRUE(out.last.finished);
+  EXPECT_LE(out.steps, 150);
+  EXPECT_LT(out.position_error, 0.002);
+  EXPECT_LT(out.orientation_error, 0.5 * kDeg);
+  EXPECT_TRUE(out.always_within_limits);
+  EXPECT_LT(out.last.mean_error_px, params.convergence_threshold_px);
+}
+
+TEST(IbvsControllerTest, EveryInteractionMatrixAndTheAdaptiveGainConverge) {
+  const PlaneWorld world;
+  for (InteractionMatrixType type :
+       {InteractionMatrixType::kDesired, InteractionMatrixType::kCurrent, InteractionMatrixType::kMean}) {
+    for (bool adaptive : {false, true}) {
+      SCOPED_TRACE(to_string(type) + (adaptive ? " adaptive" : " constant"));
+      ServoParams params;
+      params.interaction = type;
+      params.adaptive_gain = adaptive;
+      IbvsController controller(world.Reference(params), world.nominal, params);
+      const LoopOutcome out = RunLoop(world, controller, world.q_start);
+      EXPECT_EQ(out.last.status, ServoStatus::kConverged) << to_string(out.last.status);
+      EXPECT_LT(out.position_error, 0.002);
+      EXPECT_LT(out.orientation_error, 0.5 * kDeg);
+    }
+  }
+}
+
+TEST(IbvsControllerTest, TheErrorDecreasesAndTheFirstMotionIsTowardsTheGoal) {
+  const PlaneWorld world;
+  const ServoParams params;
+  IbvsController controller(world.Reference(params), world.nominal, params);
+  VectorX q = world.q_start;
+  const ServoStep first = controller.Step(world.See(q), q);
+  ASSERT_EQ(first.status, ServoStatus::kRunning);
+  EXPECT_GT(first.matches, 50);
+  const double d0 = PositionError(world.truth.ForwardKinematics(q), world.X_goal);
+  q = first.q_command;
+  for (int k = 0; k < 10; ++k) q = controller.Step(world.See(q), q).q_command;
+  const ServoStep later = controller.Step(world.See(q), q);
+  EXPECT_LT(later.mean_error_px, 0.8 * first.mean_error_px);
+  EXPECT_LT(PositionError(world.truth.ForwardKinematics(q), world.X_goal), d0);
+}
+
+TEST(IbvsControllerTest, TooFewMatchesHoldsStillThenStops) {
+  const PlaneWorld world;
+  ServoParams params;
+  params.too_few_matches_patience = 3;
+  IbvsController controller(world.Reference(params), world.nominal, params);
+  const ImageU8 blank(640, 400, 3, 90);  // nothing to match
+  const VectorX q = world.q_start;
+  controller.Reset(q);
+  for (int k = 1; k <= 3; ++k) {
+    const ServoStep step = controller.Step(blank, q);
+    EXPECT_EQ(step.status, ServoStatus::kTooFewMatches);
+    EXPECT_EQ(step.finished, k == 3);
+    EXPECT_EQ(step.matches, 0);
+    EXPECT_EQ(step.q_command, q) << "the arm must hold still";
+    EXPECT_EQ(step.motion.q_dot.norm(), 0.0);
+  }
+  EXPECT_TRUE(controller.finished());
+  // Finished: later images change nothing until Reset.
+  const ServoStep after = controller.Step(world.See(q), q);
+  EXPECT_EQ(after.status, ServoStatus::kTooFewMatches);
+  EXPECT_EQ(after.q_command, q);
+  controller.Reset(q);
+  EXPECT_EQ(controller.Step(world.See(q), q).status, ServoStatus::kRunning);
+}
+
+TEST(IbvsControllerTest, ATransientLossOfMatchesResumes) {
+  const PlaneWorld world;
+  ServoParams params;
+  params.too_few_matches_patience = 3;
+  IbvsController controller(world.Reference(params), world.nominal, params);
+  const VectorX q = world.q_start;
+  EXPECT_EQ(controller.Step(ImageU8(640, 400, 3, 90), q).status, ServoStatus::kTooFewMatches);
+  EXPECT_EQ(controller.Step(world.See(q), q).status, ServoStatus::kRunning);
+  EXPECT_FALSE(controller.finished());
+}
+
+TEST(IbvsControllerTest, AnErrorThatKeepsGrowingStopsWithDiverging) {
+  // The world ignores the commands and drifts the arm away from the goal: the error grows image after
+  // image, and after divergence_patience images above divergence_growth x the best, the servo stops.
+  const PlaneWorld world;
+  ServoParams params;
+  params.divergence_patience = 5;
+  IbvsController controller(world.Reference(params), world.nominal, params);
+  VectorX q = world.q_start;
+  const VectorX drift = 0.004 * (world.q_start - world.q_goal_true).normalized();
+  ServoStep step;
+  int k = 0;
+  for (; k < 100; ++k) {
+    step = controller.Step(world.See(q), q);
+    if (step.finished) break;
+    q += drift;  // not the command
+  }
+  EXPECT_EQ(step.status, ServoStatus::kDiverging) << to_string(step.status) << " after " << k << " images";
+  EXPECT_TRUE(step.finished);
+  EXPECT_EQ(step.q_command, controller.q_command()) << "diverging holds the last command";
+  EXPECT_EQ(step.motion.q_dot.norm(), 0.0);
+}
+
+TEST(IbvsControllerTest, AnErrorThatBlowsUpStopsAtOnce) {
+  const PlaneWorld world;
+  ServoParams params;
+  params.divergence_blowup = 2.0;
+  IbvsController controller(world.Reference(params), world.nominal, params);
+  VectorX q = world.q_start;
+  ASSERT_EQ(controller.Step(world.See(q), q).status, ServoStatus::kRunning);
+  // Jump three times as far from the goal.
+  q = world.q_goal_true + 3.0 * (world.q_start - world.q_goal_true);
+  const ServoStep step = controller.Step(world.See(q), q);
+  EXPECT_EQ(step.status, ServoStatus::kDiverging) << to_string(step.status) << " at " << step.mean_error_px << " px";
+  EXPECT_EQ(step.iteration, 2);
+}
+
+TEST(IbvsControllerTest, TheIterationLimitIsAStatus) {
+  const PlaneWorld world;
+  ServoParams params;
+  params.max_iterations = 5;
+  IbvsController controller(world.Reference(params), world.nominal, params);
+  const LoopOutcome out = RunLoop(world, controller, world.q_start);
+  EXPECT_EQ(out.last.status, ServoStatus::kIterationLimit) << to_string(out.last.status);
+  EXPECT_EQ(out.steps, 5);
+  EXPECT_EQ(controller.iterations(), 5);
+}
+
+TEST(IbvsControllerTest, RatioOneDoesNotFlail) {
+  // Every nearest neighbour kept (no ratio test): converge, or stop with kDiverging; never leave the limits.
+  const PlaneWorld world;
+  ServoParams params;
+  params.matching.ratio = 1.0;
+  IbvsController controller(world.Reference(params), world.nominal, params);
+  const LoopOutcome out = RunLoop(world, controller, world.q_start);
+  EXPECT_TRUE(out.last.status == ServoStatus::kConverged || out.last.status == ServoStatus::kDiverging)
+      << to_string(out.last.status);
+  EXPECT_TRUE(out.always_within_limits);
+  // A step is bounded by the joint velocity limits over one period.
+  EXPECT_LE(out.largest_joint_step, params.joint_velocity_fraction * 4.0 * params.control_period + 1e-9);
+}
+
+TEST(IbvsControllerTest, JointLimitsAreNeverCrossed) {
+  // The reference is taken with w2 exactly at its upper limit; the start is 0.05 rad below it. The
+  // servo drives w2 up but must stop joint_limit_margin short of the limit.
+  const PlaneWorld world;
+  const ServoParams params;
+  const int j = 6;  // left_w2
+  const double upper = world.nominal.upper()[j];
+  VectorX q_ref = world.q_goal_true;
+  q_ref[j] = upper;
+  VectorX q = q_ref;
+  q[j] = upper - 0.05;
+  IbvsController controller(MakeServoReference(world.See(q_ref), world.K, params.features), world.nominal, params);
+  double highest = q[j];
+  for (int k = 0; k < 150; ++k) {
+    const ServoStep step = controller.Step(world.See(q), q);
+    ASSERT_TRUE(world.nominal.WithinLimits(step.q_command)) << "iteration " << k;
+    q = step.q_command;
+    highest = std::max(highest, q[j]);
+    if (step.finished) break;
+  }
+  EXPECT_LE(highest, upper - params.joint_limit_margin + 1e-12);
+  EXPECT_GT(highest, upper - 0.02) << "w2 should have moved towards its limit";
+}
+
+TEST(IbvsControllerTest, BadInputIsAClearError) {
+  const PlaneWorld world;
+  const ServoParams params;
+  IbvsController controller(world.Reference(params), world.nominal, params);
+  const VectorX q = world.q_start;
+  // Wrong size, wrong channels.
+  try {
+    controller.Step(ImageU8(320, 200, 3), q);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("320x200"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("640x400"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(controller.Step(ImageU8(640, 400, 2), q), Error);
+  EXPECT_THROW(controller.Step(ImageU8(), q), Error);
+  // NaN joint values name the joint.
+  VectorX bad = q;
+  bad[3] = NAN;
+  try {
+    controller.Step(world.See(q), bad);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("left_e1"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(controller.Step(world.See(q), VectorX::Zero(6)), Error);
+  EXPECT_THROW(controller.Reset(bad), Error);
+  // A reference that does not fit its intrinsics, intrinsics that make no sense, no reference image.
+  ServoReference r = world.Reference(params);
+  r.intrinsics.width = 320;
+  EXPECT_THROW(IbvsController(r, world.nominal, params), Error);
+  r = world.Reference(params);
+  r.intrinsics.fx = 0;
+  EXPECT_THROW(IbvsController(r, world.nominal, params), Error);
+  r = world.Reference(params);
+  r.image = ImageU8();
+  EXPECT_THROW(IbvsController(r, world.nominal, params), Error);
+  ServoParams bad_params;
+  bad_params.gain = -1;
+  EXPECT_THROW(IbvsController(world.Reference(params), world.nominal, bad_params), Error);
+}
+
+TEST(IbvsControllerTest, TheReferenceIsRedescribedWithTheControllersParameters) {
+  const PlaneWorld world;
+  ServoParams orb;
+  orb.features.detector = "orb";
+  // Reference described with SURF, controller with ORB: descriptors must agree with the live ones.
+  IbvsController controller(world.Reference(ServoParams()), world.nominal, orb);
+  EXPECT_EQ(controller.reference().features.detector, "orb");
+  EXPECT_TRUE(controller.reference().features.binary());
+  const ServoStep step = controller.Step(world.See(world.q_start), world.q_start);
+  EXPECT_EQ(step.status, ServoStatus::kRunning);
+}
+
+TEST(IbvsControllerTest, PerPointDepthFromTheReferenceConverges) {
+  const PlaneWorld world;
+  ServoParams params;
+  params.depth_source = DepthSource::kReferenceDepth;
+  params.desired_depth = 1.0;  // a bad constant: the depth image must be what is used
+  ImageF depth(640, 400, 1, 0.3f);
+  ServoReference reference = MakeServoReference(world.See(world.q_goal_true), world.K, params.features, {}, depth);
+  IbvsController controller(std::move(reference), world.nominal, params);
+  const LoopOutcome out = RunLoop(world, controller, world.q_start);
+  EXPECT_EQ(out.last.status, ServoStatus::kConverged) << to_string(out.last.status);
+  EXPECT_LT(out.position_error, 0.002);
+}
+
+}  // namespace
+}  // namespace vsrrt
