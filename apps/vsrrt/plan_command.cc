@@ -1,0 +1,218 @@
+// vsrrt plan: planning on its own. A MoveIt problem (`--moveit-scene S.yaml --moveit-request R.yaml`) or
+// obstacles from perception (`--obstacles obstacles.json` with --goal-pose / --goal-joints); the
+// `--scene F / --seed N` variant (obstacles and goal from the simulator's ground truth) is glue added
+// with the pipeline. Writes plan.json and trajectory.json into --out.
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "apps/vsrrt/command.h"
+#include "vsrrt/common/file_io.h"
+#include "vsrrt/planning/moveit_io.h"
+#include "vsrrt/planning/motion_planner.h"
+#include "vsrrt/planning/trajectory.h"
+#include "vsrrt/sim/scene.h"
+
+namespace vsrrt::app {
+namespace {
+
+struct PlanOptions {
+  std::string moveit_scene, moveit_request, obstacles, config, out;
+  std::string group, tip_link, planner, goal_pose, goal_joints, start;
+  std::string urdf = "models/baxter/baxter.urdf";
+  double time = -1, range = -1, padding = 0;
+  std::int64_t seed = 0;
+  std::vector<std::string> allow;
+};
+
+std::vector<std::string> SplitList(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, sep);)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+double ParseNumber(const std::string& text, const std::string& option) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used != text.size() || !std::isfinite(v)) throw std::invalid_argument(text);
+    return v;
+  } catch (const std::exception&) {
+    Throw("{}: '{}' is not a finite number", option, text);
+  }
+}
+
+// "name=value,name=value" [rad].
+std::map<std::string, double> ParseJointValues(const std::string& text, const std::string& option) {
+  std::map<std::string, double> out;
+  for (const std::string& item : SplitList(text, ',')) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos) Throw("{}: '{}' is not name=value", option, item);
+    out[item.substr(0, eq)] = ParseNumber(item.substr(eq + 1), option);
+  }
+  return out;
+}
+
+// "x,y,z,roll,pitch,yaw" [m, rad].
+Pose ParsePose(const std::string& text) {
+  const auto parts = SplitList(text, ',');
+  if (parts.size() != 6) Throw("--goal-pose: expected x,y,z,roll,pitch,yaw, got '{}'", text);
+  double v[6];
+  for (int i = 0; i < 6; ++i) v[i] = ParseNumber(parts[i], "--goal-pose");
+  return MakePose(Vector3(v[0], v[1], v[2]), Vector3(v[3], v[4], v[5]));
+}
+
+int RunPlan(const PlanOptions& o) {
+  // ---- Read and check everything first: bad input writes nothing ----
+  const bool moveit = !o.moveit_scene.empty() || !o.moveit_request.empty();
+  if (moveit && (o.moveit_scene.empty() || o.moveit_request.empty()))
+    Throw("give both --moveit-scene and --moveit-request");
+  if (moveit && !o.obstacles.empty()) Throw("give either the MoveIt files or --obstacles, not both");
+  if (!moveit && o.obstacles.empty())
+    Throw("give --moveit-scene S.yaml --moveit-request R.yaml, or --obstacles obstacles.json with a goal "
+          "(the --scene/--seed variant needs the pipeline glue)");
+  YAML::Node loaded;
+  if (!o.config.empty()) {
+    loaded = LoadYamlFile(o.config);
+    if (!loaded.IsMap()) Throw("{}: expected a map with sections planner:, collision:, timing:", o.config);
+    for (const auto& kv : loaded) {
+      const std::string key = kv.first.as<std::string>();
+      if (key != "planner" && key != "collision" && key != "timing")
+        Throw("{}: unknown section '{}' (expected planner, collision, timing)", o.config, key);
+    }
+  }
+  const YAML::Node& config = loaded;
+  const std::string cfg = o.config.empty() ? "config" : o.config;
+  const auto section = [&](const char* name) { return config.IsMap() ? config[name] : YAML::Node(); };
+  CollisionModelParams collision = ParseCollisionModelParams(section("collision"), cfg + ": collision");
+  PlannerParams params = ParsePlannerParams(section("planner"), cfg + ": planner");
+  const TimingParams timing = ParseTimingParams(section("timing"), cfg + ": timing");
+  const bool time_in_config = section("planner") && section("planner")["time_limit_s"];
+  for (const std::string& pair : o.allow) {
+    const auto links = SplitList(pair, ',');
+    if (links.size() != 2) Throw("--allow-collision: expected LINK_A,LINK_B, got '{}'", pair);
+    collision.allowed_links.emplace_back(links[0], links[1]);
+  }
+  auto model = std::make_shared<const RobotModel>(RobotModel::FromUrdfFile(ResolveDataPath(o.urdf)));
+
+  PlanRequest request;
+  std::vector<CollisionObject> obstacles;
+  std::vector<std::string> ignored;
+  nlohmann::json inputs;
+  if (moveit) {
+    const MoveItScene ms = LoadMoveItScene(o.moveit_scene, o.padding);
+    const MoveItRequest mr = LoadMoveItRequest(o.moveit_request);
+    obstacles = ms.obstacles;
+    // As MoveIt would: the scene's ACM applies, and no robot padding unless the config asks for one.
+    for (const auto& p : AllowedLinksIn(ms, *model)) collision.allowed_links.push_back(p);
+    if (!(section("collision") && section("collision")["link_padding"])) collision.link_padding = 0;
+    request = ToPlanRequest(mr, *model, ms.robot_state, &ignored);
+    if (o.planner.empty() && !mr.planner_id.empty()) params.planner = mr.planner_id;
+    if (o.time <= 0 && !time_in_config && mr.allowed_planning_time > 0)
+      params.time_limit_s = mr.allowed_planning_time;
+    inputs = {{"moveit_scene", o.moveit_scene}, {"moveit_request", o.moveit_request}, {"scene_name", ms.name},
+              {"goal_constraint_sets", mr.num_goal_constraints}};
+  } else {
+    obstacles = LoadCollisionObjectsJson(o.obstacles, o.padding);
+    request.group = "left_arm";
+    // The start: --start, else the default scene's initial pose (Baxter untucked).
+    const Scene defaults = LoadScene(DefaultScenePath());
+    std::map<std::string, double> start = defaults.robot.initial_q;
+    for (const auto& [name, value] : ParseJointValues(o.start, "--start")) start[name] = value;
+    request.start = model->PositionsFromMap(start);
+    if (o.goal_pose.empty() == o.goal_joints.empty()) Throw("with --obstacles give exactly one of --goal-pose, --goal-joints");
+    if (!o.goal_pose.empty()) request.goal_pose = ParsePose(o.goal_pose);
+    else request.goal_joints = ParseJointValues(o.goal_joints, "--goal-joints");
+    inputs = {{"obstacles", o.obstacles}};
+  }
+  if (!o.group.empty()) request.group = o.group;
+  if (!o.tip_link.empty()) request.tip_link = o.tip_link;
+  if (!o.planner.empty()) params.planner = o.planner;
+  if (o.time > 0) params.time_limit_s = o.time;
+  if (o.range >= 0) params.range = o.range;
+  params.seed = o.seed;
+
+  // ---- Plan, time, check ----
+  PlanningScene scene(model, collision);
+  scene.SetObstacles(obstacles);
+  const PlanResult result = Plan(scene, request, params);
+  nlohmann::json record = ToJson(result, *model);
+  Trajectory trajectory;
+  if (result.ok()) {
+    std::vector<int> stops;
+    trajectory = TimeParameterizeCollisionFree(
+        scene.collision_model(), result.path, timing, [&](const VectorX& q) { return scene.IsCollisionFree(q); }, &stops);
+    record["duration_s"] = trajectory.duration();
+    record["trajectory_stops"] = stops;
+  } else {
+    record["duration_s"] = nullptr;
+  }
+  record["inputs"] = inputs;
+  record["ignored_joints"] = ignored;
+  record["num_obstacles"] = obstacles.size();
+  record["params"] = {{"planner", ToJson(params)}, {"collision", ToJson(collision)}, {"timing", ToJson(timing)},
+                      {"obstacle_padding_m", o.padding}, {"urdf", o.urdf}};
+
+  // ---- Write ----
+  MakeDirectories(o.out);
+  WriteJson(o.out + "/plan.json", record);
+  if (result.ok()) {
+    nlohmann::json traj = ToJson(trajectory, timing.control_rate_hz);
+    traj["joint_names"] = model->movable_joint_names();
+    WriteJson(o.out + "/trajectory.json", traj);
+  }
+  fmt::print("{} {} ({}): {}, planning {:.2f} ms, simplify {:.2f} ms, {} waypoints, {:.3f} rad (raw {:.3f}), "
+             "end effector {:.3f} m, duration {:.2f} s -> {}\n",
+             result.planner, result.group, moveit ? o.moveit_request : o.obstacles, to_string(result.status),
+             1e3 * result.planning_time_s, 1e3 * result.simplify_time_s, result.path.size(), result.path_length_rad,
+             result.raw_path_length_rad, result.ee_path_length_m, trajectory.duration(), o.out);
+  if (!result.ok()) {
+    fmt::print(stderr, "vsrrt plan: {}: {}\n", to_string(result.status), result.message);
+    return result.status == PlanStatus::kInvalidInput ? kExitBadInput : kExitFailure;
+  }
+  return kExitOk;
+}
+
+const int kRegistered = RegisterCommand({
+    "plan",
+    "Plan a collision-free joint path with OMPL (RRT, RRT*, RRT-Connect, ...) and time it",
+    40,
+    [](CLI::App& sub) -> std::function<int()> {
+      auto o = std::make_shared<PlanOptions>();
+      sub.add_option("--moveit-scene", o->moveit_scene, "MoveIt PlanningScene YAML (world.collision_objects)")
+          ->check(CLI::ExistingFile);
+      sub.add_option("--moveit-request", o->moveit_request, "MoveIt MotionPlanRequest YAML (start, joint goal, group)")
+          ->check(CLI::ExistingFile);
+      sub.add_option("--obstacles", o->obstacles, "Obstacles JSON (perception's obstacles.json, frame world)")
+          ->check(CLI::ExistingFile);
+      sub.add_option("--goal-pose", o->goal_pose, "With --obstacles: tip link pose x,y,z,roll,pitch,yaw [m, rad]");
+      sub.add_option("--goal-joints", o->goal_joints, "With --obstacles: goal joint values name=rad,...");
+      sub.add_option("--start", o->start, "Start joint values name=rad,... (default: the default scene's initial pose)");
+      sub.add_option("--group", o->group, "Planning group: left_arm, right_arm, both_arms (default: the request's / left_arm)");
+      sub.add_option("--tip-link", o->tip_link, "Link of a pose goal (default: the group's wrist camera)");
+      sub.add_option("--planner", o->planner,
+                     "OMPL planner: RRT, RRTstar, RRTConnect, InformedRRTstar, BITstar, PRMstar, ... (default RRTConnect)");
+      sub.add_option("--time", o->time, "Time limit [s] (default 1, or the MoveIt request's allowed_planning_time)");
+      sub.add_option("--seed", o->seed, "Seed of OMPL and IK (a run is reproducible from it)")->capture_default_str();
+      sub.add_option("--range", o->range, "Tree planners' max extension [rad] (default: OMPL's)");
+      sub.add_option("--padding", o->padding, "Padding added around every obstacle [m]")->capture_default_str();
+      sub.add_option("--allow-collision", o->allow, "Allow a link pair: LINK_A,LINK_B (repeatable)");
+      sub.add_option("--config", o->config, "YAML with sections planner:, collision:, timing: (see vsrrt/planning/*.h)")
+          ->check(CLI::ExistingFile);
+      sub.add_option("--urdf", o->urdf, "Robot URDF")->capture_default_str();
+      sub.add_option("--out", o->out, "Output folder")->required();
+      sub.footer(
+          "Writes plan.json (status, message, planner, planning_time_s, simplify_time_s, path_length_rad,\n"
+          "raw_path_length_rad, ee_path_length_m, waypoints, duration_s, parameters) and, on success,\n"
+          "trajectory.json (samples at the controller rate). Exit 1 when planning fails (plan.json says why),\n"
+          "2 on bad input (nothing written).");
+      return [o] { return RunPlan(*o); };
+    },
+});
+
+}  // namespace
+}  // namespace vsrrt::app

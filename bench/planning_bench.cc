@@ -1,0 +1,466 @@
+// Planning benchmarks.
+//
+//   planning_bench [--benchmark_filter=...]   Google Benchmark: one collision check per configuration,
+//                                             ours (sphere checker) vs FCL, on a tabletop scene.
+//   planning_bench --reach [--seeds=100] [--time=1.0] [--planners=RRT,RRTstar,RRTConnect]
+//                  [--backends=spheres,fcl_primitives] [--out=DIR]
+//                                             Tabletop reach problems (seeds 0..N-1): table top z = -0.19,
+//                                             0.8 x 1.4 x 0.04 at x = 0.8, 3-6 random boxes / cylinders,
+//                                             goal = the left wrist camera looking down at an object. Every
+//                                             planner with our checker and with FCL (the baseline); prints
+//                                             a summary and writes DIR/tabletop_reach.log (OMPL's benchmark
+//                                             log format, for ompl_benchmark_statistics.py / Planner Arena)
+//                                             and DIR/tabletop_reach.json.
+//   planning_bench --mbm=DIR [--runs=10] [--time=10] [--range=0.25] [--resolution=0.03]
+//                                             The MotionBenchMaker Baxter problems in DIR with RRTConnect.
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include "vsrrt/common/file_io.h"
+#include "vsrrt/planning/fcl_collision_checker.h"
+#include "vsrrt/planning/group_collision_checker.h"
+#include "vsrrt/planning/moveit_io.h"
+#include "vsrrt/planning/motion_planner.h"
+#include "vsrrt/robot/inverse_kinematics.h"
+#include "vsrrt/robot/kinematic_chain.h"
+
+namespace vsrrt {
+namespace {
+
+std::shared_ptr<const RobotModel> Baxter() {
+  static const auto model =
+      std::make_shared<const RobotModel>(RobotModel::FromUrdfFile(ResolveDataPath("models/baxter/baxter.urdf")));
+  return model;
+}
+
+std::shared_ptr<const RobotCollisionModel> BaxterCollision() {
+  static const auto model = std::make_shared<const RobotCollisionModel>(Baxter());
+  return model;
+}
+
+VectorX Neutral() {
+  return Baxter()->PositionsFromMap({{"left_s1", -0.55}, {"left_e1", 0.75}, {"left_w1", 1.26},
+                                     {"right_s1", -0.55}, {"right_e1", 0.75}, {"right_w1", 1.26}});
+}
+
+Pose LookingDown(double x, double y, double z, double yaw) {
+  Pose X = Pose::Identity();
+  Eigen::Matrix3d R;
+  R << 0, 1, 0,  //
+      1, 0, 0,   //
+      0, 0, -1;
+  X.linear() = AxisAngle(Vector3::UnitZ(), yaw) * R;
+  X.translation() = Vector3(x, y, z);
+  return X;
+}
+
+// ---- Tabletop reach problems ----
+struct ReachProblem {
+  std::uint64_t seed = 0;
+  std::vector<CollisionObject> obstacles;
+  std::string target;
+  Pose goal = Pose::Identity();
+};
+
+ReachProblem MakeReachProblem(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  const auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * u(rng); };
+  PlanningScene scene(BaxterCollision());
+  const KinematicChain chain(*Baxter(), "base", "left_hand_camera");
+  const double top = -0.19;
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    ReachProblem p;
+    p.seed = seed;
+    p.obstacles.push_back(MakeBox("table", Vector3(0.8, 1.4, 0.04), MakePose(Vector3(0.8, 0, top - 0.02))));
+    const int n = 3 + static_cast<int>(u(rng) * 4);  // 3..6
+    std::vector<std::pair<Vector3, double>> footprints;  // centre, radius
+    for (int i = 0; i < n; ++i) {
+      for (int tries = 0; tries < 100; ++tries) {
+        const bool box = u(rng) < 0.6;
+        const double a = uniform(0.05, 0.18), b = uniform(0.05, 0.18), h = uniform(0.04, 0.25);
+        const Vector3 c(uniform(0.5, 1.1), uniform(-0.55, 0.6), top + h / 2);
+        const double r = box ? 0.5 * std::hypot(a, b) : a / 2;
+        bool clear = true;
+        for (const auto& [fc, fr] : footprints)
+          clear &= std::hypot(c.x() - fc.x(), c.y() - fc.y()) > r + fr + 0.04;
+        if (!clear) continue;
+        footprints.emplace_back(c, r);
+        const std::string name = fmt::format("object_{}", i);
+        if (box) p.obstacles.push_back(MakeBox(name, Vector3(a, b, h), MakePose(c, Vector3(0, 0, uniform(-1.5, 1.5)))));
+        else p.obstacles.push_back(MakeCylinder(name, a / 2, h, MakePose(c)));
+        break;
+      }
+    }
+    scene.SetObstacles(p.obstacles);
+    // The target: a low-enough object whose top-down view has a collision-free IK solution.
+    std::vector<int> order(p.obstacles.size() - 1);
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i) + 1;
+    std::shuffle(order.begin(), order.end(), rng);
+    for (int k : order) {
+      const CollisionObject& o = p.obstacles[k];
+      const double height = o.type == ShapeType::kBox ? o.size.z() : o.size[1];
+      if (height > 0.15) continue;
+      const Vector3 c = o.X_WO.translation();
+      const Pose goal = LookingDown(c.x(), c.y(), top + height + uniform(0.25, 0.35), uniform(-0.8, 0.8));
+      IkOptions ik;
+      ik.seed = seed;
+      for (const IkResult& s : SolveIkMany(chain, goal, 8, ik).solutions) {
+        VectorX q = Neutral();
+        for (int i = 0; i < chain.num_joints(); ++i) q[chain.movable_indices()[i]] = s.q[i];
+        if (scene.IsCollisionFree(q)) {
+          p.target = o.name;
+          p.goal = goal;
+          return p;
+        }
+      }
+    }
+  }
+  Throw("reach problem {}: no reachable target after 1000 draws", seed);
+}
+
+// ---- Micro benchmarks: one state check ----
+std::vector<VectorX> RandomConfigurations(int n) {
+  std::mt19937_64 rng(1);
+  std::vector<VectorX> out;
+  const RobotModel& m = *Baxter();
+  for (int i = 0; i < n; ++i) {
+    VectorX q(m.num_movable());
+    for (int k = 0; k < m.num_movable(); ++k) {
+      const Joint& j = m.joints()[m.movable_joints()[k]];
+      q[k] = std::uniform_real_distribution<double>(j.lower, j.upper)(rng);
+    }
+    out.push_back(q);
+  }
+  return out;
+}
+
+// Left arm random, right arm at neutral: the configurations a left-arm planner asks about.
+std::vector<VectorX> LeftArmConfigurations(int n) {
+  auto out = RandomConfigurations(n);
+  const auto left = MakePlanningGroup(*Baxter(), "left_arm").joints;
+  const VectorX neutral = Neutral();
+  for (auto& q : out)
+    for (int k = 0; k < q.size(); ++k)
+      if (std::find(left.begin(), left.end(), k) == left.end()) q[k] = neutral[k];
+  return out;
+}
+
+PlanningScene& BenchScene() {
+  static PlanningScene scene = [] {
+    PlanningScene s(BaxterCollision());
+    s.SetObstacles(MakeReachProblem(0).obstacles);
+    return s;
+  }();
+  return scene;
+}
+
+void BM_StateCheckOursWholeRobot(benchmark::State& state) {
+  const auto qs = RandomConfigurations(4096);
+  std::vector<int> all(Baxter()->num_movable());
+  for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
+  GroupCollisionChecker checker(BenchScene(), all, Neutral());
+  std::size_t i = 0, free = 0;
+  for (auto _ : state) free += checker.IsFree(qs[i++ % qs.size()]);
+  state.counters["free_fraction"] = static_cast<double>(free) / state.iterations();
+}
+BENCHMARK(BM_StateCheckOursWholeRobot);
+
+void BM_StateCheckOursLeftArm(benchmark::State& state) {
+  const auto qs = LeftArmConfigurations(4096);
+  const auto left = MakePlanningGroup(*Baxter(), "left_arm").joints;
+  GroupCollisionChecker checker(BenchScene(), left, Neutral());
+  std::vector<VectorX> active;
+  for (const auto& q : qs) {
+    VectorX a(left.size());
+    for (std::size_t j = 0; j < left.size(); ++j) a[j] = q[left[j]];
+    active.push_back(a);
+  }
+  std::size_t i = 0, free = 0;
+  for (auto _ : state) free += checker.IsFree(active[i++ % active.size()]);
+  state.counters["free_fraction"] = static_cast<double>(free) / state.iterations();
+}
+BENCHMARK(BM_StateCheckOursLeftArm);
+
+void FclStateCheck(benchmark::State& state, FclGeometry geometry, bool left_arm) {
+  const auto qs = left_arm ? LeftArmConfigurations(4096) : RandomConfigurations(4096);
+  FclCollisionChecker checker(BenchScene(), geometry);
+  std::size_t i = 0, free = 0;
+  for (auto _ : state) free += checker.IsFree(qs[i++ % qs.size()]);
+  state.counters["free_fraction"] = static_cast<double>(free) / state.iterations();
+}
+void BM_StateCheckFclPrimitivesWholeRobot(benchmark::State& s) { FclStateCheck(s, FclGeometry::kLinkPrimitives, false); }
+void BM_StateCheckFclPrimitivesLeftArm(benchmark::State& s) { FclStateCheck(s, FclGeometry::kLinkPrimitives, true); }
+void BM_StateCheckFclSpheresWholeRobot(benchmark::State& s) { FclStateCheck(s, FclGeometry::kSpheres, false); }
+BENCHMARK(BM_StateCheckFclPrimitivesWholeRobot);
+BENCHMARK(BM_StateCheckFclPrimitivesLeftArm);
+BENCHMARK(BM_StateCheckFclSpheresWholeRobot);
+
+// ---- The reach driver ----
+struct Run {
+  PlanResult result;
+};
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::vector<std::string> Split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+// OMPL's PlannerStatus names, in its enum order (for the log's enum line).
+const char* kOmplStatus[] = {"Unknown status", "Invalid start",        "Invalid goal",   "Unrecognized goal type",
+                             "Timeout",        "Approximate solution", "Exact solution", "Crash",
+                             "Abort"};
+int OmplStatusIndex(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::kSuccess: return 6;
+    case PlanStatus::kApproximateOnly: return 5;
+    case PlanStatus::kTimeout: return 4;
+    case PlanStatus::kStartInCollision: return 1;
+    case PlanStatus::kGoalInCollision:
+    case PlanStatus::kNoIkSolution: return 2;
+    default: return 0;
+  }
+}
+
+void WriteOmplLog(const std::string& path, const std::string& experiment, double time_limit, int runs,
+                  double total_s, const std::vector<std::pair<std::string, std::vector<Run>>>& planners,
+                  const std::string& setup) {
+  std::ostringstream out;
+  char host[256] = "unknown";
+  gethostname(host, sizeof(host) - 1);
+  out << "OMPL version 1.5.2\n";
+  out << "Experiment " << experiment << "\n";
+  out << "Running on " << host << "\n";
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  char date[64];
+  std::strftime(date, sizeof(date), "%Y-%m-%dT%H:%M:%S", std::gmtime(&now));
+  out << "Starting at " << date << "\n";
+  out << "<<<|\n" << setup << "|>>>\n";
+  out << "0 is the random seed\n";
+  out << time_limit << " seconds per run\n";
+  out << "8192 MB per run\n";
+  out << runs << " runs per planner\n";
+  out << total_s << " seconds spent to collect the data\n";
+  out << "1 enum type\nstatus";
+  for (const char* s : kOmplStatus) out << "|" << s;
+  out << "\n" << planners.size() << " planners\n";
+  const std::vector<std::string> props = {"approximate solution BOOLEAN", "collision checks INTEGER",
+                                          "correct solution BOOLEAN",     "ee path length REAL",
+                                          "ik time REAL",                 "simplification time REAL",
+                                          "simplified correct solution BOOLEAN", "simplified solution length REAL",
+                                          "simplified solution segments INTEGER", "solution difference REAL",
+                                          "solution length REAL",         "solution segments INTEGER",
+                                          "solved BOOLEAN",               "status ENUM",
+                                          "time REAL"};
+  for (const auto& [name, rs] : planners) {
+    out << name << "\n0 common properties\n" << props.size() << " properties for each run\n";
+    for (const auto& p : props) out << p << "\n";
+    out << rs.size() << " runs\n";
+    for (const Run& run : rs) {
+      const PlanResult& r = run.result;
+      const bool solved = r.status == PlanStatus::kSuccess || r.status == PlanStatus::kApproximateOnly;
+      const bool exact = r.status == PlanStatus::kSuccess;
+      const auto opt = [&](bool have, double v) { return have ? fmt::format("{}", v) : std::string(); };
+      out << (r.status == PlanStatus::kApproximateOnly) << "; " << r.collision_checks << "; " << opt(solved, exact)
+          << "; " << opt(solved, r.ee_path_length_m) << "; " << r.ik_time_s << "; " << opt(exact, r.simplify_time_s)
+          << "; " << opt(exact, exact) << "; " << opt(exact, r.path_length_rad) << "; "
+          << opt(exact, r.path.empty() ? 0.0 : r.path.size() - 1.0) << "; " << opt(solved, r.goal_distance_rad) << "; "
+          << opt(solved, r.raw_path_length_rad) << "; " << opt(solved, r.raw_path.empty() ? 0.0 : r.raw_path.size() - 1.0)
+          << "; " << solved << "; " << OmplStatusIndex(r.status) << "; " << r.planning_time_s << "; \n";
+    }
+    out << ".\n";
+  }
+  WriteFileAtomic(path, out.str());
+}
+
+std::string Arg(int argc, char** argv, const std::string& key, const std::string& fallback) {
+  const std::string prefix = "--" + key + "=";
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]).rfind(prefix, 0) == 0) return std::string(argv[i]).substr(prefix.size());
+  return fallback;
+}
+
+int RunReach(int argc, char** argv) {
+  const int seeds = std::stoi(Arg(argc, argv, "seeds", "100"));
+  const double time_limit = std::stod(Arg(argc, argv, "time", "1.0"));
+  const auto planners = Split(Arg(argc, argv, "planners", "RRT,RRTstar,RRTConnect"));
+  const auto backends = Split(Arg(argc, argv, "backends", "spheres,fcl_primitives"));
+  const std::string out_dir = Arg(argc, argv, "out", ".");
+  MakeDirectories(out_dir);
+  const auto t_start = std::chrono::steady_clock::now();
+
+  std::vector<ReachProblem> problems;
+  for (int s = 0; s < seeds; ++s) problems.push_back(MakeReachProblem(static_cast<std::uint64_t>(s)));
+  std::map<std::string, std::vector<Run>> runs;  // key: planner/backend
+  for (const ReachProblem& problem : problems) {
+    PlanningScene scene(BaxterCollision());
+    scene.SetObstacles(problem.obstacles);
+    PlanRequest request;
+    request.group = "left_arm";
+    request.start = Neutral();
+    request.goal_pose = problem.goal;
+    for (const auto& backend : backends) {
+      for (const auto& planner : planners) {
+        PlannerParams params = ParsePlannerParams(YAML::Load(fmt::format("{{collision_backend: {}}}", backend)), "bench");
+        params.planner = planner;
+        params.time_limit_s = time_limit;
+        params.seed = static_cast<std::int64_t>(problem.seed);
+        runs[planner + "/" + backend].push_back({Plan(scene, request, params)});
+      }
+    }
+    std::fprintf(stderr, "\rproblem %llu / %d", static_cast<unsigned long long>(problem.seed + 1), seeds);
+  }
+  std::fprintf(stderr, "\n");
+  const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+
+  // Summary.
+  nlohmann::json summary = nlohmann::json::object();
+  fmt::print("tabletop reach: {} problems (seeds 0..{}), left arm, start = neutral, {} s budget\n", seeds, seeds - 1,
+             time_limit);
+  fmt::print("{:<24} {:>9} {:>9} {:>9} {:>8} {:>10} {:>10} {:>10} {:>10}\n", "planner/backend", "median ms", "mean ms",
+             "p90 ms", "solved%", "raw rad", "simpl rad", "ee m", "checks");
+  std::vector<std::pair<std::string, std::vector<Run>>> log;
+  for (const auto& backend : backends)
+    for (const auto& planner : planners) {
+      const std::string key = planner + "/" + backend;
+      const auto& rs = runs[key];
+      std::vector<double> t, raw, simp, ee, checks;
+      int solved = 0;
+      for (const Run& r : rs) {
+        t.push_back(r.result.planning_time_s * 1e3);
+        checks.push_back(static_cast<double>(r.result.collision_checks));
+        if (!r.result.ok()) continue;
+        ++solved;
+        raw.push_back(r.result.raw_path_length_rad);
+        simp.push_back(r.result.path_length_rad);
+        ee.push_back(r.result.ee_path_length_m);
+      }
+      std::vector<double> sorted = t;
+      std::sort(sorted.begin(), sorted.end());
+      const double p90 = sorted.empty() ? NAN : sorted[std::min(sorted.size() - 1, sorted.size() * 9 / 10)];
+      double mean = 0;
+      for (double x : t) mean += x / t.size();
+      fmt::print("{:<24} {:>9.3f} {:>9.3f} {:>9.3f} {:>8.1f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.0f}\n", key, Median(t),
+                 mean, p90, 100.0 * solved / rs.size(), Median(raw), Median(simp), Median(ee), Median(checks));
+      summary[key] = {{"median_time_ms", Median(t)},          {"mean_time_ms", mean},
+                      {"p90_time_ms", p90},                   {"solved_fraction", static_cast<double>(solved) / rs.size()},
+                      {"median_raw_length_rad", Median(raw)}, {"median_simplified_length_rad", Median(simp)},
+                      {"median_ee_length_m", Median(ee)},     {"median_collision_checks", Median(checks)}};
+      log.emplace_back("geometric_" + planner + (backend == "spheres" ? "" : "_" + backend), rs);
+    }
+  // Ratios the targets name.
+  const auto median_of = [&](const std::string& key) {
+    return summary.contains(key) ? summary[key]["median_time_ms"].get<double>() : NAN;
+  };
+  for (const auto& planner : planners)
+    if (summary.contains(planner + "/spheres") && summary.contains(planner + "/fcl_primitives"))
+      fmt::print("speed-up vs FCL baseline, {}: {:.1f}x (median time)\n", planner,
+                 median_of(planner + "/fcl_primitives") / median_of(planner + "/spheres"));
+  if (runs.count("RRT/spheres") && runs.count("RRTstar/spheres")) {
+    const auto& a = runs["RRT/spheres"];
+    const auto& b = runs["RRTstar/spheres"];
+    std::vector<double> shorter;
+    for (std::size_t i = 0; i < a.size() && i < b.size(); ++i)
+      if (a[i].result.ok() && b[i].result.ok())
+        shorter.push_back(1 - b[i].result.raw_path_length_rad / a[i].result.raw_path_length_rad);
+    double mean = 0;
+    for (double x : shorter) mean += x / shorter.size();
+    fmt::print("RRT* path vs RRT unsimplified path (paired, {} problems): median {:.1f}% shorter, mean {:.1f}%\n",
+               shorter.size(), 100 * Median(shorter), 100 * mean);
+    fmt::print("RRT*/RRT median time ratio: {:.1f}x\n", median_of("RRTstar/spheres") / median_of("RRT/spheres"));
+    summary["rrtstar_vs_rrt_raw_shorter_median"] = Median(shorter);
+    summary["rrtstar_vs_rrt_raw_shorter_mean"] = mean;
+    summary["rrtstar_over_rrt_time_ratio"] = median_of("RRTstar/spheres") / median_of("RRT/spheres");
+  }
+  summary["seeds"] = seeds;
+  summary["time_limit_s"] = time_limit;
+  summary["total_s"] = total_s;
+  const std::string setup = fmt::format(
+      "vsrrt tabletop reach: Baxter left arm (7 joints) from the neutral pose to a top-down view of an object;\n"
+      "table 0.8 x 1.4 x 0.04 m at x = 0.8 (top z = -0.19) with 3-6 random boxes and cylinders; seeds 0..{};\n"
+      "one run per seed; planners without suffix use the sphere checker, _fcl_primitives the FCL baseline.\n",
+      seeds - 1);
+  WriteOmplLog(out_dir + "/tabletop_reach.log", "vsrrt_tabletop_reach", time_limit, seeds, total_s, log, setup);
+  WriteJson(out_dir + "/tabletop_reach.json", summary);
+  fmt::print("wrote {}/tabletop_reach.log and tabletop_reach.json ({:.0f} s)\n", out_dir, total_s);
+  return 0;
+}
+
+int RunMbm(int argc, char** argv) {
+  const std::string dir = Arg(argc, argv, "mbm", "");
+  const int n = std::stoi(Arg(argc, argv, "runs", "10"));
+  const double time_limit = std::stod(Arg(argc, argv, "time", "10"));
+  const double range = std::stod(Arg(argc, argv, "range", "0.25"));
+  const double resolution = std::stod(Arg(argc, argv, "resolution", "0.03"));
+  for (const std::string level : {"easy", "medium", "hard"}) {
+    const MoveItScene ms = LoadMoveItScene(dir + "/" + level + "_scene0007.yaml");
+    const MoveItRequest mr = LoadMoveItRequest(dir + "/" + level + "_request0007.yaml");
+    CollisionModelParams cp;  // as MoveIt: the scene's ACM, no robot padding
+    cp.link_padding = 0;
+    cp.allowed_links = AllowedLinksIn(ms, *Baxter());
+    cp.allowed_links.emplace_back("left_upper_elbow_visual", "torso");
+    cp.allowed_links.emplace_back("right_upper_elbow_visual", "torso");
+    PlanningScene scene(Baxter(), cp);
+    scene.SetObstacles(ms.obstacles);
+    const PlanRequest request = ToPlanRequest(mr, *Baxter(), ms.robot_state);
+    std::vector<double> times;
+    int solved = 0;
+    for (int s = 0; s < n; ++s) {
+      PlannerParams params;
+      params.planner = "RRTConnect";
+      params.time_limit_s = time_limit;
+      params.range = range;
+      params.motion_resolution_m = resolution;
+      params.seed = s;
+      const PlanResult r = Plan(scene, request, params);
+      times.push_back(r.planning_time_s * 1e3);
+      solved += r.ok();
+    }
+    fmt::print("mbm {:<6}: RRTConnect (range {} rad, resolution {} m) median {:.1f} ms, solved {}/{} within {} s\n",
+               level, range, resolution, Median(times), solved, n, time_limit);
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace vsrrt
+
+int main(int argc, char** argv) {
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a == "--reach") return vsrrt::RunReach(argc, argv);
+      if (a.rfind("--mbm=", 0) == 0) return vsrrt::RunMbm(argc, argv);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "planning_bench: %s\n", e.what());
+    return 2;
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

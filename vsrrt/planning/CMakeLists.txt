@@ -1,0 +1,35 @@
+# vsrrt_planning: planning scene, sphere collision checker, OMPL planners, time parameterization,
+# MoveIt problem files. OMPL and FCL stay inside this library (no OMPL/FCL type in a public header).
+find_package(ompl REQUIRED)
+find_package(fcl REQUIRED)
+
+add_library(vsrrt_planning
+  collision_object.cc
+  robot_collision_model.cc
+  planning_scene.cc
+  group_collision_checker.cc
+  fcl_collision_checker.cc
+  planning_group.cc
+  motion_planner.cc
+  trajectory.cc
+  moveit_io.cc
+)
+target_include_directories(vsrrt_planning SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(vsrrt_planning
+  PUBLIC vsrrt_common vsrrt_robot
+  PRIVATE ${OMPL_LIBRARIES} fcl)
+set_target_properties(vsrrt_planning PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+vsrrt_add_test(planning_test
+  SOURCES
+    test/collision_object_test.cc
+    test/robot_collision_model_test.cc
+    test/planning_scene_test.cc
+    test/group_collision_checker_test.cc
+    test/fcl_collision_checker_test.cc
+    test/planning_group_test.cc
+    test/motion_planner_test.cc
+    test/trajectory_test.cc
+    test/moveit_io_test.cc
+  LIBS vsrrt_planning)
+target_compile_definitions(planning_test PRIVATE VSRRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

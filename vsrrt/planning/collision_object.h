@@ -1,0 +1,61 @@
+#pragma once
+// Collision objects (obstacles) of a planning scene: boxes, cylinders and spheres posed in the world,
+// each with a padding, and their JSON form (the `--obstacles obstacles.json` file perception writes).
+// Named after MoveIt's CollisionObject; perception's own box type is vsrrt::Obstacle.
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "vsrrt/common/geometry.h"
+#include "vsrrt/robot/robot_model.h"
+
+namespace vsrrt {
+
+/// "box", "cylinder" or "sphere" (ShapeType comes from robot_model.h: the same primitives as URDF links).
+std::string ShapeName(ShapeType type);
+
+/// A static obstacle in the world frame W. Cylinders run along the z axis of their frame O.
+struct CollisionObject {
+  std::string name;                        ///< Unique within a scene; used in collision messages.
+  ShapeType type = ShapeType::kBox;
+  Vector3 size = Vector3::Zero();          ///< box: full extents; cylinder: (radius, length, 0); sphere: (radius, 0, 0) [m].
+  Pose X_WO = Pose::Identity();            ///< Pose of the obstacle's centre in world.
+  double padding = 0;                      ///< Clearance kept around it [m]: the padded obstacle is the
+                                           ///< set of points within `padding` of the solid (rounded).
+};
+
+/// A box of full extents `size` [m] centred at X_WO.
+CollisionObject MakeBox(const std::string& name, const Vector3& size, const Pose& X_WO, double padding = 0);
+/// A cylinder of `radius` and `length` [m] along the z axis of X_WO, centred at its origin.
+CollisionObject MakeCylinder(const std::string& name, double radius, double length, const Pose& X_WO, double padding = 0);
+/// A sphere of `radius` [m] centred at p_WO.
+CollisionObject MakeSphere(const std::string& name, double radius, const Vector3& p_WO, double padding = 0);
+
+/// Checks sizes (> 0, finite), pose (finite, orthonormal) and padding (>= 0, finite).
+/// @throws vsrrt::Error "`context`: obstacle 'NAME': ..." naming the offending value.
+void ValidateCollisionObject(const CollisionObject& obstacle, const std::string& context = "obstacle");
+
+/// Euclidean distance [m] from a point p_W to the (unpadded) solid; 0 when the point is inside.
+double DistanceToCollisionObject(const CollisionObject& obstacle, const Vector3& p_W);
+
+/// JSON {"name", "type", "size" | "radius" (+ "length"), "pose": {"position", "quaternion_wxyz"}, "padding"}.
+nlohmann::json ToJson(const CollisionObject& obstacle);
+
+/// JSON {"obstacles": [...]} of a list.
+nlohmann::json CollisionObjectsToJson(const std::vector<CollisionObject>& obstacles);
+
+/// Parses {"obstacles": [...]} (with an optional "frame", which must be "world" or "base") or a bare list,
+/// e.g. perception's obstacles.json. Each entry: "name", "type" or "shape" (box | cylinder | sphere),
+/// box "size": [x, y, z] full extents, cylinder "radius" and "length" (along its z), sphere "radius" [m];
+/// "pose": {"position": [x, y, z], and "quaternion_wxyz": [w, x, y, z] or "rpy": [r, p, y] [rad]}
+/// (absent: identity); "padding" [m] (absent: `default_padding`).
+/// @throws vsrrt::Error naming `context`, the entry and the field on any problem.
+std::vector<CollisionObject> CollisionObjectsFromJson(const nlohmann::json& json, const std::string& context,
+                                        double default_padding = 0);
+
+/// Reads CollisionObjectsFromJson from a file. @throws vsrrt::Error naming the file.
+std::vector<CollisionObject> LoadCollisionObjectsJson(const std::string& path, double default_padding = 0);
+
+}  // namespace vsrrt

@@ -1,0 +1,304 @@
+#include "vsrrt/planning/fcl_collision_checker.h"
+
+#include <algorithm>
+#include <map>
+
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+
+#include "vsrrt/common/error.h"
+
+namespace vsrrt {
+
+std::string to_string(FclGeometry geometry) {
+  return geometry == FclGeometry::kSpheres ? "spheres" : "link_primitives";
+}
+
+namespace {
+
+using Object = fcl::CollisionObjectd;
+using Manager = fcl::DynamicAABBTreeCollisionManagerd;
+
+std::shared_ptr<fcl::CollisionGeometryd> MakeGeometry(ShapeType type, const Vector3& size, double grow) {
+  switch (type) {
+    case ShapeType::kBox:
+      return std::make_shared<fcl::Boxd>(size.x() + 2 * grow, size.y() + 2 * grow, size.z() + 2 * grow);
+    case ShapeType::kCylinder: return std::make_shared<fcl::Cylinderd>(size[0] + grow, size[1] + 2 * grow);
+    case ShapeType::kSphere: return std::make_shared<fcl::Sphered>(size[0] + grow);
+  }
+  return nullptr;
+}
+
+
+}  // namespace
+
+struct FclCollisionChecker::Impl {
+  // What an FCL object stands for.
+  struct Info {
+    bool is_obstacle = false;
+    int obstacle = -1;   // obstacle index
+    int link = -1;       // robot link
+    int body = -1;       // robot body
+    int sphere = -1;     // sphere index (kSpheres)
+    bool is_static_primitive = false;
+    double padding = 0;  // obstacle padding
+    RigidTransform X_BG;  // geometry pose in its body frame (robot)
+  };
+
+  std::shared_ptr<const RobotCollisionModel> model;
+  FclGeometry geometry;
+  std::vector<CollisionObject> obstacles;
+  std::vector<Info> infos;  // indexed by user data
+  // Robot objects for the broadphase (radius/size grown by the largest offset in kSpheres mode).
+  std::vector<std::unique_ptr<Object>> robot_objects;
+  std::vector<std::unique_ptr<Object>> world_objects;
+  // kSpheres: exact narrow-phase spheres per robot sphere, by radius offset [m].
+  std::vector<std::map<double, std::unique_ptr<Object>>> exact_spheres;
+  // kLinkPrimitives: robot primitives grown by the self padding (the broadphase ones are grown by link padding).
+  std::vector<std::unique_ptr<Object>> self_objects;
+  Manager robot_manager, world_manager;
+  std::vector<RigidTransform> X_WB;
+
+  // Per query.
+  struct Query {
+    Impl* impl;
+    bool report;
+    bool done = false;
+    CollisionReport* out;
+  };
+
+  Object* NarrowSphere(int sphere, double offset, const fcl::Transform3d& X) {
+    auto& by_offset = exact_spheres[sphere];
+    auto it = by_offset.find(offset);
+    if (it == by_offset.end()) {
+      const double r = model->spheres()[sphere].radius + offset;
+      it = by_offset.emplace(offset, std::make_unique<Object>(std::make_shared<fcl::Sphered>(r))).first;
+    }
+    it->second->setTransform(X);
+    return it->second.get();
+  }
+
+  // Narrow phase of one candidate pair; returns true when they collide.
+  bool Narrow(Object* a, Object* b, double* depth, bool want_depth) {
+    const Info& ia = infos[reinterpret_cast<std::size_t>(a->getUserData())];
+    const Info& ib = infos[reinterpret_cast<std::size_t>(b->getUserData())];
+    if (ia.is_obstacle && ib.is_obstacle) return false;
+    Object* ra = a;
+    Object* rb = b;
+    const CollisionModelParams& p = model->params();
+    if (!ia.is_obstacle && !ib.is_obstacle) {
+      // Self pair: filter by the ACM.
+      if (ia.body == ib.body || model->allowed(ia.body, ib.body) != AllowedReason::kChecked) return false;
+      if (model->link_allowed(ia.link, ib.link)) return false;
+      if (geometry == FclGeometry::kSpheres) {
+        if (p.exact_static_links) {
+          // Static bodies take part in self-collision through their exact primitives only.
+          if (!ia.is_static_primitive && model->bodies()[ia.body].is_static) return false;
+          if (!ib.is_static_primitive && model->bodies()[ib.body].is_static) return false;
+        }
+        if (ia.is_static_primitive && ib.is_static_primitive) return false;
+        if (ia.is_static_primitive || ib.is_static_primitive) {
+          // Sphere (r + self padding) against the primitive padded by the self padding.
+          const bool a_prim = ia.is_static_primitive;
+          ra = NarrowSphere((a_prim ? ib : ia).sphere, 2 * p.self_padding, (a_prim ? b : a)->getTransform());
+          rb = a_prim ? a : b;
+        } else {
+          ra = NarrowSphere(ia.sphere, p.self_padding, a->getTransform());
+          rb = NarrowSphere(ib.sphere, p.self_padding, b->getTransform());
+        }
+      } else {
+        ra = self_objects[reinterpret_cast<std::size_t>(a->getUserData())].get();
+        rb = self_objects[reinterpret_cast<std::size_t>(b->getUserData())].get();
+        ra->setTransform(a->getTransform());
+        rb->setTransform(b->getTransform());
+      }
+    } else {
+      // Robot vs obstacle.
+      const Info& r = ia.is_obstacle ? ib : ia;
+      const Info& o = ia.is_obstacle ? ia : ib;
+      if (r.is_static_primitive) return false;  // static links meet obstacles through their spheres/primitives
+      Object* robot = ia.is_obstacle ? b : a;
+      Object* obstacle = ia.is_obstacle ? a : b;
+      if (geometry == FclGeometry::kSpheres) {
+        ra = NarrowSphere(r.sphere, p.link_padding + o.padding, robot->getTransform());
+        rb = obstacle;
+      } else {
+        ra = robot;  // grown by the link padding; the obstacle object is grown by its own padding
+        rb = obstacle;
+      }
+    }
+    fcl::CollisionRequestd request;
+    request.enable_contact = want_depth;
+    request.num_max_contacts = 1;
+    fcl::CollisionResultd result;
+    fcl::collide(ra, rb, request, result);
+    if (!result.isCollision()) return false;
+    if (depth) *depth = want_depth && result.numContacts() > 0 ? result.getContact(0).penetration_depth : 0;
+    return true;
+  }
+
+  static bool Callback(Object* a, Object* b, void* data) {
+    auto* q = static_cast<Query*>(data);
+    if (q->done) return true;
+    double depth = 0;
+    if (!q->impl->Narrow(a, b, &depth, q->report)) return false;
+    q->out->in_collision = true;
+    if (!q->report) {
+      q->done = true;
+      return true;
+    }
+    const Info& ia = q->impl->infos[reinterpret_cast<std::size_t>(a->getUserData())];
+    const Info& ib = q->impl->infos[reinterpret_cast<std::size_t>(b->getUserData())];
+    const auto& links = q->impl->model->robot().links();
+    const Info& r = ia.is_obstacle ? ib : ia;
+    const Info& o = ia.is_obstacle ? ia : ib;
+    CollisionContact c;
+    c.link = links[r.link].name;
+    c.with_obstacle = o.is_obstacle;
+    c.other = o.is_obstacle ? q->impl->obstacles[o.obstacle].name : links[o.link].name;
+    c.depth = depth;
+    for (auto& e : q->out->contacts)
+      if (e.link == c.link && e.other == c.other) {
+        e.depth = std::max(e.depth, c.depth);
+        return false;
+      }
+    q->out->contacts.push_back(c);
+    return false;
+  }
+
+  void Update(const VectorX& q) {
+    model->BodyPoses(q.data(), &X_WB);
+    for (std::size_t i = 0; i < robot_objects.size(); ++i) {
+      const Info& info = infos[reinterpret_cast<std::size_t>(robot_objects[i]->getUserData())];
+      if (model->bodies()[info.body].is_static) continue;
+      const RigidTransform X = X_WB[info.body] * info.X_BG;
+      robot_objects[i]->setTransform(X.R, X.p);
+      robot_objects[i]->computeAABB();
+    }
+    robot_manager.update();
+  }
+
+  bool Run(const VectorX& q, bool report, CollisionReport* out) {
+    if (q.size() != model->num_joints())
+      Throw("FclCollisionChecker: q has {} values, the robot has {} movable joints", q.size(), model->num_joints());
+    Update(q);
+    Query query{this, report, false, out};
+    robot_manager.collide(&world_manager, &query, &Callback);
+    if (!query.done) robot_manager.collide(&query, &Callback);
+    return out->in_collision;
+  }
+};
+
+FclCollisionChecker::FclCollisionChecker(const PlanningScene& scene, FclGeometry geometry)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& I = *impl_;
+  I.model = scene.collision_model_ptr();
+  I.geometry = geometry;
+  I.obstacles = scene.obstacles();
+  const RobotCollisionModel& m = *I.model;
+  const CollisionModelParams& p = m.params();
+  const auto add_info = [&](const Impl::Info& info) {
+    I.infos.push_back(info);
+    return reinterpret_cast<void*>(I.infos.size() - 1);
+  };
+  double max_obstacle_pad = 0;
+  for (const auto& o : I.obstacles) max_obstacle_pad = std::max(max_obstacle_pad, o.padding);
+
+  // Robot.
+  if (geometry == FclGeometry::kSpheres) {
+    // Broadphase spheres grown by the largest offset any narrow phase uses.
+    const double grow = std::max({p.link_padding + max_obstacle_pad, 2 * p.self_padding});
+    I.exact_spheres.resize(m.spheres().size());
+    for (std::size_t s = 0; s < m.spheres().size(); ++s) {
+      const CollisionSphere& sp = m.spheres()[s];
+      Impl::Info info;
+      info.link = sp.link;
+      info.body = sp.body;
+      info.sphere = static_cast<int>(s);
+      info.X_BG.p = sp.p_BS;
+      auto obj = std::make_unique<Object>(std::make_shared<fcl::Sphered>(sp.radius + grow));
+      obj->setUserData(add_info(info));
+      I.robot_objects.push_back(std::move(obj));
+    }
+    // Exact static link primitives (self-collision only), as in the sphere checker.
+    if (p.exact_static_links) {
+      for (const StaticPrimitive& sp : m.static_primitives()) {
+        Impl::Info info;
+        info.link = sp.link;
+        info.body = sp.body;
+        info.is_static_primitive = true;
+        info.X_BG = RigidTransform::FromPose(sp.shape.X_WO);
+        auto obj = std::make_unique<Object>(MakeGeometry(sp.shape.type, sp.shape.size, 0.0));
+        obj->setUserData(add_info(info));
+        I.robot_objects.push_back(std::move(obj));
+      }
+    }
+  } else {
+    // Every link primitive, grown by the link padding (obstacles) and, in a twin, by the self padding.
+    const auto& links = m.robot().links();
+    for (int l = 0; l < static_cast<int>(links.size()); ++l) {
+      for (const Shape& shape : links[l].collision) {
+        Impl::Info info;
+        info.link = l;
+        info.body = m.body_of_link(l);
+        info.X_BG = m.X_BL(l) * RigidTransform::FromPose(shape.X_LS);
+        auto obj = std::make_unique<Object>(MakeGeometry(shape.type, shape.size, p.link_padding));
+        obj->setUserData(add_info(info));
+        I.robot_objects.push_back(std::move(obj));
+        I.self_objects.resize(I.infos.size());
+        I.self_objects.back() =
+            std::make_unique<Object>(MakeGeometry(shape.type, shape.size, p.self_padding));
+      }
+    }
+  }
+  // Pose static robot objects once (static bodies have the identity pose).
+  for (auto& obj : I.robot_objects) {
+    const Impl::Info& info = I.infos[reinterpret_cast<std::size_t>(obj->getUserData())];
+    if (m.bodies()[info.body].is_static) {
+      obj->setTransform(info.X_BG.R, info.X_BG.p);
+      obj->computeAABB();
+    }
+    I.robot_manager.registerObject(obj.get());
+  }
+  I.robot_manager.setup();
+
+  // World.
+  for (std::size_t i = 0; i < I.obstacles.size(); ++i) {
+    const CollisionObject& o = I.obstacles[i];
+    Impl::Info info;
+    info.is_obstacle = true;
+    info.obstacle = static_cast<int>(i);
+    info.padding = o.padding;
+    const double grow = geometry == FclGeometry::kLinkPrimitives ? o.padding : 0.0;
+    auto obj = std::make_unique<Object>(MakeGeometry(o.type, o.size, grow));
+    obj->setTransform(o.X_WO.linear(), o.X_WO.translation());
+    obj->computeAABB();
+    obj->setUserData(add_info(info));
+    I.world_objects.push_back(std::move(obj));
+    I.world_manager.registerObject(I.world_objects.back().get());
+  }
+  I.world_manager.setup();
+}
+
+FclCollisionChecker::~FclCollisionChecker() = default;
+
+FclGeometry FclCollisionChecker::geometry() const { return impl_->geometry; }
+
+bool FclCollisionChecker::IsFree(const VectorX& q) {
+  CollisionReport report;
+  return !impl_->Run(q, false, &report);
+}
+
+CollisionReport FclCollisionChecker::Check(const VectorX& q) {
+  CollisionReport report;
+  impl_->Run(q, true, &report);
+  std::sort(report.contacts.begin(), report.contacts.end(),
+            [](const CollisionContact& x, const CollisionContact& y) { return x.depth > y.depth; });
+  return report;
+}
+
+}  // namespace vsrrt

@@ -1,0 +1,87 @@
+#pragma once
+// Internal: the inner loops of the sphere checker (sphere vs primitive, sphere vs sphere) on a compact
+// form of the primitives. Not part of the public API.
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "vsrrt/planning/collision_object.h"
+
+namespace vsrrt::internal {
+
+/// A primitive prepared for fast point-distance queries.
+struct CompiledPrimitive {
+  int type = 0;                          ///< 0 box, 1 cylinder, 2 sphere.
+  Eigen::Matrix3d R_OW = Eigen::Matrix3d::Identity();  ///< World-to-primitive rotation.
+  Eigen::Vector3d p_WO = Eigen::Vector3d::Zero();
+  Eigen::Vector3d half = Eigen::Vector3d::Zero();      ///< box half extents; cylinder (radius, half length); sphere radius.
+  double padding = 0;                    ///< [m]
+  double bound_radius = 0;               ///< Radius of a sphere around p_WO containing the unpadded solid.
+  int index = -1;                        ///< Index of the source (obstacle or static primitive).
+};
+
+inline CompiledPrimitive Compile(const CollisionObject& o, int index) {
+  CompiledPrimitive c;
+  c.type = static_cast<int>(o.type);
+  c.R_OW = o.X_WO.linear().transpose();
+  c.p_WO = o.X_WO.translation();
+  switch (o.type) {
+    case ShapeType::kBox: c.half = o.size / 2; c.bound_radius = c.half.norm(); break;
+    case ShapeType::kCylinder:
+      c.half = Eigen::Vector3d(o.size[0], o.size[1] / 2, 0);
+      c.bound_radius = std::hypot(c.half[0], c.half[1]);
+      break;
+    case ShapeType::kSphere: c.half = Eigen::Vector3d(o.size[0], 0, 0); c.bound_radius = o.size[0]; break;
+  }
+  c.padding = o.padding;
+  c.index = index;
+  return c;
+}
+
+/// Squared distance from a world point to the unpadded solid (0 inside).
+inline double SquaredDistance(const CompiledPrimitive& o, const Eigen::Vector3d& p_W) {
+  const Eigen::Vector3d d_W = p_W - o.p_WO;
+  switch (o.type) {
+    case 0: {
+      const Eigen::Vector3d p = o.R_OW * d_W;
+      const double dx = std::max(std::abs(p.x()) - o.half.x(), 0.0);
+      const double dy = std::max(std::abs(p.y()) - o.half.y(), 0.0);
+      const double dz = std::max(std::abs(p.z()) - o.half.z(), 0.0);
+      return dx * dx + dy * dy + dz * dz;
+    }
+    case 1: {
+      const Eigen::Vector3d p = o.R_OW * d_W;
+      const double rho = std::sqrt(p.x() * p.x() + p.y() * p.y());
+      const double dr = std::max(rho - o.half.x(), 0.0);
+      const double dz = std::max(std::abs(p.z()) - o.half.y(), 0.0);
+      return dr * dr + dz * dz;
+    }
+    default: {
+      const double d = std::max(d_W.norm() - o.half.x(), 0.0);
+      return d * d;
+    }
+  }
+}
+
+/// True when a sphere (centre p_W, radius r including robot padding) meets the padded primitive.
+inline bool SphereHits(const CompiledPrimitive& o, const Eigen::Vector3d& p_W, double r) {
+  const double reach = r + o.padding;
+  // Cheap reject on the primitive's bounding sphere first.
+  const double far = reach + o.bound_radius;
+  if ((p_W - o.p_WO).squaredNorm() >= far * far) return false;
+  return SquaredDistance(o, p_W) < reach * reach;
+}
+
+/// Penetration depth [m] of a sphere into the padded primitive (> 0 when colliding).
+inline double SpherePenetration(const CompiledPrimitive& o, const Eigen::Vector3d& p_W, double r) {
+  return r + o.padding - std::sqrt(SquaredDistance(o, p_W));
+}
+
+/// True when two spheres overlap.
+inline bool SpheresHit(const Eigen::Vector3d& a, double ra, const Eigen::Vector3d& b, double rb) {
+  const double s = ra + rb;
+  return (a - b).squaredNorm() < s * s;
+}
+
+}  // namespace vsrrt::internal

@@ -1,0 +1,496 @@
+#include "vsrrt/planning/robot_collision_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <random>
+
+#include "vsrrt/common/error.h"
+#include "vsrrt/common/file_io.h"
+#include "vsrrt/planning/internal/collision_kernels.h"
+
+namespace vsrrt {
+
+Pose RigidTransform::ToPose() const {
+  Pose X = Pose::Identity();
+  X.linear() = R;
+  X.translation() = p;
+  return X;
+}
+
+RigidTransform RigidTransform::FromPose(const Pose& X) { return {X.linear(), X.translation()}; }
+
+std::string to_string(AllowedReason reason) {
+  switch (reason) {
+    case AllowedReason::kChecked: return "checked";
+    case AllowedReason::kSameBody: return "same body";
+    case AllowedReason::kAdjacent: return "adjacent";
+    case AllowedReason::kBothStatic: return "both static";
+    case AllowedReason::kDefault: return "default";
+    case AllowedReason::kAlways: return "always";
+    case AllowedReason::kNever: return "never";
+    case AllowedReason::kUser: return "user";
+    case AllowedReason::kNoGeometry: return "no geometry";
+  }
+  return "unknown";
+}
+
+CollisionModelParams ParseCollisionModelParams(const YAML::Node& node, const std::string& context) {
+  CollisionModelParams p;
+  if (!node || node.IsNull()) return p;
+  if (!node.IsMap()) Throw("{}: collision model parameters must be a map", context);
+  p.link_padding = ReadFieldOr(node, "link_padding", context, p.link_padding);
+  p.self_padding = ReadFieldOr(node, "self_padding", context, p.self_padding);
+  p.cylinder_excess = ReadFieldOr(node, "cylinder_excess", context, p.cylinder_excess);
+  p.box_cell_ratio = ReadFieldOr(node, "box_cell_ratio", context, p.box_cell_ratio);
+  p.box_max_cells = ReadFieldOr(node, "box_max_cells", context, p.box_max_cells);
+  p.box_min_cell = ReadFieldOr(node, "box_min_cell", context, p.box_min_cell);
+  p.exact_static_links = ReadFieldOr(node, "exact_static_links", context, p.exact_static_links);
+  p.acm_samples = ReadFieldOr(node, "acm_samples", context, p.acm_samples);
+  p.acm_seed = ReadFieldOr(node, "acm_seed", context, p.acm_seed);
+  p.acm_always_fraction = ReadFieldOr(node, "acm_always_fraction", context, p.acm_always_fraction);
+  p.acm_prune_never = ReadFieldOr(node, "acm_prune_never", context, p.acm_prune_never);
+  p.robot_default_allowed = ReadFieldOr(node, "robot_default_allowed", context, p.robot_default_allowed);
+  if (node["allowed_links"]) {
+    const YAML::Node list = node["allowed_links"];
+    if (!list.IsSequence()) Throw("{}: 'allowed_links' must be a list of [link_a, link_b]", context);
+    for (const auto& pair : list) {
+      if (!pair.IsSequence() || pair.size() != 2)
+        Throw("{}: 'allowed_links' entries must be [link_a, link_b], got '{}'", context, YAML::Dump(pair));
+      p.allowed_links.emplace_back(pair[0].as<std::string>(), pair[1].as<std::string>());
+    }
+  }
+  return p;
+}
+
+nlohmann::json ToJson(const CollisionModelParams& p) {
+  nlohmann::json allowed = nlohmann::json::array();
+  for (const auto& [a, b] : p.allowed_links) allowed.push_back({a, b});
+  return {{"link_padding", p.link_padding},
+          {"self_padding", p.self_padding},
+          {"cylinder_excess", p.cylinder_excess},
+          {"box_cell_ratio", p.box_cell_ratio},
+          {"box_max_cells", p.box_max_cells},
+          {"box_min_cell", p.box_min_cell},
+          {"exact_static_links", p.exact_static_links},
+          {"acm_samples", p.acm_samples},
+          {"acm_seed", p.acm_seed},
+          {"acm_always_fraction", p.acm_always_fraction},
+          {"acm_prune_never", p.acm_prune_never},
+          {"allowed_links", allowed},
+          {"robot_default_allowed", p.robot_default_allowed}};
+}
+
+std::vector<std::pair<std::string, std::string>> RobotDefaultAllowedLinks(const RobotModel& model) {
+  std::vector<std::pair<std::string, std::string>> out;
+  if (model.name() != "baxter") return out;
+  const auto add = [&](const std::string& a, const std::string& b) {
+    if (model.FindLink(a) && model.FindLink(b)) out.emplace_back(a, b);
+  };
+  for (const std::string side : {"left", "right"}) {
+    for (const std::string body : {"torso", "head", "screen", "display"})
+      for (const std::string link : {"upper_shoulder", "lower_shoulder", "upper_elbow"}) add(side + "_" + link, body);
+    add(side + "_upper_elbow_visual", "head");
+    for (const std::string link : {"upper_shoulder", "lower_shoulder", "upper_elbow", "upper_elbow_visual", "lower_elbow"})
+      add(side + "_" + link, "pedestal");
+  }
+  return out;
+}
+
+namespace {
+
+// Rotation about a unit axis by angle q (Rodrigues), with the common z-axis case fast.
+inline Eigen::Matrix3d AxisRotation(const Vector3& axis, double q) {
+  const double c = std::cos(q), s = std::sin(q);
+  if (axis.x() == 0 && axis.y() == 0) {
+    const double sz = axis.z() > 0 ? s : -s;
+    Eigen::Matrix3d R;
+    R << c, -sz, 0, sz, c, 0, 0, 0, 1;
+    return R;
+  }
+  const double t = 1 - c;
+  const double x = axis.x(), y = axis.y(), z = axis.z();
+  Eigen::Matrix3d R;
+  R << t * x * x + c, t * x * y - s * z, t * x * z + s * y,  //
+      t * x * y + s * z, t * y * y + c, t * y * z - s * x,   //
+      t * x * z - s * y, t * y * z + s * x, t * z * z + c;
+  return R;
+}
+
+// Spheres (centre in the shape frame, radius) covering a primitive.
+std::vector<std::pair<Vector3, double>> CoverShape(const Shape& shape, const CollisionModelParams& p) {
+  std::vector<std::pair<Vector3, double>> out;
+  switch (shape.type) {
+    case ShapeType::kSphere: out.emplace_back(Vector3::Zero(), shape.size[0]); break;
+    case ShapeType::kCylinder: {
+      const double R = shape.size[0], L = shape.size[1];
+      const double h_max = R * std::sqrt((1 + p.cylinder_excess) * (1 + p.cylinder_excess) - 1);
+      const int n = std::max(1, static_cast<int>(std::ceil(L / (2 * h_max) - 1e-9)));
+      const double h = L / (2 * n);
+      const double r = std::sqrt(R * R + h * h);
+      for (int i = 0; i < n; ++i) out.emplace_back(Vector3(0, 0, -L / 2 + h * (2 * i + 1)), r);
+      break;
+    }
+    case ShapeType::kBox: {
+      const Vector3 s = shape.size;
+      const double cell =
+          std::max({p.box_cell_ratio * s.minCoeff(), s.maxCoeff() / p.box_max_cells, p.box_min_cell});
+      Eigen::Vector3i n;
+      for (int k = 0; k < 3; ++k) n[k] = std::max(1, static_cast<int>(std::ceil(s[k] / cell - 1e-9)));
+      const Vector3 c(s.x() / n.x(), s.y() / n.y(), s.z() / n.z());
+      const double r = c.norm() / 2;
+      for (int i = 0; i < n.x(); ++i)
+        for (int j = 0; j < n.y(); ++j)
+          for (int k = 0; k < n.z(); ++k)
+            out.emplace_back(Vector3(-s.x() / 2 + c.x() * (i + 0.5), -s.y() / 2 + c.y() * (j + 0.5),
+                                     -s.z() / 2 + c.z() * (k + 0.5)),
+                             r);
+      break;
+    }
+  }
+  return out;
+}
+
+CollisionObject ShapeAsObstacle(const Shape& shape, const std::string& name, const Pose& X_WS, double padding) {
+  return CollisionObject{name, shape.type, shape.size, X_WS, padding};
+}
+
+}  // namespace
+
+RobotCollisionModel::RobotCollisionModel(std::shared_ptr<const RobotModel> model, const CollisionModelParams& params)
+    : model_(std::move(model)), params_(params) {
+  if (!model_) Throw("RobotCollisionModel: null robot model");
+  const auto check = [](bool ok, const char* field, double value) {
+    if (!ok) Throw("collision model parameter '{}' = {} is out of range", field, value);
+  };
+  check(std::isfinite(params_.link_padding) && params_.link_padding >= 0, "link_padding", params_.link_padding);
+  check(std::isfinite(params_.self_padding) && params_.self_padding >= 0, "self_padding", params_.self_padding);
+  check(params_.cylinder_excess > 0 && params_.cylinder_excess < 10, "cylinder_excess", params_.cylinder_excess);
+  check(params_.box_cell_ratio > 0 && params_.box_cell_ratio <= 10, "box_cell_ratio", params_.box_cell_ratio);
+  check(params_.box_max_cells >= 1 && params_.box_max_cells <= 100, "box_max_cells", params_.box_max_cells);
+  check(std::isfinite(params_.box_min_cell) && params_.box_min_cell >= 0, "box_min_cell", params_.box_min_cell);
+  check(params_.acm_samples >= 0, "acm_samples", params_.acm_samples);
+  check(params_.acm_always_fraction > 0 && params_.acm_always_fraction <= 1, "acm_always_fraction",
+        params_.acm_always_fraction);
+  BuildBodies();
+  BuildSpheres();
+  BuildLeverArms();
+  BuildAcm();
+}
+
+void RobotCollisionModel::BuildBodies() {
+  const auto& links = model_->links();
+  const auto& joints = model_->joints();
+  std::vector<int> movable_of_joint(joints.size(), -1);
+  for (int k = 0; k < model_->num_movable(); ++k) movable_of_joint[model_->movable_joints()[k]] = k;
+
+  body_of_link_.assign(links.size(), -1);
+  X_BL_.assign(links.size(), RigidTransform{});
+  bodies_.clear();
+  RigidBody root;
+  root.name = links[0].name;
+  root.is_static = true;
+  bodies_.push_back(root);
+  body_of_link_[0] = 0;
+  // Breadth-first over the tree: parents are always visited (and numbered) before their children.
+  std::vector<int> queue{0};
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const int link = queue[head];
+    const int b = body_of_link_[link];
+    bodies_[b].links.push_back(link);
+    for (int j : links[link].child_joints) {
+      const Joint& joint = joints[j];
+      const int child = joint.child_link;
+      const RigidTransform X_BJ = X_BL_[link] * RigidTransform::FromPose(joint.origin);
+      if (joint.type == JointType::kFixed) {
+        body_of_link_[child] = b;
+        X_BL_[child] = X_BJ;
+      } else {
+        RigidBody body;
+        body.name = links[child].name;
+        body.parent = b;
+        body.joint = movable_of_joint[j];
+        body.X_PJ = X_BJ;
+        body.axis = joint.axis.normalized();
+        body.is_static = false;
+        body_of_link_[child] = static_cast<int>(bodies_.size());
+        X_BL_[child] = RigidTransform{};
+        bodies_.push_back(body);
+      }
+      queue.push_back(child);
+    }
+  }
+  const int nb = static_cast<int>(bodies_.size());
+  const int nq = num_joints();
+  moved_by_.assign(static_cast<std::size_t>(nb) * nq, 0);
+  for (int b = 0; b < nb; ++b)
+    for (int a = b; a >= 0; a = bodies_[a].parent)
+      if (bodies_[a].joint >= 0) moved_by_[b * nq + bodies_[a].joint] = 1;
+}
+
+void RobotCollisionModel::BuildSpheres() {
+  const auto& links = model_->links();
+  spheres_.clear();
+  clusters_.clear();
+  static_primitives_.clear();
+  for (int b = 0; b < static_cast<int>(bodies_.size()); ++b) {
+    RigidBody& body = bodies_[b];
+    body.sphere_begin = static_cast<int>(spheres_.size());
+    for (int link : body.links) {
+      int shape_index = 0;
+      for (const Shape& shape : links[link].collision) {
+        const RigidTransform X_BS = X_BL_[link] * RigidTransform::FromPose(shape.X_LS);
+        for (const auto& [p_S, r] : CoverShape(shape, params_)) spheres_.push_back({link, b, X_BS * p_S, r});
+        if (body.is_static && params_.exact_static_links) {
+          // The static body's frame is the world frame (it is the root body).
+          const std::string name = links[link].collision.size() > 1
+                                       ? fmt::format("{}[{}]", links[link].name, shape_index)
+                                       : links[link].name;
+          static_primitives_.push_back({link, b, ShapeAsObstacle(shape, name, X_BS.ToPose(), params_.self_padding)});
+        }
+        ++shape_index;
+      }
+    }
+    body.sphere_end = static_cast<int>(spheres_.size());
+    // Per-link clusters (the spheres of a link are contiguous).
+    body.cluster_begin = static_cast<int>(clusters_.size());
+    for (int s = body.sphere_begin; s < body.sphere_end;) {
+      SphereCluster c;
+      c.link = spheres_[s].link;
+      c.sphere_begin = s;
+      while (s < body.sphere_end && spheres_[s].link == c.link) c.center_B += spheres_[s++].p_BS;
+      c.sphere_end = s;
+      c.center_B /= c.sphere_end - c.sphere_begin;
+      for (int t = c.sphere_begin; t < c.sphere_end; ++t)
+        c.radius = std::max(c.radius, (spheres_[t].p_BS - c.center_B).norm() + spheres_[t].radius);
+      clusters_.push_back(c);
+    }
+    body.cluster_end = static_cast<int>(clusters_.size());
+    if (body.sphere_end > body.sphere_begin) {
+      Vector3 c = Vector3::Zero();
+      for (int s = body.sphere_begin; s < body.sphere_end; ++s) c += spheres_[s].p_BS;
+      c /= body.sphere_end - body.sphere_begin;
+      double r = 0;
+      for (int s = body.sphere_begin; s < body.sphere_end; ++s)
+        r = std::max(r, (spheres_[s].p_BS - c).norm() + spheres_[s].radius);
+      body.bound_center_B = c;
+      body.bound_radius = r;
+    }
+  }
+}
+
+void RobotCollisionModel::BuildLeverArms() {
+  const int nb = static_cast<int>(bodies_.size());
+  const double pad = std::max(params_.link_padding, params_.self_padding);
+  // reach[b]: farthest padded sphere point below body b, measured along the chain from b's origin.
+  std::vector<double> reach(nb, 0.0);
+  for (int b = nb - 1; b >= 0; --b) {
+    for (int s = bodies_[b].sphere_begin; s < bodies_[b].sphere_end; ++s)
+      reach[b] = std::max(reach[b], spheres_[s].p_BS.norm() + spheres_[s].radius + pad);
+    if (bodies_[b].parent >= 0) {
+      const int p = bodies_[b].parent;
+      reach[p] = std::max(reach[p], bodies_[b].X_PJ.p.norm() + reach[b]);
+    }
+  }
+  lever_arm_.assign(num_joints(), 0.0);
+  for (int b = 0; b < nb; ++b)
+    if (bodies_[b].joint >= 0) lever_arm_[bodies_[b].joint] = reach[b];
+}
+
+void RobotCollisionModel::BodyPoses(const double* q, std::vector<RigidTransform>* X_WB) const {
+  const std::size_t nb = bodies_.size();
+  X_WB->resize(nb);
+  (*X_WB)[0] = RigidTransform{};
+  for (std::size_t b = 1; b < nb; ++b) {
+    const RigidBody& body = bodies_[b];
+    const RigidTransform& X_WP = (*X_WB)[body.parent];
+    RigidTransform& X = (*X_WB)[b];
+    const Eigen::Matrix3d R_WJ = X_WP.R * body.X_PJ.R;
+    X.p = X_WP.R * body.X_PJ.p + X_WP.p;
+    X.R.noalias() = R_WJ * AxisRotation(body.axis, q[body.joint]);
+  }
+}
+
+Pose RobotCollisionModel::LinkPose(const VectorX& q, int link) const {
+  if (q.size() != num_joints()) Throw("LinkPose: q has {} values, the robot has {} movable joints", q.size(), num_joints());
+  if (link < 0 || link >= static_cast<int>(body_of_link_.size())) Throw("LinkPose: no link with index {}", link);
+  std::vector<RigidTransform> X_WB;
+  BodyPoses(q.data(), &X_WB);
+  return (X_WB[body_of_link_[link]] * X_BL_[link]).ToPose();
+}
+
+double RobotCollisionModel::MotionBound(const VectorX& q0, const VectorX& q1) const {
+  double d = 0;
+  for (int k = 0; k < num_joints(); ++k) d += std::abs(q1[k] - q0[k]) * lever_arm_[k];
+  return d;
+}
+
+VectorX RobotCollisionModel::HomeConfiguration() const {
+  VectorX q = VectorX::Zero(num_joints());
+  for (int k = 0; k < num_joints(); ++k) {
+    const Joint& j = model_->joints()[model_->movable_joints()[k]];
+    q[k] = std::clamp(0.0, j.lower, j.upper);
+  }
+  return q;
+}
+
+int RobotCollisionModel::num_checked_pairs() const {
+  int n = 0;
+  const int nb = static_cast<int>(bodies_.size());
+  for (int a = 0; a < nb; ++a)
+    for (int b = a + 1; b < nb; ++b) n += allowed(a, b) == AllowedReason::kChecked;
+  return n;
+}
+
+void RobotCollisionModel::CollidingBodyPairs(const VectorX& q, std::vector<std::uint8_t>* out) const {
+  const int nb = static_cast<int>(bodies_.size());
+  out->assign(static_cast<std::size_t>(nb) * nb, 0);
+  std::vector<RigidTransform> X_WB;
+  BodyPoses(q.data(), &X_WB);
+  std::vector<Vector3> centers(spheres_.size());
+  for (std::size_t s = 0; s < spheres_.size(); ++s) centers[s] = X_WB[spheres_[s].body] * spheres_[s].p_BS;
+  std::vector<internal::CompiledPrimitive> statics;
+  for (std::size_t i = 0; i < static_primitives_.size(); ++i)
+    statics.push_back(internal::Compile(static_primitives_[i].shape, static_cast<int>(i)));
+  const double pad = params_.self_padding;
+  for (int a = 0; a < nb; ++a) {
+    for (int b = a + 1; b < nb; ++b) {
+      const AllowedReason why = allowed(a, b);
+      if (why != AllowedReason::kChecked) continue;
+      const RigidBody& A = bodies_[a];
+      const RigidBody& B = bodies_[b];
+      bool hit = false;
+      if (params_.exact_static_links && (A.is_static || B.is_static)) {
+        const RigidBody& M = A.is_static ? B : A;
+        const int static_body = A.is_static ? a : b;
+        for (int s = M.sphere_begin; s < M.sphere_end && !hit; ++s)
+          for (const auto& prim : statics) {
+            const StaticPrimitive& sp = static_primitives_[prim.index];
+            if (sp.body != static_body || link_allowed(spheres_[s].link, sp.link)) continue;
+            if (internal::SphereHits(prim, centers[s], spheres_[s].radius + pad)) {
+              hit = true;
+              break;
+            }
+          }
+      } else {
+        if (A.bound_radius < 0 || B.bound_radius < 0) continue;
+        const Vector3 ca = X_WB[a] * A.bound_center_B, cb = X_WB[b] * B.bound_center_B;
+        if (!internal::SpheresHit(ca, A.bound_radius + pad, cb, B.bound_radius + pad)) continue;
+        for (int s = A.sphere_begin; s < A.sphere_end && !hit; ++s)
+          for (int t = B.sphere_begin; t < B.sphere_end; ++t)
+            if (!link_allowed(spheres_[s].link, spheres_[t].link) &&
+                internal::SpheresHit(centers[s], spheres_[s].radius + pad, centers[t], spheres_[t].radius + pad)) {
+              hit = true;
+              break;
+            }
+      }
+      (*out)[a * nb + b] = hit;
+    }
+  }
+}
+
+void RobotCollisionModel::BuildAcm() {
+  const int nb = static_cast<int>(bodies_.size());
+  acm_.assign(static_cast<std::size_t>(nb) * nb, AllowedReason::kChecked);
+  const auto set = [&](int a, int b, AllowedReason r) {
+    acm_[a * nb + b] = r;
+    acm_[b * nb + a] = r;
+  };
+  std::vector<bool> has_geometry(nb, false);
+  for (int b = 0; b < nb; ++b) has_geometry[b] = bodies_[b].sphere_end > bodies_[b].sphere_begin;
+  for (int a = 0; a < nb; ++a) {
+    acm_[a * nb + a] = AllowedReason::kSameBody;
+    for (int b = a + 1; b < nb; ++b) {
+      if (!has_geometry[a] || !has_geometry[b]) set(a, b, AllowedReason::kNoGeometry);
+      else if (bodies_[a].is_static && bodies_[b].is_static) set(a, b, AllowedReason::kBothStatic);
+    }
+  }
+  // Adjacent: a body and its parent, skipping parents without geometry.
+  for (int b = 1; b < nb; ++b) {
+    int p = bodies_[b].parent;
+    while (p > 0 && !has_geometry[p]) {
+      set(b, p, AllowedReason::kAdjacent);
+      p = bodies_[p].parent;
+    }
+    if (p >= 0 && acm_[b * nb + p] == AllowedReason::kChecked) set(b, p, AllowedReason::kAdjacent);
+  }
+  // Allowed link pairs: a body pair is allowed when all its geometry link pairs are, else masked.
+  const std::size_t nl = model_->links().size();
+  link_allowed_.assign(nl * nl, 0);
+  link_masked_.assign(static_cast<std::size_t>(nb) * nb, 0);
+  auto pairs = params_.allowed_links;
+  if (params_.robot_default_allowed)
+    for (const auto& p : RobotDefaultAllowedLinks(*model_)) pairs.push_back(p);
+  for (const auto& [la, lb] : pairs) {
+    const int a = model_->LinkIndex(la), b = model_->LinkIndex(lb);
+    link_allowed_[a * nl + b] = link_allowed_[b * nl + a] = 1;
+  }
+  std::vector<std::vector<int>> geometry_links(nb);
+  for (int l = 0; l < static_cast<int>(nl); ++l)
+    if (!model_->links()[l].collision.empty()) geometry_links[body_of_link_[l]].push_back(l);
+  for (int a = 0; a < nb; ++a)
+    for (int b = a + 1; b < nb; ++b) {
+      int total = 0, allowed_count = 0;
+      for (int la : geometry_links[a])
+        for (int lb : geometry_links[b]) {
+          ++total;
+          allowed_count += link_allowed_[la * nl + lb];
+        }
+      if (allowed_count == 0 || acm_[a * nb + b] != AllowedReason::kChecked) continue;
+      if (allowed_count == total) set(a, b, AllowedReason::kUser);
+      else link_masked_[a * nb + b] = link_masked_[b * nb + a] = 1;
+    }
+  // Default: pairs already touching at the home configuration.
+  std::vector<std::uint8_t> hits;
+  CollidingBodyPairs(HomeConfiguration(), &hits);
+  for (int a = 0; a < nb; ++a)
+    for (int b = a + 1; b < nb; ++b)
+      if (hits[a * nb + b] && acm_[a * nb + b] == AllowedReason::kChecked) set(a, b, AllowedReason::kDefault);
+  // Sampled: pairs (nearly) always in collision, and optionally pairs never in collision.
+  if (params_.acm_samples > 0) {
+    std::mt19937_64 rng(params_.acm_seed);
+    std::vector<int> counts(static_cast<std::size_t>(nb) * nb, 0);
+    VectorX q(num_joints());
+    for (int i = 0; i < params_.acm_samples; ++i) {
+      for (int k = 0; k < num_joints(); ++k) {
+        const Joint& j = model_->joints()[model_->movable_joints()[k]];
+        const double lo = std::isfinite(j.lower) ? j.lower : -std::numbers::pi;
+        const double hi = std::isfinite(j.upper) ? j.upper : std::numbers::pi;
+        q[k] = std::uniform_real_distribution<double>(lo, hi)(rng);
+      }
+      CollidingBodyPairs(q, &hits);
+      for (int a = 0; a < nb; ++a)
+        for (int b = a + 1; b < nb; ++b) counts[a * nb + b] += hits[a * nb + b];
+    }
+    const int always = static_cast<int>(std::ceil(params_.acm_always_fraction * params_.acm_samples));
+    for (int a = 0; a < nb; ++a)
+      for (int b = a + 1; b < nb; ++b) {
+        if (acm_[a * nb + b] != AllowedReason::kChecked) continue;
+        if (counts[a * nb + b] >= always) set(a, b, AllowedReason::kAlways);
+        else if (params_.acm_prune_never && counts[a * nb + b] == 0) set(a, b, AllowedReason::kNever);
+      }
+  }
+}
+
+std::vector<std::pair<int, int>> RobotCollisionModel::SelfCollisionsIgnoringAcm(const VectorX& q) const {
+  if (q.size() != num_joints()) Throw("SelfCollisionsIgnoringAcm: q has {} values, expected {}", q.size(), num_joints());
+  std::vector<RigidTransform> X_WB;
+  BodyPoses(q.data(), &X_WB);
+  std::vector<std::pair<int, int>> out;
+  const double pad = params_.self_padding;
+  for (std::size_t s = 0; s < spheres_.size(); ++s)
+    for (std::size_t t = s + 1; t < spheres_.size(); ++t) {
+      if (spheres_[s].body == spheres_[t].body) continue;
+      const Vector3 a = X_WB[spheres_[s].body] * spheres_[s].p_BS;
+      const Vector3 b = X_WB[spheres_[t].body] * spheres_[t].p_BS;
+      if (internal::SpheresHit(a, spheres_[s].radius + pad, b, spheres_[t].radius + pad)) {
+        std::pair<int, int> p{std::min(spheres_[s].link, spheres_[t].link), std::max(spheres_[s].link, spheres_[t].link)};
+        if (std::find(out.begin(), out.end(), p) == out.end()) out.push_back(p);
+      }
+    }
+  return out;
+}
+
+}  // namespace vsrrt

@@ -1,0 +1,176 @@
+#include "vsrrt/planning/moveit_io.h"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "vsrrt/common/error.h"
+#include "vsrrt/planning/test/planning_fixture.h"
+
+namespace vsrrt {
+namespace {
+
+constexpr const char* kScene = R"(
+name: little_shelf
+robot_state:
+  joint_state:
+    name: [left_s0, l_gripper_l_finger_joint]
+    position: [0.1, 0.02]
+allowed_collision_matrix:
+  entry_names: [left_hand, torso, no_such_link]
+  entry_values:
+    - [false, true, true]
+    - [true, false, false]
+    - [true, false, false]
+world:
+  collision_objects:
+    - id: can
+      header: {frame_id: world}
+      primitives:
+        - type: cylinder
+          dimensions: [0.14, 0.03]
+      primitive_poses:
+        - position: [1.0, 0.2, 0.1]
+          orientation: [0, 0, 0, 1]
+    - id: shelf
+      pose: {position: {x: 1.0, y: 0.0, z: 0.0}, orientation: {x: 0, y: 0, z: 0.7071067811865476, w: 0.7071067811865476}}
+      primitives:
+        - {type: box, dimensions: [1.2, 1.0, 0.04]}
+        - {type: sphere, dimensions: [0.05]}
+      primitive_poses:
+        - {position: [0.1, 0, 0.3], orientation: [0, 0, 0, 1]}
+        - {position: [0, 0, 0], orientation: [0, 0, 0, 1]}
+)";
+
+TEST(MoveItIo, ParsesPrimitivesAndComposesPoses) {
+  const MoveItScene scene = ParseMoveItScene(YAML::Load(kScene), "scene.yaml", 0.01);
+  EXPECT_EQ(scene.name, "little_shelf");
+  ASSERT_EQ(scene.obstacles.size(), 3u);
+  const CollisionObject& can = scene.obstacles[0];
+  EXPECT_EQ(can.name, "can");
+  EXPECT_EQ(can.type, ShapeType::kCylinder);
+  EXPECT_DOUBLE_EQ(can.size[0], 0.03);  // radius
+  EXPECT_DOUBLE_EQ(can.size[1], 0.14);  // length (MoveIt: [height, radius])
+  EXPECT_DOUBLE_EQ(can.padding, 0.01);
+  EXPECT_TRUE(can.X_WO.translation().isApprox(Vector3(1.0, 0.2, 0.1)));
+  const CollisionObject& board = scene.obstacles[1];
+  EXPECT_EQ(board.name, "shelf/0");
+  EXPECT_EQ(board.type, ShapeType::kBox);
+  // Object pose (yaw 90 deg at x = 1) composed with the primitive pose (0.1 along the object's x).
+  EXPECT_TRUE(board.X_WO.translation().isApprox(Vector3(1.0, 0.1, 0.3), 1e-12)) << ToString(board.X_WO);
+  EXPECT_NEAR(board.X_WO.linear()(1, 0), 1.0, 1e-12);
+  EXPECT_EQ(scene.obstacles[2].type, ShapeType::kSphere);
+  EXPECT_DOUBLE_EQ(scene.obstacles[2].size[0], 0.05);
+  EXPECT_DOUBLE_EQ(scene.robot_state.at("left_s0"), 0.1);
+  ASSERT_EQ(scene.allowed_collisions.size(), 2u);
+  const auto ours = AllowedLinksIn(scene, *test::Baxter());
+  ASSERT_EQ(ours.size(), 1u);
+  EXPECT_EQ(ours[0], (std::pair<std::string, std::string>{"left_hand", "torso"}));
+}
+
+TEST(MoveItIo, NotAPlanningSceneIsNamed) {
+  const auto expect_error = [](const std::string& yaml, const std::string& needle) {
+    try {
+      ParseMoveItScene(YAML::Load(yaml), "thing.yaml");
+      FAIL() << yaml;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("thing.yaml"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  expect_error("group_name: both_arms\ngoal_constraints: []", "not a MoveIt PlanningScene");
+  expect_error("[1, 2, 3]", "not a MoveIt PlanningScene");
+  expect_error("world: {collision_objects: [{id: c, primitives: [{type: cone, dimensions: [1, 1]}], "
+               "primitive_poses: [{position: [0, 0, 0]}]}]}",
+               "cone");
+  expect_error("world: {collision_objects: [{id: b, primitives: [{type: box, dimensions: [1, 1]}], "
+               "primitive_poses: [{position: [0, 0, 0]}]}]}",
+               "3 dimensions");
+  expect_error("world: {collision_objects: [{id: b, header: {frame_id: left_hand}, primitives: [{type: sphere, "
+               "dimensions: [1]}], primitive_poses: [{position: [0, 0, 0]}]}]}",
+               "left_hand");
+  expect_error("world: {collision_objects: [{id: m, meshes: [{vertices: []}]}]}", "meshes");
+  expect_error("world: {collision_objects: [{id: b, primitives: [{type: box, dimensions: [1, 1, 1]}], "
+               "primitive_poses: [{position: [0, x, 0]}]}]}",
+               "not a number");
+  EXPECT_THROW(LoadMoveItScene("/nonexistent/scene.yaml"), Error);
+}
+
+TEST(MoveItIo, RequestToPlanRequest) {
+  const MoveItRequest r = ParseMoveItRequest(YAML::Load(R"(
+group_name: left_arm
+planner_id: RRTConnectkConfigDefault
+allowed_planning_time: 5
+start_state:
+  joint_state:
+    name: [left_s1, l_gripper_l_finger_joint, virtual_joint_x]
+    position: [-0.5, 0.02, 1.0]
+goal_constraints:
+  - joint_constraints:
+      - {joint_name: left_s1, position: -0.3}
+      - {position: 0.8, joint_name: left_e1}
+)"),
+                                             "req.yaml");
+  EXPECT_EQ(r.group, "left_arm");
+  EXPECT_EQ(r.planner_id, "RRTConnectkConfigDefault");
+  EXPECT_DOUBLE_EQ(r.allowed_planning_time, 5);
+  EXPECT_EQ(r.num_goal_constraints, 1);
+  const RobotModel& robot = *test::Baxter();
+  std::vector<std::string> ignored;
+  const PlanRequest p = ToPlanRequest(r, robot, {{"left_s0", 0.2}}, &ignored);
+  EXPECT_DOUBLE_EQ(p.start[test::Q(robot, "left_s0")], 0.2);   // from the scene's robot state
+  EXPECT_DOUBLE_EQ(p.start[test::Q(robot, "left_s1")], -0.5);  // the request wins
+  EXPECT_DOUBLE_EQ(p.goal_joints.at("left_e1"), 0.8);
+  EXPECT_EQ(ignored, (std::vector<std::string>{"l_gripper_l_finger_joint", "virtual_joint_x"}));
+  EXPECT_THROW(ParseMoveItRequest(YAML::Load("world: {collision_objects: []}"), "req.yaml"), Error);
+  EXPECT_THROW(ParseMoveItRequest(YAML::Load("group_name: x\ngoal_constraints: [{position_constraints: []}]"), "r"),
+               Error);
+}
+
+// The three MotionBenchMaker problems (bookshelf, both arms) with RRT-Connect, as MoveIt would set them up:
+// the scene's ACM applies and the robot has no padding (MoveIt's default).
+TEST(MoveItIo, MotionBenchMakerBaxterProblems) {
+  const std::string dir = test::MbmDir();
+  if (dir.empty()) GTEST_SKIP() << "shared data folder " << VSRRT_SHARED_DATA_DIR << "/mbm-baxter is missing";
+  for (const std::string level : {"easy", "medium", "hard"}) {
+    const MoveItScene ms = LoadMoveItScene(dir + "/" + level + "_scene0007.yaml");
+    const MoveItRequest mr = LoadMoveItRequest(dir + "/" + level + "_request0007.yaml");
+    EXPECT_EQ(mr.group, "both_arms");
+    EXPECT_GE(ms.obstacles.size(), 10u);
+    CollisionModelParams cp;
+    cp.link_padding = 0;
+    cp.allowed_links = AllowedLinksIn(ms, *test::Baxter());
+    EXPECT_GT(cp.allowed_links.size(), 50u);
+    // Our primitive torso box is wider than Baxter's torso meshes where the upper arm passes in front of
+    // it: the easy and hard goals put left_upper_elbow_visual 3 cm / 1 mm into the box (FCL on the URDF
+    // primitives agrees), while MoveIt's real geometry has them free. Allow that pair for these problems.
+    cp.allowed_links.emplace_back("left_upper_elbow_visual", "torso");
+    cp.allowed_links.emplace_back("right_upper_elbow_visual", "torso");
+    PlanningScene scene(test::Baxter(), cp);
+    scene.SetObstacles(ms.obstacles);
+    std::vector<std::string> ignored;
+    const PlanRequest request = ToPlanRequest(mr, scene.robot(), ms.robot_state, &ignored);
+    ASSERT_TRUE(scene.IsCollisionFree(request.start)) << level << ": " << scene.CheckCollision(request.start).Describe();
+    PlannerParams params;
+    params.planner = mr.planner_id;
+    params.time_limit_s = level == "hard" ? 5 : 20;
+    params.range = 0.25;
+    params.motion_resolution_m = 0.03;
+    params.seed = 1;
+    const PlanResult result = Plan(scene, request, params);
+    std::printf("[ mbm %s ] %s, planning %.1f ms, %zu waypoints, %.2f rad\n", level.c_str(),
+                to_string(result.status).c_str(), 1e3 * result.planning_time_s, result.path.size(), result.path_length_rad);
+    if (level == "hard") {
+      // Not solved within minutes with our geometry (see docs/BENCHMARKS.md): only a clean outcome is asked.
+      EXPECT_TRUE(result.ok() || result.status == PlanStatus::kApproximateOnly) << result.message;
+      continue;
+    }
+    ASSERT_TRUE(result.ok()) << level << ": " << to_string(result.status) << ": " << result.message;
+    EXPECT_EQ(result.joints.size(), 14u);
+    for (std::size_t i = 1; i < result.path.size(); ++i)
+      ASSERT_TRUE(scene.IsMotionFree(result.path[i - 1], result.path[i], 0.03)) << level << " segment " << i;
+  }
+}
+
+}  // namespace
+}  // namespace vsrrt
