@@ -1,29 +1,34 @@
-// vsrrt plan: planning on its own. A MoveIt problem (`--moveit-scene S.yaml --moveit-request R.yaml`) or
-// obstacles from perception (`--obstacles obstacles.json` with --goal-pose / --goal-joints); the
-// `--scene F / --seed N` variant (obstacles and goal from the simulator's ground truth) is glue added
-// with the pipeline. Writes plan.json and trajectory.json into --out.
+// vsrrt plan: planning on its own. A scene (`--scene F` / `--seed N`: obstacles and goal from its ground
+// truth, path.png drawn over the pedestal camera's view), a MoveIt problem (`--moveit-scene S.yaml
+// --moveit-request R.yaml`) or obstacles from perception (`--obstacles obstacles.json` with --goal-pose /
+// --goal-joints). Writes plan.json and trajectory.json into --out.
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
 
 #include "apps/vsrrt/command.h"
+#include "apps/vsrrt/scene_obstacles.h"
+#include "apps/vsrrt/scene_options.h"
 #include "vsrrt/common/file_io.h"
 #include "vsrrt/planning/moveit_io.h"
 #include "vsrrt/planning/motion_planner.h"
 #include "vsrrt/planning/trajectory.h"
 #include "vsrrt/sim/scene.h"
+#include "vsrrt/sim/simulator.h"
 
 namespace vsrrt::app {
 namespace {
 
 struct PlanOptions {
-  std::string moveit_scene, moveit_request, obstacles, config, out;
+  std::string moveit_scene, moveit_request, obstacles, config, out, scene_file;
   std::string group, tip_link, planner, goal_pose, goal_joints, start;
   std::string urdf = "models/baxter/baxter.urdf";
   double time = -1, range = -1, padding = 0;
-  std::int64_t seed = 0;
+  std::optional<std::int64_t> seed;  ///< OMPL's seed; in scene mode also the seed the scene is drawn from.
   std::vector<std::string> allow;
 };
 
@@ -66,15 +71,50 @@ Pose ParsePose(const std::string& text) {
   return MakePose(Vector3(v[0], v[1], v[2]), Vector3(v[3], v[4], v[5]));
 }
 
+// The pedestal camera's RGB view of the scene (robot at the start) with the nominal FK of `tip_link`
+// along the densely sampled trajectory drawn as a polyline (yellow), the start (green disc) and the goal
+// pose's position (red cross). `trajectory` may be empty (planning failed): markers only.
+ImageU8 RenderPathImage(const Scene& scene, const RobotModel& model, const std::string& tip_link,
+                        const VectorX& start, const Pose& goal_X_WT, const Trajectory& trajectory, double rate_hz) {
+  Simulator sim(scene);
+  ImageU8 rgb = sim.RenderRgb(SimCamera::kDepth);
+  const CameraIntrinsics& K = sim.Intrinsics(SimCamera::kDepth);
+  const Pose X_CW = sim.TrueCameraPose(SimCamera::kDepth).inverse();
+  cv::Mat image(rgb.height, rgb.width, CV_8UC3, rgb.data.data());  // RGB order: colours below are (r, g, b).
+  const auto project = [&](const Vector3& p_W) -> std::optional<cv::Point2d> {
+    const auto uv = K.Project(X_CW * p_W);
+    if (!uv) return std::nullopt;
+    return cv::Point2d((*uv).x(), (*uv).y());
+  };
+  const auto to_px = [](const cv::Point2d& p) { return cv::Point(cvRound(p.x * 16), cvRound(p.y * 16)); };
+  if (!trajectory.empty()) {
+    std::optional<cv::Point2d> previous;
+    for (const TrajectoryPoint& sample : trajectory.Sample(rate_hz)) {
+      const auto p = project(model.LinkPose(sample.q, tip_link).translation());
+      if (p && previous) cv::line(image, to_px(*previous), to_px(*p), cv::Scalar(255, 220, 0), 2, cv::LINE_AA, 4);
+      previous = p;
+    }
+  }
+  if (const auto p = project(model.LinkPose(start, tip_link).translation()))
+    cv::circle(image, to_px(*p), 6 * 16, cv::Scalar(0, 200, 0), cv::FILLED, cv::LINE_AA, 4);
+  if (const auto p = project(goal_X_WT.translation()))
+    cv::drawMarker(image, cv::Point(cvRound(p->x), cvRound(p->y)), cv::Scalar(230, 0, 0), cv::MARKER_TILTED_CROSS, 16, 3,
+                   cv::LINE_AA);
+  return rgb;
+}
+
 int RunPlan(const PlanOptions& o) {
   // ---- Read and check everything first: bad input writes nothing ----
   const bool moveit = !o.moveit_scene.empty() || !o.moveit_request.empty();
   if (moveit && (o.moveit_scene.empty() || o.moveit_request.empty()))
     Throw("give both --moveit-scene and --moveit-request");
   if (moveit && !o.obstacles.empty()) Throw("give either the MoveIt files or --obstacles, not both");
-  if (!moveit && o.obstacles.empty())
-    Throw("give --moveit-scene S.yaml --moveit-request R.yaml, or --obstacles obstacles.json with a goal "
-          "(the --scene/--seed variant needs the pipeline glue)");
+  // Neither: the scene mode (the default scene, --scene F and/or --seed N).
+  const bool scene_mode = !moveit && o.obstacles.empty();
+  if (!scene_mode && !o.scene_file.empty()) Throw("--scene goes without --moveit-scene/--moveit-request/--obstacles");
+  if (scene_mode && (!o.goal_pose.empty() || !o.goal_joints.empty() || !o.start.empty()))
+    Throw("--goal-pose, --goal-joints and --start go with --obstacles (a scene brings its start and goal)");
+  if (o.seed && (*o.seed < 0 || *o.seed > 4294967294LL)) Throw("--seed: {} is outside [0, 4294967294]", *o.seed);
   YAML::Node loaded;
   if (!o.config.empty()) {
     loaded = LoadYamlFile(o.config);
@@ -103,7 +143,24 @@ int RunPlan(const PlanOptions& o) {
   std::vector<CollisionObject> obstacles;
   std::vector<std::string> ignored;
   nlohmann::json inputs;
-  if (moveit) {
+  Scene world;  // scene mode only
+  if (scene_mode) {
+    SceneOptions so;
+    so.scene_file = o.scene_file;
+    if (o.seed) so.seed = static_cast<std::uint64_t>(*o.seed);
+    world = ResolveScene(so);
+    obstacles = SceneObstacles(world, o.padding);
+    request.group = "left_arm";
+    request.tip_link = world.robot.arm_chain_tip;
+    request.start = model->PositionsFromMap(world.robot.initial_q);
+    request.goal_pose = world.goal_X_WC;
+    inputs = {{"scene", o.scene_file.empty() ? DefaultScenePath() : o.scene_file},
+              {"scene_name", world.name},
+              {"scene_source", world.source},
+              {"scene_seed", o.seed ? nlohmann::json(*o.seed) : nlohmann::json(nullptr)},
+              {"target", world.target},
+              {"goal_X_WC", ToJson(world.goal_X_WC)}};
+  } else if (moveit) {
     const MoveItScene ms = LoadMoveItScene(o.moveit_scene, o.padding);
     const MoveItRequest mr = LoadMoveItRequest(o.moveit_request);
     obstacles = ms.obstacles;
@@ -134,7 +191,7 @@ int RunPlan(const PlanOptions& o) {
   if (!o.planner.empty()) params.planner = o.planner;
   if (o.time > 0) params.time_limit_s = o.time;
   if (o.range >= 0) params.range = o.range;
-  params.seed = o.seed;
+  params.seed = o.seed.value_or(0);
 
   // ---- Plan, time, check ----
   PlanningScene scene(model, collision);
@@ -156,6 +213,13 @@ int RunPlan(const PlanOptions& o) {
   record["num_obstacles"] = obstacles.size();
   record["params"] = {{"planner", ToJson(params)}, {"collision", ToJson(collision)}, {"timing", ToJson(timing)},
                       {"obstacle_padding_m", o.padding}, {"urdf", o.urdf}};
+  // The picture is made before anything is written (a render failure leaves nothing behind).
+  ImageU8 path_image;
+  if (scene_mode) {
+    const std::string tip = request.tip_link.empty() ? MakePlanningGroup(*model, request.group).tip_link : request.tip_link;
+    path_image = RenderPathImage(world, *model, tip, request.start, *request.goal_pose, trajectory,
+                                 timing.control_rate_hz);
+  }
 
   // ---- Write ----
   MakeDirectories(o.out);
@@ -165,9 +229,11 @@ int RunPlan(const PlanOptions& o) {
     traj["joint_names"] = model->movable_joint_names();
     WriteJson(o.out + "/trajectory.json", traj);
   }
+  if (scene_mode) WritePng(o.out + "/path.png", path_image);
   fmt::print("{} {} ({}): {}, planning {:.2f} ms, simplify {:.2f} ms, {} waypoints, {:.3f} rad (raw {:.3f}), "
              "end effector {:.3f} m, duration {:.2f} s -> {}\n",
-             result.planner, result.group, moveit ? o.moveit_request : o.obstacles, to_string(result.status),
+             result.planner, result.group,
+             scene_mode ? fmt::format("scene {}", world.source) : moveit ? o.moveit_request : o.obstacles, to_string(result.status),
              1e3 * result.planning_time_s, 1e3 * result.simplify_time_s, result.path.size(), result.path_length_rad,
              result.raw_path_length_rad, result.ee_path_length_m, trajectory.duration(), o.out);
   if (!result.ok()) {
@@ -183,6 +249,9 @@ const int kRegistered = RegisterCommand({
     40,
     [](CLI::App& sub) -> std::function<int()> {
       auto o = std::make_shared<PlanOptions>();
+      sub.add_option("--scene", o->scene_file,
+                     "Scene file (YAML; default: the built-in tabletop): obstacles (table, objects) and goal from it")
+          ->check(CLI::ExistingFile);
       sub.add_option("--moveit-scene", o->moveit_scene, "MoveIt PlanningScene YAML (world.collision_objects)")
           ->check(CLI::ExistingFile);
       sub.add_option("--moveit-request", o->moveit_request, "MoveIt MotionPlanRequest YAML (start, joint goal, group)")
@@ -197,7 +266,9 @@ const int kRegistered = RegisterCommand({
       sub.add_option("--planner", o->planner,
                      "OMPL planner: RRT, RRTstar, RRTConnect, InformedRRTstar, BITstar, PRMstar, ... (default RRTConnect)");
       sub.add_option("--time", o->time, "Time limit [s] (default 1, or the MoveIt request's allowed_planning_time)");
-      sub.add_option("--seed", o->seed, "Seed of OMPL and IK (a run is reproducible from it)")->capture_default_str();
+      sub.add_option("--seed", o->seed,
+                     "Seed of OMPL and IK (default 0; a run is reproducible from it); in the scene mode also draws "
+                     "a random tabletop from it on top of --scene");
       sub.add_option("--range", o->range, "Tree planners' max extension [rad] (default: OMPL's)");
       sub.add_option("--padding", o->padding, "Padding added around every obstacle [m]")->capture_default_str();
       sub.add_option("--allow-collision", o->allow, "Allow a link pair: LINK_A,LINK_B (repeatable)");
@@ -206,9 +277,12 @@ const int kRegistered = RegisterCommand({
       sub.add_option("--urdf", o->urdf, "Robot URDF")->capture_default_str();
       sub.add_option("--out", o->out, "Output folder")->required();
       sub.footer(
+          "Modes: a scene (default; --scene F and/or --seed N), --moveit-scene with --moveit-request, or\n"
+          "--obstacles with --goal-pose or --goal-joints.\n"
           "Writes plan.json (status, message, planner, planning_time_s, simplify_time_s, path_length_rad,\n"
           "raw_path_length_rad, ee_path_length_m, waypoints, duration_s, parameters) and, on success,\n"
-          "trajectory.json (samples at the controller rate). Exit 1 when planning fails (plan.json says why),\n"
+          "trajectory.json (samples at the controller rate); in the scene mode also path.png (the hand camera's\n"
+          "path over the pedestal camera's view: start green, goal red). Exit 1 when planning fails (plan.json says why),\n"
           "2 on bad input (nothing written).");
       return [o] { return RunPlan(*o); };
     },

@@ -18,16 +18,47 @@
   <!-- ================= body ================= -->
   <!-- World frame W. No geometry. -->
   <link name="base"/>
-  <!-- Torso: one box 0.30 x 0.36 x 0.55 m from z = -0.05 to 0.50, between the shoulders. Inertia as the reference. -->
+  <!-- Torso: 0.30 x 0.36 x 0.55 m from z = -0.05 to 0.50, between the shoulders. Its front corners are
+       chamfered at 45 deg through the arm mounts (x + |y| <= 0.2443, the plane of the mount faces), as on
+       the real robot: the upper arms swung in front of the chest clear it. Collision = that prism as the
+       union of a 0.30 x 0.1886 m centre box, a 0.2143 x 0.36 m back box (x <= 0.0643) and two 45 deg
+       boxes filling the chamfer triangles exactly; visuals repeat them. Inertia as the reference. -->
   <link name="torso">
     <visual>
       <origin xyz="0 0 0.225" rpy="0 0 0"/>
-      <geometry><box size="0.3 0.36 0.55"/></geometry>
+      <geometry><box size="0.3 0.1886 0.55"/></geometry>
+      <material name="dark_grey"><color rgba="0.2 0.2 0.2 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="-0.04285 0 0.225" rpy="0 0 0"/>
+      <geometry><box size="0.2143 0.36 0.55"/></geometry>
+      <material name="dark_grey"><color rgba="0.2 0.2 0.2 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.08523 0.11523 0.225" rpy="0 0 0.785398"/>
+      <geometry><box size="0.062 0.122 0.55"/></geometry>
+      <material name="dark_grey"><color rgba="0.2 0.2 0.2 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.08523 -0.11523 0.225" rpy="0 0 -0.785398"/>
+      <geometry><box size="0.062 0.122 0.55"/></geometry>
       <material name="dark_grey"><color rgba="0.2 0.2 0.2 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0.225" rpy="0 0 0"/>
-      <geometry><box size="0.3 0.36 0.55"/></geometry>
+      <geometry><box size="0.3 0.1886 0.55"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="-0.04285 0 0.225" rpy="0 0 0"/>
+      <geometry><box size="0.2143 0.36 0.55"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.08523 0.11523 0.225" rpy="0 0 0.785398"/>
+      <geometry><box size="0.062 0.122 0.55"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.08523 -0.11523 0.225" rpy="0 0 -0.785398"/>
+      <geometry><box size="0.062 0.122 0.55"/></geometry>
     </collision>
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>

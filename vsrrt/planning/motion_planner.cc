@@ -152,8 +152,11 @@ const std::vector<std::pair<std::string, PlannerFactory>>& Factories() {
       {"InformedRRTstar", [](const auto& si) { return std::make_shared<og::InformedRRTstar>(si); }},
       {"SORRTstar", [](const auto& si) { return std::make_shared<og::SORRTstar>(si); }},
       {"RRTsharp", [](const auto& si) { return std::make_shared<og::RRTsharp>(si); }},
-      {"BITstar", [](const auto& si) { return std::make_shared<og::BITstar>(si); }},
-      {"ABITstar", [](const auto& si) { return std::make_shared<og::ABITstar>(si); }},
+      // BIT* / ABIT* without graph pruning: OMPL 1.5 can prune the goal vertex of the current solution when
+      // there are several goal states (our IK goals) and then crashes in bestPathFromGoalToStart()
+      // (ompl/ompl#949, fixed in 1.6 by ompl/ompl#1070).
+      {"BITstar", [](const auto& si) { auto p = std::make_shared<og::BITstar>(si); p->setPruning(false); return p; }},
+      {"ABITstar", [](const auto& si) { auto p = std::make_shared<og::ABITstar>(si); p->setPruning(false); return p; }},
       {"AITstar", [](const auto& si) { return std::make_shared<og::AITstar>(si); }},
       {"PRM", [](const auto& si) { return std::make_shared<og::PRM>(si); }},
       {"PRMstar", [](const auto& si) { return std::make_shared<og::PRMstar>(si); }},
