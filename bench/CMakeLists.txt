@@ -2,6 +2,6 @@
 foreach(stage robot sim perception planning servo)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}_bench.cc AND TARGET vsrrt_${stage})
     add_executable(${stage}_bench ${stage}_bench.cc)
-    target_link_libraries(${stage}_bench PRIVATE vsrrt_${stage} benchmark::benchmark)
+    target_link_libraries(${stage}_bench PRIVATE vsrrt_${stage} $<$<STREQUAL:${stage},perception>:vsrrt_sim> benchmark::benchmark)
   endif()
 endforeach()

@@ -5,6 +5,9 @@
 //   - "tabletop": a synthetic depth frame of the default scene (scenes/tabletop.yaml: table, five
 //     objects, Baxter at its neutral pose, pedestal camera, Kinect-like noise), segmented from the
 //     depth image with the self-filter; "TabletopArmsOverTable": the same with both arms over the table.
+//   - "SimulatedFrame": the simulator's own render of the default scene (MuJoCo, pedestal camera of
+//     scenes/tabletop.yaml), arms neutral, and "SimulatedFrameArmOverTable" with the left arm at the
+//     nominal IK of the goal (in view, over the table), scored against the simulator's truth.
 // Accuracy of both on the tabletop frame is reported as counters (objects matched at IoU >= 0.5,
 // mean IoU, object points covered), so "faster" is checked at "same accuracy".
 // Run pinned to one core: scripts/run-benchmarks.sh, or taskset -c 0 build/bench/perception_bench.
@@ -16,13 +19,17 @@
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 
+#include "vsrrt/common/error.h"
 #include "vsrrt/common/file_io.h"
 #include "vsrrt/perception/pcd_io.h"
 #include "vsrrt/perception/pcl_reference.h"
 #include "vsrrt/perception/segmentation_metrics.h"
 #include "vsrrt/perception/segmenter.h"
 #include "vsrrt/perception/synthetic_scene.h"
+#include "vsrrt/robot/inverse_kinematics.h"
+#include "vsrrt/robot/kinematic_chain.h"
 #include "vsrrt/robot/robot_model.h"
+#include "vsrrt/sim/simulator.h"
 
 namespace vsrrt {
 namespace {
@@ -211,6 +218,127 @@ void BM_PclBaseline_Tabletop(benchmark::State& state) {
   state.counters["cluster_ms"] = r.cluster_ms;
 }
 BENCHMARK(BM_PclBaseline_Tabletop)->Unit(benchmark::kMillisecond);
+
+// A frame rendered by the simulator (default scene), its truth labelled by the nearest true surface
+// (the table slab, the objects, the TRUE robot's shapes), as vsrrt/pipeline/perception_simulation
+// does (the benchmark links sim and perception only, so the few lines are repeated here).
+struct SimulatedFrame {
+  RobotModel nominal;
+  VectorX q;
+  CameraIntrinsics intrinsics;
+  Pose X_WC;
+  ImageF depth;
+  PointCloud cloud_W;
+  SegmentationGroundTruth truth;
+};
+
+SimulatedFrame MakeSimulatedFrame(bool arm_over_table) {
+  const Scene scene = LoadScene(DefaultScenePath());
+  Simulator sim(scene);
+  if (arm_over_table) {
+    const KinematicChain chain(sim.nominal_robot(), scene.robot.arm_chain_base, scene.robot.arm_chain_tip);
+    const VectorX q0 = sim.JointPositions();
+    const IkResult ik = SolveIk(chain, scene.goal_X_WC, chain.FromModelPositions(q0));
+    if (!ik.ok()) throw Error("perception_bench: the default scene's goal is out of reach of the nominal IK");
+    VectorX q = q0;
+    for (int i = 0; i < chain.num_joints(); ++i) q[chain.movable_indices()[i]] = ik.q[i];
+    sim.SetJointPositions(q);
+  }
+  SimulatedFrame f{sim.nominal_robot(), sim.JointPositions(), sim.Intrinsics(SimCamera::kDepth),
+                   sim.ReportedCameraPose(SimCamera::kDepth), sim.RenderDepth(SimCamera::kDepth), {}, {}};
+  f.cloud_W = PointCloudFromDepth(f.depth, f.intrinsics, sim.TrueCameraPose(SimCamera::kDepth));
+  SyntheticScene truth;
+  const ObjectTruth table = sim.Table();
+  truth.AddTable(table.X_WO.translation(), table.size, scene.table.leg_height);
+  for (const ObjectTruth& o : sim.Objects()) {
+    if (o.shape == ObjectShape::kCylinder)
+      truth.AddCylinder(o.name, o.size.x(), o.size.z(), o.X_WO);
+    else
+      truth.AddBox(o.name, o.size, o.X_WO);
+  }
+  truth.AddRobot(sim.true_robot(), f.q);
+  f.truth = GroundTruthForCloud(truth, f.cloud_W);
+  return f;
+}
+
+const SimulatedFrame& GetSimulatedFrame(bool arm_over_table) {
+  static const SimulatedFrame neutral = MakeSimulatedFrame(false);
+  static const SimulatedFrame over = MakeSimulatedFrame(true);
+  return arm_over_table ? over : neutral;
+}
+
+void AddMetricCounters(benchmark::State& state, const SegmentationMetrics& m) {
+  state.counters["objects_matched"] = m.objects_matched;
+  state.counters["objects_visible"] = m.objects_total;
+  state.counters["mean_iou"] = m.mean_iou;
+  state.counters["covered"] = m.object_points_covered;
+  state.counters["arm_points_left"] = m.arm_points_left;
+}
+
+void RunShippedSimulated(benchmark::State& state, bool arm_over_table) {
+  const SimulatedFrame& f = GetSimulatedFrame(arm_over_table);
+  Segmenter segmenter;
+  SegmentationResult r;
+  StepTimes sum;
+  int frames = 0;
+  for (auto _ : state) {
+    r = segmenter.SegmentDepth(f.depth, f.intrinsics, f.X_WC, &f.nominal, &f.q);
+    benchmark::DoNotOptimize(r.obstacles.data());
+    Accumulate(&sum, r.times);
+    ++frames;
+  }
+  AddStepCounters(state, sum, frames);
+  AddMetricCounters(state, ScoreSegmentation(f.cloud_W, r, f.truth));
+  state.counters["clusters"] = double(r.objects.size());
+  state.counters["robot_points"] = r.num_robot;
+}
+
+void BM_Shipped_SimulatedFrame(benchmark::State& state) { RunShippedSimulated(state, false); }
+BENCHMARK(BM_Shipped_SimulatedFrame)->Unit(benchmark::kMillisecond);
+
+void BM_Shipped_SimulatedFrameArmOverTable(benchmark::State& state) { RunShippedSimulated(state, true); }
+BENCHMARK(BM_Shipped_SimulatedFrameArmOverTable)->Unit(benchmark::kMillisecond);
+
+// The baseline has no self-filter: the neutral frame (arms out of view) only.
+void BM_PclBaseline_SimulatedFrame(benchmark::State& state) {
+  const SimulatedFrame& f = GetSimulatedFrame(false);
+  PclBaselinePipeline baseline(BaselineFor(SegmentationParams{}));
+  baseline.SetInput(PointCloudFromDepth(f.depth, f.intrinsics, f.X_WC));
+  PclBaselineResult r;
+  for (auto _ : state) {
+    r = baseline.Run();
+    benchmark::DoNotOptimize(r.objects.data());
+  }
+  // IoU of its fitted boxes against the true objects visible in the frame (>= 50 points).
+  std::vector<int> visible(f.truth.objects.size(), 0);
+  std::vector<int> object_points;
+  for (std::size_t i = 0; i < f.cloud_W.size(); ++i)
+    if (const int k = f.truth.point_truth[i]; k >= 0 && IsFinitePoint(f.cloud_W.points[i])) {
+      ++visible[k];
+      object_points.push_back(int(i));
+    }
+  int total = 0, matched = 0;
+  double sum_iou = 0;
+  for (std::size_t k = 0; k < f.truth.objects.size(); ++k) {
+    if (visible[k] < 50) continue;
+    double best = 0;
+    for (const auto& o : r.objects) best = std::max(best, ObjectIoU(f.truth.objects[k], o.oriented));
+    ++total;
+    matched += best >= 0.5;
+    sum_iou += best;
+  }
+  std::vector<OrientedBox> boxes;
+  for (const auto& o : r.objects) boxes.push_back(o.oriented_padded);
+  state.counters["objects_matched"] = matched;
+  state.counters["objects_visible"] = total;
+  state.counters["mean_iou"] = total > 0 ? sum_iou / total : 0;
+  state.counters["covered"] = FractionInsideBoxes(f.cloud_W.points, object_points, boxes);
+  state.counters["clusters"] = double(r.objects.size());
+  state.counters["voxel_ms"] = r.voxel_ms;
+  state.counters["plane_ms"] = r.plane_ms;
+  state.counters["cluster_ms"] = r.cluster_ms;
+}
+BENCHMARK(BM_PclBaseline_SimulatedFrame)->Unit(benchmark::kMillisecond);
 
 void BM_Shipped_Mug(benchmark::State& state) {
   const PointCloud* mug = GetMug();

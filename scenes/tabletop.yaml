@@ -32,8 +32,10 @@ depth_camera:            # the pedestal RGB-D camera (Kinect-like), across the t
   width: 640
   height: 480
   hfov_deg: 58
-  position: [1.85, 0.0, 0.55]
-  look_at: [0.75, 0.05, -0.19]
+  # 1.88 m above the floor, looking down at ~50 deg: from lower (0.55 m, ~34 deg) tall objects hid the
+  # ones behind them (7 of 50 seeded scenes had an object seen as a sliver; docs/EXPERIMENTS.md Fig. 6).
+  position: [1.75, 0.0, 0.95]
+  look_at: [0.80, 0.0, -0.19]
   z_near: 0.3
   z_far: 4.0
   noise: {enabled: false, sigma_base_mm: 0.5, sigma_quadratic_mm: 1.5, dropout: 0.0, seed: 0}

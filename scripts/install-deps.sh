@@ -17,6 +17,8 @@ packages=(
   libpcl-dev libompl-dev libvisp-dev libopencv-dev libopencv-contrib-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # helper scripts (scripts/*.sh read the JSON outputs)
+  jq
 )
 
 missing=()

@@ -1,6 +1,6 @@
 // vsrrt segment: perception on its own. `--cloud FILE.pcd` segments a recorded cloud; the
-// `--scene/--seed` variant (render the pedestal camera in simulation, segment, score) comes with the
-// simulator glue.
+// `--scene/--seed` variant renders the pedestal camera in simulation, segments the view (nominal
+// self-filter, reported camera pose) and scores it against the simulator's ground truth.
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -8,11 +8,14 @@
 #include <fmt/format.h>
 
 #include "apps/vsrrt/command.h"
+#include "apps/vsrrt/scene_options.h"
 #include "vsrrt/common/file_io.h"
 #include "vsrrt/perception/pcd_io.h"
 #include "vsrrt/perception/segmentation_drawing.h"
 #include "vsrrt/perception/segmentation_metrics.h"
 #include "vsrrt/perception/segmenter.h"
+#include "vsrrt/pipeline/perception_simulation.h"
+#include "vsrrt/sim/simulator.h"
 
 namespace vsrrt::app {
 namespace {
@@ -20,7 +23,8 @@ namespace {
 struct SegmentOptions {
   std::string cloud;
   std::string config;
-  std::string out;
+  SceneOptions scene;           ///< --scene, --seed and --out (shared by both variants).
+  bool arm_over_table = false;  ///< Simulation: the left arm at the nominal IK of the goal, in view.
 };
 
 // Writes a segmentation's outputs into `out` (created): obstacles.json, segmentation.json (with the
@@ -28,7 +32,7 @@ struct SegmentOptions {
 void WriteSegmentationOutputs(const std::string& out, const std::string& source, const std::string& frame,
                               const PointCloud& cloud, const SegmentationResult& result,
                               const SegmentationParams& params, const std::optional<DrawingCamera>& camera,
-                              const SegmentationMetrics* metrics) {
+                              const nlohmann::json* metrics) {
   MakeDirectories(out);
   nlohmann::json obstacles = ObstaclesToJson(result.obstacles, frame);
   obstacles["status"] = to_string(result.status);
@@ -43,7 +47,7 @@ void WriteSegmentationOutputs(const std::string& out, const std::string& source,
   WriteJson(out + "/segmentation.json", record);
   WritePng(out + "/segmentation.png", DrawSegmentation(cloud, result, camera));
   if (metrics) {
-    nlohmann::json m = metrics->ToJson();
+    nlohmann::json m = *metrics;
     m["source"] = source;
     WriteJson(out + "/metrics.json", m);
   }
@@ -60,15 +64,58 @@ int RunSegmentCloud(const SegmentOptions& options) {
   // mOSD-style labels are ground truth: table 1-9, objects >= 20.
   std::optional<SegmentationMetrics> metrics;
   if (cloud.has_labels()) metrics = ScoreSegmentation(cloud, result, GroundTruthFromMosdLabels(cloud.labels));
-  WriteSegmentationOutputs(options.out, options.cloud, params.preset == "camera" ? "camera" : "cloud", cloud, result,
-                           params, std::nullopt, metrics ? &*metrics : nullptr);
+  const nlohmann::json metrics_json = metrics ? metrics->ToJson() : nlohmann::json();
+  const std::string& out = options.scene.out;
+  WriteSegmentationOutputs(out, options.cloud, params.preset == "camera" ? "camera" : "cloud", cloud, result, params,
+                           std::nullopt, metrics ? &metrics_json : nullptr);
 
   fmt::print("{}: {} ({} points, {} finite), table {} inliers, {} objects, {:.1f} ms -> {}\n", options.cloud,
              to_string(result.status), result.num_points, result.num_finite, result.table_inliers,
-             result.objects.size(), result.times.total_ms, options.out);
+             result.objects.size(), result.times.total_ms, out);
   if (metrics)
     fmt::print("  vs. labels: table precision {:.4f} recall {:.4f}, object points covered {:.4f}\n",
                metrics->table_precision, metrics->table_recall, metrics->object_points_covered);
+  if (!result.ok()) {
+    fmt::print(stderr, "vsrrt segment: {}: {}\n", to_string(result.status), result.message);
+    return kExitFailure;
+  }
+  return kExitOk;
+}
+
+int RunSegmentSimulation(const SegmentOptions& options) {
+  // Everything that can be wrong with the input is checked before anything is written.
+  const SegmentationParams params = options.config.empty() ? SegmentationParams{} : LoadSegmentationParams(options.config);
+  const Scene scene = ResolveScene(options.scene);
+  Simulator sim(scene);
+  if (options.arm_over_table) {
+    const std::optional<VectorX> q = ArmOverTablePositions(sim);
+    if (!q)
+      Throw("--arm-over-table: the nominal model's IK finds no solution for the goal {} of scene '{}' ({})",
+            ToString(scene.goal_X_WC), scene.name, scene.source);
+    sim.SetJointPositions(*q);
+  }
+  Segmenter segmenter(params);
+  const PerceptionSimulationResult r = SegmentInSimulation(sim, segmenter);
+  const SegmentationResult& result = r.segmentation;
+  const SegmentationMetrics& m = r.metrics;
+
+  const std::string source = scene.source.empty() ? scene.name : scene.source;
+  nlohmann::json metrics = r.MetricsJson();
+  metrics["scene"] = scene.name;
+  metrics["seed"] = options.scene.seed ? nlohmann::json(*options.scene.seed) : nlohmann::json(nullptr);
+  metrics["arm_pose"] = options.arm_over_table ? "over_table" : "initial";
+  metrics["status"] = to_string(result.status);
+  WriteSegmentationOutputs(options.scene.out, source, "world", r.cloud, result, params,
+                           DrawingCamera{r.intrinsics, r.X_WC_reported}, &metrics);
+
+  fmt::print("{} ({} arm): {}, table {} inliers, {} objects, {:.1f} ms -> {}\n", source,
+             options.arm_over_table ? "over the table" : "initial", to_string(result.status), result.table_inliers,
+             result.objects.size(), result.times.total_ms, options.scene.out);
+  fmt::print(
+      "  vs. truth: {}/{} objects matched ({} hidden), mean IoU {:.3f}, object points covered {:.4f},\n"
+      "  arm points left {:.4f}, table normal {:.3f} deg, height {:.2f} mm, obstacles on the robot {}\n",
+      m.objects_matched, m.objects_total, m.objects_hidden, m.mean_iou, m.object_points_covered, m.arm_points_left,
+      m.table_normal_error_deg, m.table_height_error_mm, r.obstacles_on_robot);
   if (!result.ok()) {
     fmt::print(stderr, "vsrrt segment: {}: {}\n", to_string(result.status), result.message);
     return kExitFailure;
@@ -86,16 +133,31 @@ const int kRegistered = RegisterCommand({
           ->check(CLI::ExistingFile);
       sub.add_option("--config", options->config,
                      "Segmentation parameters (YAML, see vsrrt/perception/segmentation_params.h and "
-                     "vsrrt/perception/config/); default with --cloud: the camera-frame preset");
-      sub.add_option("--out", options->out, "Output folder")->required();
+                     "vsrrt/perception/config/); default: the camera-frame preset with --cloud, the world "
+                     "defaults in simulation");
+      AddSceneOptions(sub, &options->scene, /*out_required=*/true);
+      sub.add_flag("--arm-over-table", options->arm_over_table,
+                   "Simulation: put the left arm at the nominal IK solution of the scene's goal (over the "
+                   "table, in the pedestal camera's view) so the self-filter has work to do");
       sub.footer(
+          "Two variants. --cloud FILE.pcd segments a recorded cloud. Without --cloud the scene\n"
+          "(--scene, --seed) is simulated: the pedestal camera's depth image is segmented with the\n"
+          "reported camera pose and the nominal model's self-filter, and scored against ground truth.\n"
           "Writes obstacles.json (replace-all box obstacles: the table, then one per object),\n"
           "segmentation.json (status, plane, boxes, per-step times, parameters), segmentation.png\n"
-          "(points coloured by cluster, boxes drawn) and, when the PCD has a 'label' field (mOSD\n"
-          "ground truth), metrics.json. Exit 1 when no table plane was found (outputs say why).");
+          "(points coloured by cluster, boxes drawn) and metrics.json (simulation, or a PCD with a\n"
+          "'label' field = mOSD ground truth): objects_total / objects_hidden / objects_matched (3D IoU\n"
+          ">= 0.5), mean_iou, object_points_covered, arm_points_left, table_normal_error_deg,\n"
+          "table_height_error_mm, obstacles_on_robot, time_ms per step. Exit 1 when no table plane\n"
+          "was found (outputs say why), 2 on bad input (nothing written).");
       return [options] {
-        if (options->cloud.empty()) Throw("give --cloud FILE.pcd (the --scene/--seed variant needs the simulator glue)");
-        return RunSegmentCloud(*options);
+        if (!options->cloud.empty()) {
+          if (!options->scene.scene_file.empty() || options->scene.seed || options->arm_over_table)
+            Throw("--cloud {} cannot be combined with --scene, --seed or --arm-over-table (those simulate a view)",
+                  options->cloud);
+          return RunSegmentCloud(*options);
+        }
+        return RunSegmentSimulation(*options);
       };
     },
 });

@@ -129,12 +129,13 @@ SegmentationParams SegmentationParams::FromYaml(const YAML::Node& node, const st
 
   const YAML::Node self = node["self_filter"];
   const std::string self_ctx = context + ": self_filter";
-  CheckKeys(self, {"enabled", "arms", "radius_from_model", "radius", "link_radius", "padding", "tip_extension"}, self_ctx);
+  CheckKeys(self, {"enabled", "arms", "radius_from_model", "radius", "link_radius", "padding", "tip_extension", "hand_link_capsules"}, self_ctx);
   Read(self, "enabled", self_ctx, &p.self_filter.enabled);
   Read(self, "radius_from_model", self_ctx, &p.self_filter.radius_from_model);
   Read(self, "radius", self_ctx, &p.self_filter.radius);
   Read(self, "padding", self_ctx, &p.self_filter.padding);
   Read(self, "tip_extension", self_ctx, &p.self_filter.tip_extension);
+  Read(self, "hand_link_capsules", self_ctx, &p.self_filter.hand_link_capsules);
   if (self && self["arms"]) {
     const YAML::Node arms = self["arms"];
     if (!arms.IsSequence()) Throw("{}: field 'arms' must be a list of {{base_link, tip_link}}", self_ctx);
@@ -249,7 +250,8 @@ nlohmann::json SegmentationParams::ToJson() const {
         {"radius", self_filter.radius},
         {"link_radius", self_filter.link_radius},
         {"padding", self_filter.padding},
-        {"tip_extension", self_filter.tip_extension}}},
+        {"tip_extension", self_filter.tip_extension},
+        {"hand_link_capsules", self_filter.hand_link_capsules}}},
       {"cluster",
        {{"method", to_string(cluster.method)},
         {"tolerance", cluster.tolerance},

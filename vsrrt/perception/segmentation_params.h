@@ -71,8 +71,14 @@ struct SelfFilterParams {
   bool radius_from_model = true;
   double radius = 0.07;                        ///< [m] fallback radius.
   std::map<std::string, double> link_radius;   ///< Per-link radius [m], overriding the two above.
-  double padding = 0.03;                       ///< Added to every radius [m].
+  /// Added to every radius [m]: covers the nominal model's error (in simulation the true hand's
+  /// surface is up to 5.6 cm from the nominal one at a finger tip, seeds 0-49) with the capsules' slack.
+  double padding = 0.05;
   double tip_extension = 0.0;                  ///< Extends the last segment beyond the tip link origin [m].
+  /// true (with radius_from_model): the hand below the tip link (gripper base, each finger) gets one
+  /// capsule per link, fitted along its shapes' principal axis, instead of one capsule over the whole
+  /// subtree, whose radius (the open fingers' span) would reach far past the finger tips.
+  bool hand_link_capsules = true;
 };
 
 /// How clusters are found.

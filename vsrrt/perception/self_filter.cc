@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Eigenvalues>
+
 #include "vsrrt/common/error.h"
 #include "vsrrt/robot/robot_model.h"
 
@@ -46,6 +48,36 @@ void AttachedLinks(const RobotModel& model, int link, const std::vector<bool>& o
     out->push_back(joint.child_link);
     AttachedLinks(model, joint.child_link, on_chain, all, out);
   }
+}
+
+// Radius covering every sample (points plus their own radius) around the capsule's segment.
+double CoveringRadius(const Capsule& c, const std::vector<std::pair<Vector3, double>>& samples) {
+  double radius = 0;
+  for (const auto& [p, r] : samples) radius = std::max(radius, c.SegmentDistance(p) + r);
+  return radius;
+}
+
+// A capsule along the principal axis of the samples (the longest direction of a link's shapes),
+// spanning their extent along it, with the radius that covers them all.
+Capsule FitCapsule(const std::vector<std::pair<Vector3, double>>& samples, const std::string& link) {
+  Capsule c;
+  c.link = link;
+  Vector3 mean = Vector3::Zero();
+  for (const auto& [p, r] : samples) mean += p;
+  mean /= double(samples.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& [p, r] : samples) cov += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  const Vector3 axis = eig.eigenvectors().col(2);  // largest eigenvalue last
+  double lo = 0, hi = 0;
+  for (const auto& [p, r] : samples) {
+    lo = std::min(lo, (p - mean).dot(axis));
+    hi = std::max(hi, (p - mean).dot(axis));
+  }
+  c.p0 = mean + lo * axis;
+  c.p1 = mean + hi * axis;
+  c.radius = CoveringRadius(c, samples);
+  return c;
 }
 
 }  // namespace
@@ -96,8 +128,10 @@ std::vector<Capsule> ArmCapsules(const RobotModel& model, const VectorX& q, cons
     for (std::size_t k = first; k < chain.size(); ++k) {
       const int link = chain[k];
       const bool is_tip = k + 1 == chain.size();
+      // The hand (the tip's subtree: gripper, fingers) gets its own capsules when fitted per link.
+      const bool hand_per_link = is_tip && params.hand_link_capsules && params.radius_from_model;
       std::vector<int> covered{link};
-      AttachedLinks(model, link, on_chain, is_tip, &covered);
+      if (!hand_per_link) AttachedLinks(model, link, on_chain, is_tip, &covered);
       std::vector<std::pair<Vector3, double>> samples;
       for (int l : covered)
         for (const Shape& s : model.links()[l].collision) ShapeSamples(s, X_WL[l], &samples);
@@ -107,6 +141,16 @@ std::vector<Capsule> ArmCapsules(const RobotModel& model, const VectorX& q, cons
       c.p0 = X_WL[link].translation();
       if (!is_tip) {
         c.p1 = X_WL[chain[k + 1]].translation();
+        // Shapes fixed to the link can run past the next joint (Baxter's upper arm and forearm
+        // cylinders hang on the short s1 -> e0 and e1 -> w0 links): lengthen the segment along its
+        // own direction over them, so the radius stays the arm's, not the length of the overhang.
+        const double length = (c.p1 - c.p0).norm();
+        if (params.radius_from_model && length > 1e-9) {
+          const Vector3 dir = (c.p1 - c.p0) / length;
+          double reach = length;
+          for (const auto& [p, r] : samples) reach = std::max(reach, (p - c.p0).dot(dir));
+          c.p1 = c.p0 + dir * reach;
+        }
       } else {
         // Along the tip's z axis over its shapes, then the extension.
         const Vector3 z = X_WL[link].linear().col(2);
@@ -115,13 +159,23 @@ std::vector<Capsule> ArmCapsules(const RobotModel& model, const VectorX& q, cons
         c.p1 = c.p0 + z * (reach + params.tip_extension);
       }
       double radius = params.radius;
-      if (params.radius_from_model && !samples.empty()) {
-        radius = 0;
-        for (const auto& [p, r] : samples) radius = std::max(radius, c.SegmentDistance(p) + r);
-      }
+      if (params.radius_from_model && !samples.empty()) radius = CoveringRadius(c, samples);
       if (auto it = params.link_radius.find(c.link); it != params.link_radius.end()) radius = it->second;
       c.radius = radius;
       capsules.push_back(c);
+
+      if (hand_per_link) {
+        std::vector<int> hand;
+        AttachedLinks(model, link, on_chain, /*all=*/true, &hand);
+        for (int l : hand) {
+          std::vector<std::pair<Vector3, double>> own;
+          for (const Shape& s : model.links()[l].collision) ShapeSamples(s, X_WL[l], &own);
+          if (own.empty()) continue;
+          Capsule h = FitCapsule(own, model.links()[l].name);
+          if (auto it = params.link_radius.find(h.link); it != params.link_radius.end()) h.radius = it->second;
+          capsules.push_back(h);
+        }
+      }
     }
   }
   return capsules;

@@ -27,9 +27,13 @@ struct Capsule {
 /// Capsules for every arm of `params` at joint positions `q` of the nominal `model`, in the model's
 /// root frame (= world): one per link on the chain from the child of its first movable joint on
 /// (the torso and arm mount before it are body, not arm), from the link's origin to the next
-/// link's origin (the tip's runs along its z axis over its shapes, plus tip_extension). Radius: the
+/// link's origin, lengthened along itself over the link's shapes when radius_from_model (the tip's
+/// runs along its z axis over its shapes, plus tip_extension). Radius: the
 /// link's collision shapes (and those of links fixed to it off the chain; the tip's whole subtree)
-/// when radius_from_model, else params.radius; link_radius overrides. Padding is NOT included.
+/// when radius_from_model, else params.radius; link_radius overrides. With hand_link_capsules (and
+/// radius_from_model) the tip covers its own shapes only and every link of its subtree with shapes
+/// (gripper base, fingers) gets a capsule along the principal axis of its shapes, right after the
+/// tip's. Padding is NOT included.
 /// @throws vsrrt::Error when q.size() differs from the model's movable joints, q is not finite, or a
 /// base/tip link is unknown or the tip is not below the base.
 std::vector<Capsule> ArmCapsules(const RobotModel& model, const VectorX& q, const SelfFilterParams& params);

@@ -57,7 +57,8 @@ struct SyntheticCamera {
   double sigma_base = 0, sigma_quadratic = 0;  ///< [m], [1/m]
   double dropout = 0;             ///< Fraction of pixels set to NaN.
   std::uint64_t seed = 0;
-  /// The pedestal camera of scenes/tabletop.yaml: at (1.85, 0, 0.55) looking at (0.75, 0.05, -0.19).
+  /// An oblique pedestal view of the default tabletop: at (1.85, 0, 0.55) looking at (0.75, 0.05, -0.19),
+  /// lower than scenes/tabletop.yaml's camera (1.75, 0, 0.95), so objects hide each other more (the can).
   static SyntheticCamera DefaultPedestal();
 };
 

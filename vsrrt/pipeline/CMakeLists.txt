@@ -18,3 +18,7 @@ vsrrt_add_test(pipeline_test
   SOURCES test/robot_pixels_test.cc test/servo_simulation_test.cc test/servo_figures_test.cc
   LIBS vsrrt_pipeline)
 
+# Perception in simulation: render the pedestal camera, segment (nominal self-filter), score vs. truth.
+target_sources(vsrrt_pipeline PRIVATE perception_simulation.cc)
+target_link_libraries(vsrrt_pipeline PUBLIC vsrrt_perception)
+vsrrt_add_test(pipeline_perception_test SOURCES test/perception_simulation_test.cc LIBS vsrrt_pipeline)

@@ -27,8 +27,9 @@ self_filter:                # capsules around the arms (nominal model, current j
   arms: [{base_link: base, tip_link: left_hand}, {base_link: base, tip_link: right_hand}]
   radius_from_model: true   # each capsule covers its link's collision shapes
   radius: 0.07              # used for links without shapes
-  padding: 0.03
+  padding: 0.05             # covers the nominal model's error at the hand (up to ~5.6 cm in simulation)
   tip_extension: 0.0
+  hand_link_capsules: true  # gripper base and fingers: one capsule each (not one over the whole hand)
 cluster:                    # Euclidean clustering
   method: auto              # auto | organized (image-space neighbours) | kdtree (PCL, k-d tree)
   tolerance: 0.02

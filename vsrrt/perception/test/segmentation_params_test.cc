@@ -31,7 +31,7 @@ TEST(SegmentationParamsTest, YamlOverridesFieldsOfThePreset) {
 preset: camera
 plane: {method: pcl, distance_threshold: 0.02, expected_normal: [0, -1, -1], seed: 42}
 cluster: {method: kdtree, tolerance: 0.03, min_size: 10}
-self_filter: {arms: [{base_link: base, tip_link: left_wrist}], link_radius: {left_wrist: 0.1}}
+self_filter: {arms: [{base_link: base, tip_link: left_wrist}], link_radius: {left_wrist: 0.1}, hand_link_capsules: false}
 box: {obstacle: axis_aligned, padding: 0.0}
 )"), "test.yaml");
   EXPECT_EQ(p.preset, "camera");
@@ -45,6 +45,7 @@ box: {obstacle: axis_aligned, padding: 0.0}
   ASSERT_EQ(p.self_filter.arms.size(), 1u);
   EXPECT_EQ(p.self_filter.arms[0].tip_link, "left_wrist");
   EXPECT_DOUBLE_EQ(p.self_filter.link_radius.at("left_wrist"), 0.1);
+  EXPECT_FALSE(p.self_filter.hand_link_capsules);
   EXPECT_EQ(p.box.obstacle, ObstacleBoxType::kAxisAligned);
 }
 
@@ -53,6 +54,7 @@ TEST(SegmentationParamsTest, JsonRecordReadsBackAsTheSameParameters) {
   p.plane.seed = 7;
   p.cluster.tolerance = 0.015;
   p.self_filter.link_radius["left_hand"] = 0.05;
+  p.self_filter.hand_link_capsules = false;
   const nlohmann::json record = p.ToJson();
   // JSON is YAML: the run record is itself a parameter file.
   const SegmentationParams q = SegmentationParams::FromYaml(YAML::Load(record.dump()), "record.json");

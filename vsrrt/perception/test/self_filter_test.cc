@@ -1,5 +1,6 @@
 #include "vsrrt/perception/self_filter.h"
 
+#include <algorithm>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -77,6 +78,49 @@ TEST(SelfFilterTest, ArmCapsulesCoverEveryArmCollisionShape) {
     }
     EXPECT_GT(checked, 2000);
   }
+}
+
+// How far [m] the capsules reach along the hand's z axis beyond the hand link's origin.
+double ReachAlongHand(const std::vector<Capsule>& capsules, const Pose& X_WH) {
+  const Vector3 z = X_WH.linear().col(2);
+  double reach = 0;
+  for (const auto& c : capsules)
+    for (const Vector3& p : {c.p0, c.p1}) reach = std::max(reach, (p - X_WH.translation()).dot(z) + c.radius);
+  return reach;
+}
+
+TEST(SelfFilterTest, HandCapsulesHugTheFingers) {
+  const RobotModel& model = test::Baxter();
+  const VectorX q = test::ReachingOverTable(model);
+  const Pose X_WH = model.LinkPoses(q)[*model.FindLink("left_hand")];
+  SelfFilterParams per_link;  // default: hand_link_capsules
+  SelfFilterParams single;
+  single.hand_link_capsules = false;
+  const auto a = ArmCapsules(model, q, per_link), b = ArmCapsules(model, q, single);
+  std::vector<std::string> names;
+  for (const auto& c : a) names.push_back(c.link);
+  for (const char* link : {"left_hand", "left_gripper_base", "l_gripper_l_finger", "l_gripper_r_finger"})
+    EXPECT_NE(std::find(names.begin(), names.end(), link), names.end()) << link;
+  EXPECT_EQ(a.size(), b.size() + 6);  // three hand links per arm
+  // The finger tips are 0.163 m along the hand's z: one capsule over the open hand reaches its radius
+  // (the fingers' span, ~9 cm) beyond them, the per-link capsules a finger capsule's radius (3.3 cm).
+  auto left = [](const std::vector<Capsule>& all) {
+    std::vector<Capsule> out;
+    for (const auto& c : all)
+      if (c.link.rfind("left_", 0) == 0 || c.link.rfind("l_gripper", 0) == 0) out.push_back(c);
+    return out;
+  };
+  const double tips = 0.163;
+  EXPECT_LT(ReachAlongHand(left(a), X_WH) - tips, 0.04);
+  EXPECT_GT(ReachAlongHand(left(b), X_WH) - tips, 0.08);
+}
+
+TEST(SelfFilterTest, CapsulesOverhangingTheNextJointStayThin) {
+  // Baxter's upper arm and forearm cylinders are fixed to the short s1 -> e0 and e1 -> w0 links; their
+  // capsules run along the cylinders instead of growing a radius as long as the overhang.
+  const RobotModel& model = test::Baxter();
+  const auto capsules = ArmCapsules(model, test::ReachingOverTable(model), SelfFilterParams{});
+  for (const auto& c : capsules) EXPECT_LT(c.radius, 0.13) << c.link;
 }
 
 TEST(SelfFilterTest, BadJointPositionsAndLinksThrow) {

@@ -1,0 +1,166 @@
+#include "vsrrt/pipeline/perception_simulation.h"
+
+#include <gtest/gtest.h>
+
+#include "vsrrt/common/error.h"
+#include "vsrrt/sim/scene_generator.h"
+
+namespace vsrrt {
+namespace {
+
+const Scene& DefaultScene() {
+  static const Scene scene = LoadScene(DefaultScenePath());
+  return scene;
+}
+
+// Issue 3's accuracy targets in simulation.
+void ExpectTargetsMet(const PerceptionSimulationResult& r) {
+  const SegmentationMetrics& m = r.metrics;
+  ASSERT_TRUE(r.segmentation.ok()) << to_string(r.segmentation.status) << ": " << r.segmentation.message;
+  EXPECT_GE(m.objects_total, 3);
+  EXPECT_EQ(m.objects_hidden, 0) << "the pedestal camera sees every object";
+  EXPECT_EQ(m.objects_matched, m.objects_total) << r.MetricsJson().dump(1);
+  EXPECT_GE(m.mean_iou, 0.8);
+  EXPECT_GE(m.object_points_covered, 0.999);
+  EXPECT_LE(m.arm_points_left, 0.005);
+  EXPECT_EQ(m.robot_clusters, 0);
+  EXPECT_EQ(r.obstacles_on_robot, 0);
+  EXPECT_LT(m.table_normal_error_deg, 1.0);
+  EXPECT_LT(m.table_height_error_mm, 5.0);
+  EXPECT_GT(m.table_recall, 0.95);
+}
+
+// Robot points in the crop box above the table (what the self-filter has to remove), counted here.
+int RobotPointsInReach(const PerceptionSimulationResult& r) {
+  int n = 0;
+  for (std::size_t i = 0; i < r.cloud.size(); ++i) {
+    const PointLabel l = r.segmentation.labels[i];
+    n += r.truth.point_truth[i] == SegmentationGroundTruth::kRobot && l != PointLabel::kInvalid &&
+         l != PointLabel::kCropped && l != PointLabel::kBelowTable;
+  }
+  return n;
+}
+
+TEST(PerceptionSimulationTest, TruthSceneMirrorsTheSimulator) {
+  Simulator sim(DefaultScene());
+  const SyntheticScene truth = SimulationTruthScene(sim);
+  const auto objects = sim.Objects();
+  ASSERT_EQ(truth.objects.size(), objects.size());
+  for (std::size_t k = 0; k < objects.size(); ++k) {
+    EXPECT_EQ(truth.objects[k].name, objects[k].name);
+    ASSERT_TRUE(truth.objects[k].box);
+    EXPECT_LT((truth.objects[k].box->X_FB.translation() - objects[k].X_WO.translation()).norm(), 1e-9);
+    EXPECT_EQ(truth.objects[k].yaw_free, objects[k].shape == ObjectShape::kCylinder);
+  }
+  EXPECT_NEAR(truth.table_top_point.z(), DefaultScene().table.top_z(), 1e-9);
+  EXPECT_LT((truth.table_normal - Vector3::UnitZ()).norm(), 1e-9);
+  int robot_shapes = 0;
+  for (const auto& s : truth.shapes) robot_shapes += s.truth == SegmentationGroundTruth::kRobot;
+  EXPECT_GT(robot_shapes, 20);
+}
+
+TEST(PerceptionSimulationTest, DefaultSceneMeetsTheTargetsWithAndWithoutTheArmInView) {
+  Simulator sim(DefaultScene());
+  Segmenter segmenter;
+  const PerceptionSimulationResult neutral = SegmentInSimulation(sim, segmenter);
+  ExpectTargetsMet(neutral);
+  EXPECT_EQ(neutral.metrics.objects_total, 5);
+  EXPECT_EQ(neutral.segmentation.objects.size(), 5u);
+
+  const std::optional<VectorX> q = ArmOverTablePositions(sim);
+  ASSERT_TRUE(q);
+  sim.SetJointPositions(*q);
+  const PerceptionSimulationResult over = SegmentInSimulation(sim, segmenter);
+  ExpectTargetsMet(over);
+  EXPECT_EQ(over.metrics.objects_total, 5);
+  // The arm is in view and over the table: the self-filter has real work.
+  EXPECT_GT(over.arm_points_reached, 5000);
+  EXPECT_EQ(over.arm_points_reached, RobotPointsInReach(over));
+  EXPECT_GT(over.segmentation.num_robot, 5000);
+  EXPECT_LT((over.q - *q).norm(), 1e-9);
+}
+
+TEST(PerceptionSimulationTest, SeededScenesMeetTheTargets) {
+  // Seeds whose true hand is furthest from the nominal model (5, 38: 4.7-5.6 cm at a finger tip)
+  // and whose objects crowd each other (3, 15).
+  for (std::uint64_t seed : {3u, 5u, 15u, 38u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    Simulator sim(GenerateScene(seed, DefaultScene()));
+    Segmenter segmenter;
+    ExpectTargetsMet(SegmentInSimulation(sim, segmenter));
+    const std::optional<VectorX> q = ArmOverTablePositions(sim);
+    ASSERT_TRUE(q);
+    sim.SetJointPositions(*q);
+    const PerceptionSimulationResult over = SegmentInSimulation(sim, segmenter);
+    ExpectTargetsMet(over);
+    EXPECT_GT(over.arm_points_reached, 2000);
+  }
+}
+
+TEST(PerceptionSimulationTest, WithoutTheSelfFilterTheArmBecomesAnObstacle) {
+  // The scores are not vacuous: the arm over the table, unfiltered, leaves its points and a box on it.
+  Simulator sim(DefaultScene());
+  sim.SetJointPositions(*ArmOverTablePositions(sim));
+  SegmentationParams params;
+  params.self_filter.enabled = false;
+  Segmenter segmenter(params);
+  const PerceptionSimulationResult r = SegmentInSimulation(sim, segmenter);
+  ASSERT_TRUE(r.segmentation.ok());
+  EXPECT_GT(r.metrics.arm_points_left, 0.9);
+  EXPECT_GE(r.metrics.robot_clusters, 1);
+  EXPECT_GE(r.obstacles_on_robot, 1);
+}
+
+TEST(PerceptionSimulationTest, ACalibrationErrorMovesTheCloudNotTheTruth) {
+  Scene scene = DefaultScene();
+  scene.depth_camera.calibration_error = MakePose(Vector3(0, 0, 0.02));  // 2 cm along the optical axis
+  Simulator sim(scene);
+  Segmenter segmenter;
+  const PerceptionSimulationResult r = SegmentInSimulation(sim, segmenter);
+  ASSERT_TRUE(r.segmentation.ok());
+  EXPECT_NEAR(PositionError(r.X_WC_reported, r.X_WC_true), 0.02, 1e-9);
+  // Labels come from the true geometry: as many object points as without the error.
+  Simulator exact(DefaultScene());
+  const PerceptionSimulationResult e = SegmentInSimulation(exact, segmenter);
+  int n = 0, n_exact = 0;
+  for (int t : r.truth.point_truth) n += t >= 0;
+  for (int t : e.truth.point_truth) n_exact += t >= 0;
+  EXPECT_EQ(n, n_exact);
+  // The reported table is off by the error's vertical part (the camera looks down at ~50 deg).
+  const double vertical_mm = 1e3 * std::abs((r.X_WC_reported.translation() - r.X_WC_true.translation()).z());
+  EXPECT_NEAR(r.metrics.table_height_error_mm, vertical_mm, 2.0);
+  EXPECT_GT(r.metrics.table_height_error_mm, 5.0) << "a 2 cm calibration error is seen in the scores";
+}
+
+TEST(PerceptionSimulationTest, ObstaclesOnTheRobotAreCounted) {
+  Simulator sim(DefaultScene());
+  const SyntheticScene truth = SimulationTruthScene(sim);
+  const Pose X_WH = sim.true_robot().LinkPoses(sim.JointPositions())[*sim.true_robot().FindLink("left_hand")];
+  Obstacle on_hand, far_away;
+  on_hand.X_FB = X_WH;
+  on_hand.size = Vector3::Constant(0.05);
+  far_away.X_FB = MakePose(Vector3(0.8, 0.0, 0.2));
+  far_away.size = Vector3::Constant(0.1);
+  EXPECT_EQ(CountObstaclesOnRobot({on_hand, far_away}, truth, 0.01), 1);
+  EXPECT_EQ(CountObstaclesOnRobot({far_away}, truth, 0.01), 0);
+  EXPECT_THROW(CountObstaclesOnRobot({far_away}, truth, 0.0), Error);
+}
+
+TEST(PerceptionSimulationTest, BadOptionsThrow) {
+  Simulator sim(DefaultScene());
+  Segmenter segmenter;
+  PerceptionSimulationOptions bad;
+  bad.truth_margin = 0;
+  try {
+    SegmentInSimulation(sim, segmenter, bad);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("truth_margin"), std::string::npos) << e.what();
+  }
+  bad = {};
+  bad.score.iou_threshold = 1.5;
+  EXPECT_THROW(SegmentInSimulation(sim, segmenter, bad), Error);
+}
+
+}  // namespace
+}  // namespace vsrrt
