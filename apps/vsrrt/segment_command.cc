@@ -108,8 +108,8 @@ int RunSegmentSimulation(const SegmentOptions& options) {
   WriteSegmentationOutputs(options.scene.out, source, "world", r.cloud, result, params,
                            DrawingCamera{r.intrinsics, r.X_WC_reported}, &metrics);
 
-  fmt::print("{} ({} arm): {}, table {} inliers, {} objects, {:.1f} ms -> {}\n", source,
-             options.arm_over_table ? "over the table" : "initial", to_string(result.status), result.table_inliers,
+  fmt::print("{} (arm {}): {}, table {} inliers, {} objects, {:.1f} ms -> {}\n", source,
+             options.arm_over_table ? "over the table" : "in its initial pose", to_string(result.status), result.table_inliers,
              result.objects.size(), result.times.total_ms, options.scene.out);
   fmt::print(
       "  vs. truth: {}/{} objects matched ({} hidden), mean IoU {:.3f}, object points covered {:.4f},\n"
