@@ -39,8 +39,8 @@ Vector3 ReadPositive3(const YAML::Node& node, const std::string& key, const std:
 
 // Optical frame (z forward, x right, y down) at `eye` looking at `target`, with world z up in the image.
 Pose LookAt(const Vector3& eye, const Vector3& target, const std::string& context) {
+  if ((target - eye).norm() < 1e-9) Throw("{}: 'position' and 'look_at' coincide at {}", context, ToString(eye));
   const Vector3 z = (target - eye).normalized();
-  if (!z.allFinite()) Throw("{}: 'position' and 'look_at' coincide", context);
   Vector3 x = z.cross(Vector3::UnitZ());
   if (x.norm() < 1e-6) x = Vector3::UnitY().cross(z);  // looking straight down or up
   x.normalize();

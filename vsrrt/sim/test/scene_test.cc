@@ -75,6 +75,7 @@ TEST(SceneTest, BadFieldsAreNamedWithTheirValues) {
   ExpectErrorNaming("objects:\n  - {name: a, size: [0.1, 0.1, 0.1], position: [0.7, 0]}\ntarget: b\n", {"target", "b"});
   ExpectErrorNaming("objects:\n  - {name: a, size: [0.1, 0.1, 0.1], position: [0.7, .nan]}\n", {"position"});
   ExpectErrorNaming("robot: {initial_q: {left_s0: abc}}\n", {"left_s0", "abc"});
+  ExpectErrorNaming("depth_camera: {position: [1, 0, 0.5], look_at: [1, 0, 0.5]}\n", {"look_at", "coincide"});
   ExpectErrorNaming("a: [1, 2\n", {"line"});
 }
 
