@@ -2,7 +2,7 @@ find_package(CLI11 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)  # plan's path.png drawing
 # Each subcommand is one <name>_command.cc that registers itself (see command.h).
 file(GLOB VSRRT_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_command.cc)
-add_executable(vsrrt main.cc scene_options.cc scene_obstacles.cc sim_outputs.cc ${VSRRT_COMMAND_SOURCES})
+add_executable(vsrrt main.cc scene_options.cc scene_obstacles.cc sim_outputs.cc mission_run.cc ${VSRRT_COMMAND_SOURCES})
 target_compile_definitions(vsrrt PRIVATE VSRRT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(vsrrt PRIVATE vsrrt_common vsrrt_robot vsrrt_sim CLI11::CLI11 opencv_core opencv_imgproc)
 foreach(stage perception planning servo pipeline)

@@ -8,12 +8,12 @@
 #include <sstream>
 
 #include <fmt/format.h>
-#include <opencv2/imgproc.hpp>
 
 #include "apps/vsrrt/command.h"
 #include "apps/vsrrt/scene_obstacles.h"
 #include "apps/vsrrt/scene_options.h"
 #include "vsrrt/common/file_io.h"
+#include "vsrrt/pipeline/path_drawing.h"
 #include "vsrrt/planning/moveit_io.h"
 #include "vsrrt/planning/motion_planner.h"
 #include "vsrrt/planning/trajectory.h"
@@ -71,36 +71,12 @@ Pose ParsePose(const std::string& text) {
   return MakePose(Vector3(v[0], v[1], v[2]), Vector3(v[3], v[4], v[5]));
 }
 
-// The pedestal camera's RGB view of the scene (robot at the start) with the nominal FK of `tip_link`
-// along the densely sampled trajectory drawn as a polyline (yellow), the start (green disc) and the goal
-// pose's position (red cross). `trajectory` may be empty (planning failed): markers only.
+// The pedestal camera's RGB view of the scene (robot at the start) with the planned path drawn over it.
 ImageU8 RenderPathImage(const Scene& scene, const RobotModel& model, const std::string& tip_link,
                         const VectorX& start, const Pose& goal_X_WT, const Trajectory& trajectory, double rate_hz) {
   Simulator sim(scene);
-  ImageU8 rgb = sim.RenderRgb(SimCamera::kDepth);
-  const CameraIntrinsics& K = sim.Intrinsics(SimCamera::kDepth);
-  const Pose X_CW = sim.TrueCameraPose(SimCamera::kDepth).inverse();
-  cv::Mat image(rgb.height, rgb.width, CV_8UC3, rgb.data.data());  // RGB order: colours below are (r, g, b).
-  const auto project = [&](const Vector3& p_W) -> std::optional<cv::Point2d> {
-    const auto uv = K.Project(X_CW * p_W);
-    if (!uv) return std::nullopt;
-    return cv::Point2d((*uv).x(), (*uv).y());
-  };
-  const auto to_px = [](const cv::Point2d& p) { return cv::Point(cvRound(p.x * 16), cvRound(p.y * 16)); };
-  if (!trajectory.empty()) {
-    std::optional<cv::Point2d> previous;
-    for (const TrajectoryPoint& sample : trajectory.Sample(rate_hz)) {
-      const auto p = project(model.LinkPose(sample.q, tip_link).translation());
-      if (p && previous) cv::line(image, to_px(*previous), to_px(*p), cv::Scalar(255, 220, 0), 2, cv::LINE_AA, 4);
-      previous = p;
-    }
-  }
-  if (const auto p = project(model.LinkPose(start, tip_link).translation()))
-    cv::circle(image, to_px(*p), 6 * 16, cv::Scalar(0, 200, 0), cv::FILLED, cv::LINE_AA, 4);
-  if (const auto p = project(goal_X_WT.translation()))
-    cv::drawMarker(image, cv::Point(cvRound(p->x), cvRound(p->y)), cv::Scalar(230, 0, 0), cv::MARKER_TILTED_CROSS, 16, 3,
-                   cv::LINE_AA);
-  return rgb;
+  return DrawPlannedPath(sim.RenderRgb(SimCamera::kDepth), sim.Intrinsics(SimCamera::kDepth),
+                         sim.TrueCameraPose(SimCamera::kDepth), model, tip_link, start, goal_X_WT, trajectory, rate_hz);
 }
 
 int RunPlan(const PlanOptions& o) {

@@ -22,3 +22,7 @@ vsrrt_add_test(pipeline_test
 target_sources(vsrrt_pipeline PRIVATE perception_simulation.cc)
 target_link_libraries(vsrrt_pipeline PUBLIC vsrrt_perception)
 vsrrt_add_test(pipeline_perception_test SOURCES test/perception_simulation_test.cc LIBS vsrrt_pipeline)
+
+# The whole mission: calibration -> perception -> planning (OMPL) -> open-loop execution -> servo -> scoring.
+target_sources(vsrrt_pipeline PRIVATE mission.cc path_drawing.cc)
+target_link_libraries(vsrrt_pipeline PUBLIC vsrrt_planning)

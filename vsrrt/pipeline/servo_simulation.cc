@@ -140,7 +140,9 @@ nlohmann::json ServoSimulationResult::ToJson() const {
     scaled += r.velocity_scale < 1;
   }
   auto vec = [](const VectorX& q) { return std::vector<double>(q.data(), q.data() + q.size()); };
-  return {{"status", to_string(status)},
+  return {{"status", status_name()},
+          {"controller_status", to_string(status)},
+          {"refused_step", refused_step},
           {"converged", converged()},
           {"iterations", iterations},
           {"control_period_s", control_period},
@@ -183,41 +185,53 @@ std::optional<VectorX> SolveGoal(const RobotModel& robot, const std::string& bas
   return WithArm(chain, q_full, ik.q);
 }
 
-ServoSimulationResult RunServoInSimulation(Simulator& sim, const ServoSimulationParams& params) {
-  params.Validate();
+std::string ServoSimulationResult::status_name() const {
+  return refused_step.empty() ? to_string(status) : "step_refused";
+}
+
+GoalSolutions SolveGoalInBothModels(const Simulator& sim) {
   const Scene& scene = sim.scene();
   const std::string& base = scene.robot.arm_chain_base;
   const std::string& tip = scene.robot.arm_chain_tip;
-  const KinematicChain nominal(sim.nominal_robot(), base, tip);
-  ServoSimulationResult result;
-  result.X_goal = scene.goal_X_WC;
-  result.arm_joints = nominal.joint_names();
+  const auto q_nominal = SolveGoal(sim.nominal_robot(), base, tip, scene.goal_X_WC, sim.JointPositions());
+  if (!q_nominal) Throw("the goal {} is out of reach of the nominal model's IK", ToString(scene.goal_X_WC));
+  const auto q_true = SolveGoal(sim.true_robot(), base, tip, scene.goal_X_WC, *q_nominal);
+  if (!q_true) Throw("the goal {} is out of reach of the true model's IK", ToString(scene.goal_X_WC));
+  return {*q_nominal, *q_true};
+}
 
-  // The goal in both models: the nominal solution first, the true one seeded from it (same branch).
-  const VectorX q0 = sim.JointPositions();
-  const auto q_nominal_goal = SolveGoal(sim.nominal_robot(), base, tip, scene.goal_X_WC, q0);
-  if (!q_nominal_goal) Throw("servo: the goal {} is out of reach of the nominal model's IK", ToString(scene.goal_X_WC));
-  const auto q_true_goal = SolveGoal(sim.true_robot(), base, tip, scene.goal_X_WC, *q_nominal_goal);
-  if (!q_true_goal) Throw("servo: the goal {} is out of reach of the true model's IK", ToString(scene.goal_X_WC));
-
-  // Calibration: the true robot at the goal takes the reference image (and its robot mask and depth).
-  sim.SetJointPositions(*q_true_goal);
+void TakeReferenceAtGoal(Simulator& sim, const VectorX& q_true_goal, const ServoSimulationParams& params,
+                         ServoSimulationResult* result) {
+  params.Validate();
+  const Scene& scene = sim.scene();
+  const KinematicChain nominal(sim.nominal_robot(), scene.robot.arm_chain_base, scene.robot.arm_chain_tip);
+  result->X_goal = scene.goal_X_WC;
+  result->arm_joints = nominal.joint_names();
+  sim.SetJointPositions(q_true_goal);
   sim.Step(10);
-  result.X_reference = sim.TrueEndEffectorPose();
-  result.q_reference = nominal.FromModelPositions(sim.JointPositions());
+  result->X_reference = sim.TrueEndEffectorPose();
+  result->q_reference = nominal.FromModelPositions(sim.JointPositions());
   ImageU8 mask;
+  result->robot_mask_pixels = 0;
   if (params.mask_robot) {
     mask = MaskExcluding(RobotPixels(sim, SimCamera::kWrist, params.robot_mask_stride), params.robot_mask_margin_px);
-    for (std::uint8_t v : mask.data) result.robot_mask_pixels += v == 0;
+    for (std::uint8_t v : mask.data) result->robot_mask_pixels += v == 0;
   }
-  result.reference = MakeServoReference(sim.RenderRgb(SimCamera::kWrist), sim.Intrinsics(SimCamera::kWrist),
-                                        params.servo.features, std::move(mask),
-                                        sim.RenderDepth(SimCamera::kWrist, /*with_noise=*/false));
-  result.reference_position_error_mm = 1e3 * PositionError(result.X_reference, scene.goal_X_WC);
+  result->reference = MakeServoReference(sim.RenderRgb(SimCamera::kWrist), sim.Intrinsics(SimCamera::kWrist),
+                                         params.servo.features, std::move(mask),
+                                         sim.RenderDepth(SimCamera::kWrist, /*with_noise=*/false));
+  result->reference_position_error_mm = 1e3 * PositionError(result->X_reference, scene.goal_X_WC);
+}
 
-  // Open loop: the nominal solution on the true robot (placed there: no path planning in this run).
-  sim.SetJointPositions(*q_nominal_goal);
-  sim.SettleAt(*q_nominal_goal, params.start_settle_time);
+void ServoClosedLoop(Simulator& sim, const ServoSimulationParams& params, ServoSimulationResult* result_ptr,
+                     const ServoStepGuard& guard, const ServoProgress& progress) {
+  params.Validate();
+  ServoSimulationResult& result = *result_ptr;
+  if (result.reference.image.empty()) Throw("servo: the closed loop needs a reference (TakeReferenceAtGoal)");
+  const Scene& scene = sim.scene();
+  const KinematicChain nominal(sim.nominal_robot(), scene.robot.arm_chain_base, scene.robot.arm_chain_tip);
+  result.X_goal = scene.goal_X_WC;
+  result.arm_joints = nominal.joint_names();
   result.X_start = sim.TrueEndEffectorPose();
   result.q_start = nominal.FromModelPositions(sim.JointPositions());
   result.initial_position_error_mm = 1e3 * PositionError(result.X_start, scene.goal_X_WC);
@@ -235,6 +249,9 @@ ServoSimulationResult RunServoInSimulation(Simulator& sim, const ServoSimulation
   sim.ResetCollisionMonitor();
   const double t0 = sim.time();
   FrameKeeper keeper(params.max_frames_kept);
+  result.within_joint_limits = true;
+  result.refused_step.clear();
+  result.history.clear();
   result.min_joint_limit_distance = LimitDistance(nominal, result.q_start);
   for (;;) {
     const ImageU8 image = sim.RenderRgb(SimCamera::kWrist);
@@ -261,12 +278,20 @@ ServoSimulationResult RunServoInSimulation(Simulator& sim, const ServoSimulation
     r.joint_limited = step.motion.joint_limited;
     r.controller_ms = ms;
     result.history.push_back(r);
+    if (progress) progress(r);
     keeper.Offer(step.iteration, image, step);
     result.min_joint_limit_distance = std::min(result.min_joint_limit_distance, LimitDistance(nominal, q));
     if (!nominal.WithinLimits(q, kLimitTolerance) || !nominal.WithinLimits(step.q_command)) result.within_joint_limits = false;
     if (step.finished) break;
 
-    sim.CommandJointPositions(WithArm(nominal, sim.CommandedJointPositions(), step.q_command));
+    // The step is checked before it is taken; a refused one ends the run with the arm holding still.
+    const VectorX q_from = sim.CommandedJointPositions();
+    const VectorX q_to = WithArm(nominal, q_from, step.q_command);
+    if (guard) {
+      result.refused_step = guard(q_from, q_to);
+      if (!result.refused_step.empty()) break;
+    }
+    sim.CommandJointPositions(q_to);
     sim.Step(result.physics_steps_per_period);
   }
   result.status = controller.status();
@@ -282,6 +307,22 @@ ServoSimulationResult RunServoInSimulation(Simulator& sim, const ServoSimulation
   result.final_orientation_error_deg = kRadToDeg * OrientationError(result.X_final, scene.goal_X_WC);
   result.robot_contacts = sim.collision_monitor().num_contacts();
   result.contact_summary = sim.collision_monitor().Summary();
+}
+
+ServoSimulationResult RunServoInSimulation(Simulator& sim, const ServoSimulationParams& params) {
+  params.Validate();
+  GoalSolutions goal;
+  try {
+    goal = SolveGoalInBothModels(sim);
+  } catch (const Error& e) {
+    Throw("servo: {}", e.what());
+  }
+  ServoSimulationResult result;
+  TakeReferenceAtGoal(sim, goal.q_true, params, &result);
+  // Open loop: the nominal solution on the true robot (placed there: no path planning in this run).
+  sim.SetJointPositions(goal.q_nominal);
+  sim.SettleAt(goal.q_nominal, params.start_settle_time);
+  ServoClosedLoop(sim, params, &result);
   return result;
 }
 

@@ -6,6 +6,8 @@
 //                step the physics for one control period -> repeat, until the controller stops;
 //   scoring:     the true hand-camera pose against the goal, before and after.
 
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -91,10 +93,15 @@ struct ServoSimulationResult {
   int robot_contacts = 0;                 ///< Robot-environment contact records during the closed loop.
   std::string contact_summary;            ///< CollisionMonitor::Summary() of the closed loop.
   int robot_mask_pixels = 0;              ///< Pixels hidden from the detector.
+  /// Why a commanded step was refused by the step guard (see ServoClosedLoop); empty when none was.
+  /// The run stops there, the arm holding its last accepted command.
+  std::string refused_step;
   std::vector<ServoIterationRecord> history;  ///< One per image.
   std::vector<ServoFrame> frames;             ///< Kept live images, by iteration (first and last included).
   ServoReference reference;                   ///< The reference (image, mask, depth, features).
-  bool converged() const { return status == ServoStatus::kConverged; }  ///< status == kConverged.
+  bool converged() const { return status == ServoStatus::kConverged && refused_step.empty(); }  ///< Converged, nothing refused.
+  /// to_string(status), or "step_refused" when the step guard refused a step.
+  std::string status_name() const;
   /// {status, iterations, the errors, per-iteration arrays error_px / normalized_error / matches / inliers /
   /// position_error_mm / orientation_error_deg, joints, contacts, ...} (no images).
   nlohmann::json ToJson() const;
@@ -105,7 +112,40 @@ struct ServoSimulationResult {
 std::optional<VectorX> SolveGoal(const RobotModel& robot, const std::string& base, const std::string& tip,
                                  const Pose& X_target, const VectorX& q_full);
 
-/// Runs calibration, open loop and closed loop on `sim` (its state is changed), see the file comment.
+/// The goal scene.goal_X_WC solved in both models: the nominal solution seeded from the simulator's
+/// current joints, the true one seeded from it (same branch). Full model joint vectors [rad].
+struct GoalSolutions {
+  VectorX q_nominal;  ///< What the controller's model believes reaches the goal.
+  VectorX q_true;     ///< What really does (calibration only: a real robot does not know it).
+};
+
+/// @throws vsrrt::Error naming the goal and the model when either IK fails.
+GoalSolutions SolveGoalInBothModels(const Simulator& sim);
+
+/// Calibration: puts the TRUE robot at `q_true_goal` (teleported, a few physics steps), takes the
+/// reference wrist image (with the robot mask and the depth) and fills result->reference, X_reference,
+/// q_reference, robot_mask_pixels, reference_position_error_mm, X_goal and arm_joints.
+/// @throws vsrrt::Error on invalid parameters.
+void TakeReferenceAtGoal(Simulator& sim, const VectorX& q_true_goal, const ServoSimulationParams& params,
+                         ServoSimulationResult* result);
+
+/// Decides whether the arm may move from the commanded configuration `q_from` to `q_to` (full model
+/// joint vectors [rad]): an empty string allows the step, otherwise the reason it is refused.
+using ServoStepGuard = std::function<std::string(const VectorX& q_from, const VectorX& q_to)>;
+
+/// Called after each image with its record (progress displays); may be empty.
+using ServoProgress = std::function<void(const ServoIterationRecord&)>;
+
+/// The closed loop from wherever the arm is now (result->reference must be set, see TakeReferenceAtGoal):
+/// scores the start (X_start, q_start, initial errors), resets the collision monitor, then renders ->
+/// IbvsController -> command -> physics until the controller stops or `guard` (when set) refuses a step
+/// (result->refused_step; the arm holds), then rests final_settle_time and scores the end.
+/// @throws vsrrt::Error on invalid parameters or a result without a reference.
+void ServoClosedLoop(Simulator& sim, const ServoSimulationParams& params, ServoSimulationResult* result,
+                     const ServoStepGuard& guard = {}, const ServoProgress& progress = {});
+
+/// Runs calibration, open loop (the nominal goal solution teleported and settled: no path planning) and
+/// closed loop on `sim` (its state is changed), see the file comment.
 /// @throws vsrrt::Error on invalid parameters or when the goal is out of reach of either model's IK.
 ServoSimulationResult RunServoInSimulation(Simulator& sim, const ServoSimulationParams& params);
 

@@ -1,0 +1,145 @@
+#include "apps/vsrrt/mission_run.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include <fmt/format.h>
+
+#include "apps/vsrrt/command.h"
+#include "vsrrt/common/error.h"
+#include "vsrrt/common/file_io.h"
+#include "vsrrt/pipeline/mission.h"
+#include "vsrrt/pipeline/servo_figures.h"
+
+namespace vsrrt::app {
+namespace {
+
+// Progress on stderr: one line per stage; the servo's images update one line in place on a terminal.
+class ProgressDisplay {
+ public:
+  explicit ProgressDisplay(bool enabled) : enabled_(enabled), tty_(isatty(fileno(stderr))) {}
+  void operator()(const MissionProgress& p) {
+    if (!enabled_) return;
+    if (p.servo) {
+      const ServoIterationRecord& r = *p.servo;
+      if (!tty_ && r.iteration % 25 != 0) return;
+      fmt::print(stderr, "{}  [{:6.1f} s] servo        image {:3d}: {:3d} matches, error {:7.2f} px, {:6.2f} mm{}",
+                 tty_ ? "\r" : "", p.elapsed_s, r.iteration, r.inliers, r.mean_error_px, r.position_error_mm,
+                 tty_ ? "\033[K" : "\n");
+      in_place_ = tty_;
+      return;
+    }
+    if (in_place_) fmt::print(stderr, "\n");
+    in_place_ = false;
+    if (!p.stage_done) {
+      fmt::print(stderr, "  [{:6.1f} s] {:<12} ...\n", p.elapsed_s, to_string(p.stage));
+    } else {
+      fmt::print(stderr, "  [{:6.1f} s] {:<12} {}: {}\n", p.elapsed_s, to_string(p.stage), p.ok ? "ok" : "FAILED",
+                 p.message);
+    }
+  }
+
+ private:
+  bool enabled_, tty_;
+  bool in_place_ = false;
+};
+
+}  // namespace
+
+void AddMissionRunOptions(CLI::App& sub, MissionRunOptions* o, bool out_required) {
+  AddSceneOptions(sub, &o->scene, out_required);
+  sub.add_option("--config", o->config,
+                 "Mission parameters (YAML with sections perception, collision, planner, timing, servo, execution, "
+                 "success; see vsrrt/pipeline/mission.h); the flags below override it")
+      ->check(CLI::ExistingFile);
+  sub.add_option("--planner", o->planner, "OMPL planner: RRTConnect (default), RRT, RRTstar, InformedRRTstar, ...");
+  sub.add_option("--planning-time", o->planning_time, "Planner time limit [s] (default 1; RRT* uses all of it)");
+  sub.add_option("--detector", o->detector, "Servo keypoint detector: surf (default), sift, orb, akaze, brisk");
+  sub.add_option("--ratio", o->ratio, "Lowe's ratio test threshold in (0, 1] (default 0.5)");
+  sub.add_option("--max-matches", o->max_matches, "Keep the N best matches (0 = all, the default)");
+  sub.add_flag("--quiet", o->quiet, "No progress display on stderr");
+  sub.add_flag("--no-report", o->no_report, "Do not write report.html");
+}
+
+int RunMissionAndWrite(const MissionRunOptions& o, const std::string& command) {
+  // Parameters: the config file, then the flags; all checked before anything runs.
+  MissionParams params;
+  if (!o.config.empty()) params = MissionParams::FromYaml(LoadYamlFile(o.config), o.config);
+  if (!o.planner.empty()) params.planner.planner = o.planner;
+  if (o.planning_time != 0) params.planner.time_limit_s = o.planning_time;
+  if (!o.detector.empty()) params.servo.servo.features.detector = o.detector;
+  if (o.ratio != 0) params.servo.servo.matching.ratio = o.ratio;
+  if (o.max_matches >= 0) params.servo.servo.matching.max_matches = o.max_matches;
+  if (o.scene.seed) params.planner.seed = static_cast<std::int64_t>(*o.scene.seed % 4294967295ULL);
+  try {
+    params.Validate();
+  } catch (const Error& e) {
+    Throw("invalid parameter: {}", e.what());
+  }
+  {
+    const auto names = PlannerNames();
+    std::string bare = params.planner.planner;
+    if (std::find(names.begin(), names.end(), bare) == names.end()) {
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      Throw("unknown planner '{}' (known: {})", bare, list);
+    }
+  }
+  const Scene scene = ResolveScene(o.scene);
+  const std::string scene_name = o.scene.scene_file.empty() ? scene.name : o.scene.scene_file;
+
+  Simulator sim(scene);
+  ProgressDisplay display(!o.quiet);
+  if (!o.quiet)
+    fmt::print(stderr, "vsrrt {}: scene '{}' ({}), planner {}, detector {} at ratio {}\n", command, scene.name,
+               scene.source, params.planner.planner, params.servo.servo.features.detector,
+               params.servo.servo.matching.ratio);
+  const MissionResult result = RunMission(sim, params, [&](const MissionProgress& p) { display(p); });
+  nlohmann::json run = MissionRunJson(result, params, o.scene.seed, scene_name);
+  run["scene_source"] = scene.source;
+  run["target"] = scene.target;
+
+  // Images in memory first, then the files; run.json last (it says the run is complete).
+  std::map<std::string, ImageU8> images;
+  images["overview.png"] = result.overview;
+  images["overview_final.png"] = result.overview_final;
+  if (result.perception) images["pedestal_rgb.png"] = result.perception->image.rgb;
+  images["segmentation.png"] = result.segmentation_image;
+  images["path.png"] = result.path_image;
+  if (result.servo) {
+    const ServoSimulationResult& s = *result.servo;
+    images["wrist_reference.png"] = s.reference.image;
+    if (!s.frames.empty()) {
+      images["wrist_open_loop.png"] = s.frames.front().image;
+      images["wrist_final.png"] = s.frames.back().image;
+      images["frames.png"] = DrawServoFrames(StartMiddleEnd(s.frames), s.reference.image);
+    }
+    if (!s.history.empty())
+      images["error.png"] = DrawServoErrorCurves(s.history, params.servo.servo.convergence_threshold_px);
+  }
+  MakeDirectories(o.scene.out);
+  for (const auto& [name, image] : images)
+    if (!image.empty()) WritePng(o.scene.out + "/" + name, image);
+  WriteJson(o.scene.out + "/run.json", run);
+
+  fmt::print("{}: {} | {} obstacles | {} {} | open loop {} | servo {} in {} images | final {} | {} collisions | "
+             "{:.1f} s -> {}\n",
+             scene.source.empty() ? scene.name : scene.source, result.status,
+             run["obstacles_detected"].is_null() ? "-" : run["obstacles_detected"].dump(), params.planner.planner,
+             result.plan ? fmt::format("{:.1f} ms", 1e3 * result.plan->planning_time_s) : "-",
+             std::isfinite(result.open_loop_position_error_mm)
+                 ? fmt::format("{:.1f} mm {:.2f} deg", result.open_loop_position_error_mm,
+                               result.open_loop_orientation_error_deg)
+                 : "-",
+             result.servo ? result.servo->status_name() : "-", result.servo ? result.servo->iterations : 0,
+             std::isfinite(result.final_position_error_mm)
+                 ? fmt::format("{:.2f} mm {:.3f} deg", result.final_position_error_mm,
+                               result.final_orientation_error_deg)
+                 : "-",
+             result.collisions, result.wall_time_s, o.scene.out);
+  return result.success ? kExitOk : kExitFailure;
+}
+
+}  // namespace vsrrt::app

@@ -1,0 +1,438 @@
+#include "vsrrt/pipeline/mission.h"
+
+#include <chrono>
+#include <cmath>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "vsrrt/common/error.h"
+#include "vsrrt/common/file_io.h"
+#include "vsrrt/perception/segmentation_drawing.h"
+#include "vsrrt/pipeline/path_drawing.h"
+#include "vsrrt/planning/collision_object.h"
+#include "vsrrt/planning/planning_scene.h"
+
+namespace vsrrt {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+using Clock = std::chrono::steady_clock;
+double SecondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Prefixes a parameter error with the mission's context unless it already carries it.
+template <typename F>
+auto WithContext(const std::string& context, F&& read) {
+  try {
+    return read();
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    throw Error(what.rfind(context, 0) == 0 ? what : context + ": " + what);
+  }
+}
+
+nlohmann::json OrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+// Runs the stages in order, recording each; the first failure ends the mission.
+class StageRunner {
+ public:
+  StageRunner(MissionResult* result, const MissionProgressCallback& progress)
+      : result_(result), progress_(progress), t0_(Clock::now()) {}
+
+  // Runs `body` as `stage`: it returns the stage's message on success, or throws StageFailure / Error.
+  bool Run(MissionStage stage, const std::function<std::string()>& body) {
+    Emit(stage, false, true, "");
+    const auto start = Clock::now();
+    StageRecord record;
+    record.stage = stage;
+    try {
+      record.message = body();
+      record.ok = true;
+    } catch (const Error& e) {
+      record.message = e.what();
+      record.ok = false;
+    }
+    record.wall_time_s = SecondsSince(start);
+    result_->stages.push_back(record);
+    Emit(stage, true, record.ok, record.message);
+    if (!record.ok && !result_->failed_stage) {
+      result_->failed_stage = stage;
+      result_->status = to_string(stage) + ": " + record.message;
+    }
+    return record.ok;
+  }
+
+  void Emit(MissionStage stage, bool done, bool ok, const std::string& message,
+            const ServoIterationRecord* servo = nullptr) const {
+    if (!progress_) return;
+    MissionProgress p;
+    p.stage = stage;
+    p.stage_done = done;
+    p.ok = ok;
+    p.elapsed_s = SecondsSince(t0_);
+    p.message = message;
+    p.servo = servo;
+    progress_(p);
+  }
+  double elapsed() const { return SecondsSince(t0_); }
+
+ private:
+  MissionResult* result_;
+  const MissionProgressCallback& progress_;
+  Clock::time_point t0_;
+};
+
+const std::set<std::string>& KnownSections() {
+  static const std::set<std::string> kSections = {"perception", "perception_scoring", "collision", "planner",
+                                                  "timing",     "servo",              "execution", "success"};
+  return kSections;
+}
+
+void CheckKeys(const YAML::Node& node, const std::set<std::string>& known, const std::string& context) {
+  if (!node || node.IsNull()) return;
+  if (!node.IsMap()) Throw("{}: expected a map", context);
+  for (const auto& entry : node) {
+    const std::string key = entry.first.as<std::string>();
+    if (!known.count(key)) {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+      Throw("{}: unknown field '{}' (expected one of {})", context, key, list);
+    }
+  }
+}
+
+}  // namespace
+
+std::string to_string(MissionStage stage) {
+  switch (stage) {
+    case MissionStage::kCalibration: return "calibration";
+    case MissionStage::kPerception: return "perception";
+    case MissionStage::kPlanning: return "planning";
+    case MissionStage::kExecution: return "execution";
+    case MissionStage::kServo: return "servo";
+    case MissionStage::kScoring: return "scoring";
+  }
+  return "unknown";
+}
+
+TimingParams MissionParams::DefaultTiming() {
+  TimingParams t;
+  t.velocity_scale = 0.5;
+  t.acceleration_scale = 0.5;
+  t.control_rate_hz = 30;
+  return t;
+}
+
+void MissionParams::Validate() const {
+  segmentation.Validate();
+  scoring.Validate();
+  servo.Validate();
+  const auto positive = [](double v, const char* name) {
+    if (!std::isfinite(v) || v <= 0) Throw("{} = {} must be > 0", name, v);
+  };
+  positive(execution_settle_time, "execution.settle_time_s");
+  positive(servo_step_resolution_m, "execution.servo_step_resolution_m");
+  positive(success_position_mm, "success.max_position_error_mm");
+  positive(success_orientation_deg, "success.max_orientation_error_deg");
+  positive(timing.control_rate_hz, "timing.control_rate_hz");
+  positive(planner.time_limit_s, "planner.time_limit_s");
+}
+
+MissionParams MissionParams::FromYaml(const YAML::Node& node, const std::string& context) {
+  MissionParams p;
+  if (!node || node.IsNull()) return p;
+  CheckKeys(node, KnownSections(), context);
+  const auto section = [&](const char* name) { return node[name]; };
+  const auto where = [&](const char* name) { return context + ": " + name; };
+  if (section("perception"))
+    p.segmentation = SegmentationParams::FromYaml(section("perception"), where("perception"));
+  if (const YAML::Node s = section("perception_scoring")) {
+    CheckKeys(s, {"truth_margin", "robot_sample_spacing"}, where("perception_scoring"));
+    p.scoring.truth_margin = ReadFieldOr(s, "truth_margin", where("perception_scoring"), p.scoring.truth_margin);
+    p.scoring.robot_sample_spacing =
+        ReadFieldOr(s, "robot_sample_spacing", where("perception_scoring"), p.scoring.robot_sample_spacing);
+  }
+  if (section("collision")) p.collision = ParseCollisionModelParams(section("collision"), where("collision"));
+  if (section("planner")) p.planner = ParsePlannerParams(section("planner"), where("planner"));
+  if (const YAML::Node s = section("timing")) {
+    // Fields not given keep the mission's defaults (half speed, 30 Hz), not TimingParams' own.
+    YAML::Node merged = YAML::Load(vsrrt::ToJson(DefaultTiming()).dump());
+    for (const auto& entry : s) merged[entry.first.as<std::string>()] = entry.second;
+    p.timing = ParseTimingParams(merged, where("timing"));
+  }
+  if (section("servo")) p.servo = ServoSimulationParams::FromYaml(section("servo"), where("servo"));
+  if (const YAML::Node s = section("execution")) {
+    const std::string c = where("execution");
+    CheckKeys(s, {"settle_time_s", "guard_servo_steps", "servo_step_resolution_m"}, c);
+    p.execution_settle_time = ReadFieldOr(s, "settle_time_s", c, p.execution_settle_time);
+    p.guard_servo_steps = ReadFieldOr(s, "guard_servo_steps", c, p.guard_servo_steps);
+    p.servo_step_resolution_m = ReadFieldOr(s, "servo_step_resolution_m", c, p.servo_step_resolution_m);
+  }
+  if (const YAML::Node s = section("success")) {
+    const std::string c = where("success");
+    CheckKeys(s, {"max_position_error_mm", "max_orientation_error_deg"}, c);
+    p.success_position_mm = ReadFieldOr(s, "max_position_error_mm", c, p.success_position_mm);
+    p.success_orientation_deg = ReadFieldOr(s, "max_orientation_error_deg", c, p.success_orientation_deg);
+  }
+  WithContext(context, [&] {
+    p.Validate();
+    return 0;
+  });
+  return p;
+}
+
+nlohmann::json MissionParams::ToJson() const {
+  return {{"perception", segmentation.ToJson()},
+          {"perception_scoring", {{"truth_margin", scoring.truth_margin},
+                                  {"robot_sample_spacing", scoring.robot_sample_spacing}}},
+          {"collision", vsrrt::ToJson(collision)},
+          {"planner", vsrrt::ToJson(planner)},
+          {"timing", vsrrt::ToJson(timing)},
+          {"servo", servo.ToJson()},
+          {"execution", {{"settle_time_s", execution_settle_time},
+                         {"guard_servo_steps", guard_servo_steps},
+                         {"servo_step_resolution_m", servo_step_resolution_m}}},
+          {"success", {{"max_position_error_mm", success_position_mm},
+                       {"max_orientation_error_deg", success_orientation_deg}}}};
+}
+
+std::vector<CollisionObject> ToCollisionObjects(const std::vector<Obstacle>& obstacles) {
+  std::vector<CollisionObject> out;
+  out.reserve(obstacles.size());
+  for (const Obstacle& o : obstacles) out.push_back(MakeBox(o.name, o.size, o.X_FB));
+  return out;
+}
+
+MissionResult RunMission(Simulator& sim, const MissionParams& params, const MissionProgressCallback& progress) {
+  params.Validate();
+  const auto t0 = Clock::now();
+  const Scene& scene = sim.scene();
+  MissionResult result;
+  StageRunner stages(&result, progress);
+  auto model = std::make_shared<const RobotModel>(sim.nominal_robot());
+  result.q_start = sim.JointPositions();
+  result.overview = sim.RenderOverview();
+  ServoSimulationResult servo;
+  bool ok = true;
+
+  // Calibration: the reference image with the true robot at the goal; then back to the start.
+  ok = stages.Run(MissionStage::kCalibration, [&] {
+    result.goal = SolveGoalInBothModels(sim);
+    TakeReferenceAtGoal(sim, result.goal.q_true, params.servo, &servo);
+    sim.SetJointPositions(result.q_start);
+    sim.Step(10);
+    return fmt::format("reference taken {:.2f} mm from the goal, {} keypoints", servo.reference_position_error_mm,
+                       servo.reference.features.keypoints.size());
+  });
+
+  // Perception: the pedestal camera's view of the table with the arm at its start.
+  if (ok)
+    ok = stages.Run(MissionStage::kPerception, [&] {
+      Segmenter segmenter(params.segmentation);
+      result.perception = SegmentInSimulation(sim, segmenter, params.scoring);
+      const PerceptionSimulationResult& p = *result.perception;
+      result.segmentation_image =
+          DrawSegmentation(p.cloud, p.segmentation, DrawingCamera{p.intrinsics, p.X_WC_reported});
+      if (!p.segmentation.ok())
+        Throw("{}: {}", to_string(p.segmentation.status), p.segmentation.message);
+      result.obstacles = ToCollisionObjects(p.segmentation.obstacles);
+      return fmt::format("{} obstacles (table + {} objects), {}/{} true objects matched, mean IoU {:.3f}",
+                         result.obstacles.size(), p.segmentation.objects.size(), p.metrics.objects_matched,
+                         p.metrics.objects_total, p.metrics.mean_iou);
+    });
+
+  // Planning: the detected boxes replace the scene's obstacles; the goal pose through the nominal IK.
+  PlanningScene planning_scene(model, params.collision);
+  if (ok)
+    ok = stages.Run(MissionStage::kPlanning, [&] {
+      planning_scene.SetObstacles(result.obstacles);
+      PlanRequest request;
+      request.group = "left_arm";
+      request.tip_link = scene.robot.arm_chain_tip;
+      request.start = sim.JointPositions();
+      request.goal_pose = scene.goal_X_WC;
+      result.plan = Plan(planning_scene, request, params.planner);
+      const PlanResult& plan = *result.plan;
+      const PerceptionSimulationResult& p = *result.perception;
+      if (plan.ok())
+        result.trajectory = TimeParameterizeCollisionFree(
+            planning_scene.collision_model(), plan.path, params.timing,
+            [&](const VectorX& q) { return planning_scene.IsCollisionFree(q); }, &result.trajectory_stops);
+      result.path_image = DrawPlannedPath(p.image.rgb, p.intrinsics, p.X_WC_true, *model, request.tip_link,
+                                          request.start, scene.goal_X_WC, result.trajectory,
+                                          params.timing.control_rate_hz);
+      if (!plan.ok()) Throw("{}: {}", to_string(plan.status), plan.message);
+      return fmt::format("{} in {:.1f} ms, {} waypoints, {:.3f} rad, {:.2f} s trajectory", plan.planner,
+                         1e3 * plan.planning_time_s, plan.path.size(), plan.path_length_rad,
+                         result.trajectory.duration());
+    });
+
+  // Execution: the trajectory at the controller rate on the true robot, then rest and score.
+  if (ok)
+    ok = stages.Run(MissionStage::kExecution, [&] {
+      sim.ResetCollisionMonitor();
+      const double t_start = sim.time();
+      const int steps_per_sample = std::max(1, int(std::lround(1.0 / (params.timing.control_rate_hz * sim.timestep()))));
+      const double dt = steps_per_sample * sim.timestep();
+      for (double t = 0;; t += dt) {
+        sim.CommandJointPositions(result.trajectory.Evaluate(t).q);
+        sim.Step(steps_per_sample);
+        result.max_tracking_error_rad = std::max(result.max_tracking_error_rad, sim.TrackingError());
+        if (t >= result.trajectory.duration()) break;
+      }
+      sim.SettleAt(sim.CommandedJointPositions(), params.execution_settle_time);
+      result.execution_time_s = sim.time() - t_start;
+      result.X_open_loop = sim.TrueEndEffectorPose();
+      result.open_loop_position_error_mm = 1e3 * PositionError(result.X_open_loop, scene.goal_X_WC);
+      result.open_loop_orientation_error_deg = kRadToDeg * OrientationError(result.X_open_loop, scene.goal_X_WC);
+      result.execution_contacts = sim.collision_monitor().num_contacts();
+      result.execution_contact_summary = sim.collision_monitor().Summary();
+      result.collisions = result.execution_contacts;
+      return fmt::format("landed {:.1f} mm, {:.2f} deg off the goal after {:.2f} s (tracking error <= {:.1f} mrad), {}",
+                         result.open_loop_position_error_mm, result.open_loop_orientation_error_deg,
+                         result.execution_time_s, 1e3 * result.max_tracking_error_rad,
+                         result.execution_contacts == 0 ? std::string("no contact") : result.execution_contact_summary);
+    });
+
+  // Servo: from the open-loop landing, every step checked against the planning scene.
+  if (ok) {
+    const ServoStepGuard guard = [&](const VectorX& q_from, const VectorX& q_to) -> std::string {
+      if (planning_scene.IsMotionFree(q_from, q_to, params.servo_step_resolution_m)) return "";
+      const CollisionReport report = planning_scene.CheckCollision(q_to);
+      return report.in_collision ? report.Describe() : "the motion to the next command collides";
+    };
+    ok = stages.Run(MissionStage::kServo, [&] {
+      ServoClosedLoop(sim, params.servo, &servo, params.guard_servo_steps ? guard : ServoStepGuard{},
+                      [&](const ServoIterationRecord& r) { stages.Emit(MissionStage::kServo, false, true, "", &r); });
+      result.collisions += servo.robot_contacts;
+      result.final_position_error_mm = servo.final_position_error_mm;
+      result.final_orientation_error_deg = servo.final_orientation_error_deg;
+      const std::string summary = fmt::format("{} after {} images: {:.2f} mm, {:.3f} deg from the goal",
+                                              servo.status_name(), servo.iterations, servo.final_position_error_mm,
+                                              servo.final_orientation_error_deg);
+      if (!servo.refused_step.empty()) Throw("step_refused after {} images: {}", servo.iterations, servo.refused_step);
+      if (!servo.converged()) Throw("{}", summary);
+      return summary;
+    });
+    result.servo = std::move(servo);
+  }
+
+  // Scoring: the goal reached within the tolerances, nothing touched.
+  if (ok)
+    stages.Run(MissionStage::kScoring, [&] {
+      if (result.final_position_error_mm > params.success_position_mm ||
+          result.final_orientation_error_deg > params.success_orientation_deg)
+        Throw("final error {:.2f} mm, {:.3f} deg exceeds {} mm, {} deg", result.final_position_error_mm,
+              result.final_orientation_error_deg, params.success_position_mm, params.success_orientation_deg);
+      if (result.collisions > 0)
+        Throw("{} robot contacts with the world (execution: {}; servo: {})", result.collisions,
+              result.execution_contact_summary, result.servo->contact_summary);
+      return fmt::format("within {} mm and {} deg, no contact", params.success_position_mm,
+                         params.success_orientation_deg);
+    });
+  if (!result.failed_stage) {
+    result.success = true;
+    result.status = "success";
+  }
+  result.overview_final = sim.RenderOverview();
+  result.wall_time_s = SecondsSince(t0);
+  return result;
+}
+
+nlohmann::json MissionRunJson(const MissionResult& r, const MissionParams& params, std::optional<std::uint64_t> seed,
+                              const std::string& scene) {
+  nlohmann::json j;
+  const PlanResult* plan = r.plan ? &*r.plan : nullptr;
+  const ServoSimulationResult* servo = r.servo ? &*r.servo : nullptr;
+  j["status"] = r.status;
+  j["success"] = r.success;
+  j["failed_stage"] = r.failed_stage ? nlohmann::json(to_string(*r.failed_stage)) : nlohmann::json(nullptr);
+  j["seed"] = seed ? nlohmann::json(*seed) : nlohmann::json(nullptr);
+  j["scene"] = scene;
+  j["obstacles_detected"] = r.perception ? nlohmann::json(r.obstacles.size()) : nlohmann::json(nullptr);
+  j["objects_detected"] =
+      r.perception ? nlohmann::json(r.perception->segmentation.objects.size()) : nlohmann::json(nullptr);
+  j["planner"] = params.planner.planner;
+  j["planning_time_s"] = plan ? nlohmann::json(plan->planning_time_s) : nlohmann::json(nullptr);
+  j["path_length_rad"] = plan && plan->ok() ? nlohmann::json(plan->path_length_rad) : nlohmann::json(nullptr);
+  j["trajectory_duration_s"] = r.trajectory.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.trajectory.duration());
+  const bool executed = std::isfinite(r.open_loop_position_error_mm);
+  j["execution_time_s"] = executed ? nlohmann::json(r.execution_time_s) : nlohmann::json(nullptr);
+  j["open_loop_position_error_mm"] = OrNull(r.open_loop_position_error_mm);
+  j["open_loop_orientation_error_deg"] = OrNull(r.open_loop_orientation_error_deg);
+  j["servo_status"] = servo ? nlohmann::json(servo->status_name()) : nlohmann::json(nullptr);
+  j["servo_iterations"] = servo ? nlohmann::json(servo->iterations) : nlohmann::json(nullptr);
+  j["servo_time_s"] = servo ? nlohmann::json(servo->iterations * servo->control_period) : nlohmann::json(nullptr);
+  j["final_position_error_mm"] = OrNull(r.final_position_error_mm);
+  j["final_orientation_error_deg"] = OrNull(r.final_orientation_error_deg);
+  j["collisions"] = r.collisions;
+  j["wall_time_s"] = r.wall_time_s;
+  j["parameters"] = params.ToJson();
+
+  nlohmann::json stages = nlohmann::json::array();
+  for (const StageRecord& s : r.stages)
+    stages.push_back({{"name", to_string(s.stage)}, {"status", s.ok ? "ok" : "failed"}, {"time_s", s.wall_time_s},
+                      {"message", s.message}});
+  for (int k = int(r.stages.size()); k <= int(MissionStage::kScoring); ++k)
+    stages.push_back({{"name", to_string(MissionStage(k))}, {"status", "skipped"}, {"time_s", nullptr},
+                      {"message", "not reached"}});
+  j["stages"] = stages;
+
+  nlohmann::json history = nullptr;
+  if (servo) {
+    history = nlohmann::json::object();
+    for (const char* key : {"iteration", "mean_error_px", "normalized_error", "position_error_mm",
+                            "orientation_error_deg", "matches", "inliers"})
+      history[key] = nlohmann::json::array();
+    for (const ServoIterationRecord& h : servo->history) {
+      const bool matched = h.inliers > 0;
+      history["iteration"].push_back(h.iteration);
+      history["mean_error_px"].push_back(matched ? OrNull(h.mean_error_px) : nlohmann::json(nullptr));
+      history["normalized_error"].push_back(matched ? OrNull(h.normalized_error) : nlohmann::json(nullptr));
+      history["position_error_mm"].push_back(h.position_error_mm);
+      history["orientation_error_deg"].push_back(h.orientation_error_deg);
+      history["matches"].push_back(h.matches);
+      history["inliers"].push_back(h.inliers);
+    }
+  }
+  j["servo_history"] = history;
+
+  // Details per stage.
+  if (r.perception) {
+    nlohmann::json p = r.perception->MetricsJson();
+    p["segmentation"] = r.perception->segmentation.ToJson();
+    j["perception"] = p;
+  } else {
+    j["perception"] = nullptr;
+  }
+  j["obstacles"] = CollisionObjectsToJson(r.obstacles);
+  if (plan) {
+    nlohmann::json p = {{"status", to_string(plan->status)},     {"message", plan->message},
+                        {"planning_time_s", plan->planning_time_s}, {"simplify_time_s", plan->simplify_time_s},
+                        {"raw_path_length_rad", plan->raw_path_length_rad},
+                        {"path_length_rad", plan->path_length_rad}, {"ee_path_length_m", plan->ee_path_length_m},
+                        {"waypoints", plan->path.size()},          {"goal_states", plan->goal_states.size()},
+                        {"trajectory_stops", r.trajectory_stops}};
+    j["plan"] = p;
+  } else {
+    j["plan"] = nullptr;
+  }
+  j["execution"] = executed ? nlohmann::json{{"max_tracking_error_rad", r.max_tracking_error_rad},
+                                             {"contacts", r.execution_contacts},
+                                             {"contact_summary", r.execution_contact_summary},
+                                             {"open_loop_camera_pose", ToJson(r.X_open_loop)}}
+                            : nlohmann::json(nullptr);
+  if (servo) {
+    nlohmann::json s = servo->ToJson();
+    for (const char* key : {"error_px", "normalized_error", "matches", "inliers", "position_error_mm",
+                            "orientation_error_deg", "step_status", "controller_ms"})
+      s.erase(key);  // in servo_history
+    j["servo"] = s;
+  } else {
+    j["servo"] = nullptr;
+  }
+  return j;
+}
+
+}  // namespace vsrrt

@@ -1,0 +1,148 @@
+#pragma once
+// The paper's whole mission on the simulated Baxter, scored against ground truth:
+//   calibration: the TRUE robot at the goal takes the reference wrist image, then goes back to its start;
+//   perception:  the pedestal depth camera's view -> Segmenter (nominal self-filter) -> obstacle boxes;
+//   planning:    the boxes replace all obstacles of the planning scene; the wrist-camera goal pose ->
+//                IK (nominal model) -> OMPL (RRTConnect by default) -> simplified, collision-checked
+//                path -> timed trajectory;
+//   execution:   the trajectory commanded open-loop to the TRUE robot at the controller rate: it lands
+//                off target because the model is wrong;
+//   servo:       image-based visual servoing onto the reference, every step checked against the
+//                planning scene before it is taken (a step into an obstacle is refused, not taken);
+//   scoring:     the true wrist camera against the goal; the simulator's collision monitor counts every
+//                robot contact with the world during execution and servo.
+// Every stage's failure becomes the result's status ("<stage>: <reason>"); the stages before it keep
+// their results so a partial report can say what happened.
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "vsrrt/common/image.h"
+#include "vsrrt/perception/segmentation_params.h"
+#include "vsrrt/pipeline/perception_simulation.h"
+#include "vsrrt/pipeline/servo_simulation.h"
+#include "vsrrt/planning/motion_planner.h"
+#include "vsrrt/planning/trajectory.h"
+#include "vsrrt/sim/simulator.h"
+
+namespace vsrrt {
+
+/// Everything a mission run uses; plain data with documented defaults, loadable from YAML.
+struct MissionParams {
+  SegmentationParams segmentation;        ///< Perception (YAML section `perception`).
+  PerceptionSimulationOptions scoring;    ///< How perception is scored against truth (`perception_scoring`).
+  CollisionModelParams collision;         ///< The robot's collision model for planning (`collision`).
+  PlannerParams planner;                  ///< OMPL planner, time limit, seed (`planner`).
+  TimingParams timing = DefaultTiming();  ///< Time parameterization (`timing`).
+  ServoSimulationParams servo;            ///< The servo run (`servo`, as `vsrrt servo --config`).
+  /// After the trajectory's end the arm rests this long [s] before the open loop is scored; @pre > 0.
+  double execution_settle_time = 2.0;
+  /// Check each servo step against the planning scene before taking it (`execution` section).
+  bool guard_servo_steps = true;
+  /// A servo step is checked along its straight motion, no robot point moving more than this between
+  /// checked states [m]; @pre > 0.
+  double servo_step_resolution_m = 0.005;
+  double success_position_mm = 2.0;     ///< Success: final position error at most this [mm]; @pre > 0.
+  double success_orientation_deg = 0.5; ///< ...and final orientation error at most this [deg]; @pre > 0.
+
+  /// The execution's timing: the model's limits at half speed (the simulated position servos track the
+  /// trajectory within a few mrad at this speed), 30 Hz like the servo's images.
+  static TimingParams DefaultTiming();
+  /// @throws vsrrt::Error naming the field and value.
+  void Validate() const;
+  /// Reads the sections `perception`, `perception_scoring`, `collision`, `planner`, `timing`, `servo`,
+  /// `execution` {settle_time_s, guard_servo_steps, servo_step_resolution_m} and `success`
+  /// {max_position_error_mm, max_orientation_error_deg}; absent ones keep their defaults.
+  /// @throws vsrrt::Error naming `context`, the section and the field on an unknown or bad value.
+  static MissionParams FromYaml(const YAML::Node& node, const std::string& context);
+  /// Every parameter, by section (FromYaml reads it back).
+  nlohmann::json ToJson() const;
+};
+
+/// The stages, in order.
+enum class MissionStage { kCalibration, kPerception, kPlanning, kExecution, kServo, kScoring };
+
+/// "calibration", "perception", "planning", "execution", "servo", "scoring".
+std::string to_string(MissionStage stage);
+
+/// What one stage did.
+struct StageRecord {
+  MissionStage stage = MissionStage::kCalibration;
+  bool ok = false;
+  double wall_time_s = 0;  ///< Wall-clock time of the stage [s] (reports only).
+  std::string message;     ///< What it found, or why it failed.
+};
+
+/// A progress event: a stage starts or ends, or a servo image was processed.
+struct MissionProgress {
+  MissionStage stage = MissionStage::kCalibration;
+  bool stage_done = false;       ///< The stage just ended (`ok` says how).
+  bool ok = true;
+  double elapsed_s = 0;          ///< Wall-clock time since the mission started [s].
+  std::string message;           ///< The stage's message when it ends.
+  const ServoIterationRecord* servo = nullptr;  ///< Set for servo images.
+};
+
+/// Everything a mission did, with ground truth.
+struct MissionResult {
+  bool success = false;
+  /// "success", or "<stage>: <reason>" of the first stage that failed (scoring: the errors are too large;
+  /// collisions: the robot touched the world).
+  std::string status;
+  std::optional<MissionStage> failed_stage;  ///< The stage that failed (none on success).
+  std::vector<StageRecord> stages;           ///< The stages that ran, in order.
+
+  GoalSolutions goal;                        ///< Nominal and true IK of the goal (calibration).
+  VectorX q_start;                           ///< The arm's start configuration (full model q) [rad].
+  std::optional<PerceptionSimulationResult> perception;  ///< Set once perception ran.
+  std::vector<CollisionObject> obstacles;    ///< What replaced the planning scene's obstacles.
+  std::optional<PlanResult> plan;            ///< Set once planning ran.
+  Trajectory trajectory;                     ///< The timed path (empty unless planning succeeded).
+  std::vector<int> trajectory_stops;         ///< Waypoints where the trajectory had to stop (blends collided).
+
+  double execution_time_s = 0;               ///< Simulated time of execution: trajectory + settling [s].
+  double max_tracking_error_rad = 0;         ///< Largest |q - q_cmd| while following the trajectory [rad].
+  Pose X_open_loop = Pose::Identity();       ///< True wrist camera after the open loop.
+  double open_loop_position_error_mm = NAN;  ///< X_open_loop vs the goal [mm].
+  double open_loop_orientation_error_deg = NAN;
+  int execution_contacts = 0;                ///< Robot-world contact records during execution.
+  std::string execution_contact_summary;
+
+  std::optional<ServoSimulationResult> servo;  ///< Set once the servo ran (its reference from calibration).
+  int collisions = 0;                        ///< Robot-world contact records in execution and servo.
+  double final_position_error_mm = NAN;      ///< The true wrist camera at the end vs the goal [mm].
+  double final_orientation_error_deg = NAN;
+  double wall_time_s = 0;                    ///< The whole mission [s].
+
+  ImageU8 overview;       ///< The scene from the overview camera at the start.
+  ImageU8 overview_final; ///< ...and at the end.
+  ImageU8 segmentation_image;  ///< The pedestal view, points coloured by label, obstacle boxes drawn.
+  ImageU8 path_image;          ///< The planned wrist-camera path over the pedestal camera's view.
+};
+
+/// Called with progress events; may be empty.
+using MissionProgressCallback = std::function<void(const MissionProgress&)>;
+
+/// Runs the mission on `sim` (its state is changed) from the robot's current joint positions.
+/// Stage failures are statuses in the result, never exceptions.
+/// @throws vsrrt::Error only on invalid parameters.
+MissionResult RunMission(Simulator& sim, const MissionParams& params, const MissionProgressCallback& progress = {});
+
+/// run.json: the fields (status, seed, scene, obstacles_detected, planner, planning_time_s,
+/// path_length_rad, execution_time_s, open_loop_*_error, servo_status, servo_iterations, final_*_error,
+/// collisions, wall_time_s, parameters) plus stages, servo_history (per-image arrays), and the details of
+/// each stage (perception metrics, plan, servo). Fields of stages not reached are null.
+/// `seed`: the scene's seed (nullopt: the scene file as it is); `scene`: its name or file.
+nlohmann::json MissionRunJson(const MissionResult& result, const MissionParams& params,
+                              std::optional<std::uint64_t> seed, const std::string& scene);
+
+/// The perception obstacles as planning collision objects (boxes, names kept).
+std::vector<CollisionObject> ToCollisionObjects(const std::vector<Obstacle>& obstacles);
+
+}  // namespace vsrrt
