@@ -26,3 +26,6 @@ vsrrt_add_test(pipeline_perception_test SOURCES test/perception_simulation_test.
 # The whole mission: calibration -> perception -> planning (OMPL) -> open-loop execution -> servo -> scoring.
 target_sources(vsrrt_pipeline PRIVATE mission.cc path_drawing.cc)
 target_link_libraries(vsrrt_pipeline PUBLIC vsrrt_planning)
+
+# The mission end to end in simulation (a few runs of a few seconds each).
+vsrrt_add_test(pipeline_mission_test SOURCES test/mission_test.cc LIBS vsrrt_pipeline)

@@ -197,6 +197,15 @@ nlohmann::json MissionParams::ToJson() const {
                        {"max_orientation_error_deg", success_orientation_deg}}}};
 }
 
+ServoStepGuard PlanningSceneGuard(const PlanningScene& scene, double resolution_m) {
+  if (!(resolution_m > 0)) Throw("servo step guard: resolution {} m must be > 0", resolution_m);
+  return [&scene, resolution_m](const VectorX& q_from, const VectorX& q_to) -> std::string {
+    if (scene.IsMotionFree(q_from, q_to, resolution_m)) return "";
+    const CollisionReport report = scene.CheckCollision(q_to);
+    return report.in_collision ? report.Describe() : "the motion to the next command passes through a collision";
+  };
+}
+
 std::vector<CollisionObject> ToCollisionObjects(const std::vector<Obstacle>& obstacles) {
   std::vector<CollisionObject> out;
   out.reserve(obstacles.size());
@@ -297,11 +306,7 @@ MissionResult RunMission(Simulator& sim, const MissionParams& params, const Miss
 
   // Servo: from the open-loop landing, every step checked against the planning scene.
   if (ok) {
-    const ServoStepGuard guard = [&](const VectorX& q_from, const VectorX& q_to) -> std::string {
-      if (planning_scene.IsMotionFree(q_from, q_to, params.servo_step_resolution_m)) return "";
-      const CollisionReport report = planning_scene.CheckCollision(q_to);
-      return report.in_collision ? report.Describe() : "the motion to the next command collides";
-    };
+    const ServoStepGuard guard = PlanningSceneGuard(planning_scene, params.servo_step_resolution_m);
     ok = stages.Run(MissionStage::kServo, [&] {
       ServoClosedLoop(sim, params.servo, &servo, params.guard_servo_steps ? guard : ServoStepGuard{},
                       [&](const ServoIterationRecord& r) { stages.Emit(MissionStage::kServo, false, true, "", &r); });

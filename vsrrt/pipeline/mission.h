@@ -28,6 +28,7 @@
 #include "vsrrt/pipeline/perception_simulation.h"
 #include "vsrrt/pipeline/servo_simulation.h"
 #include "vsrrt/planning/motion_planner.h"
+#include "vsrrt/planning/planning_scene.h"
 #include "vsrrt/planning/trajectory.h"
 #include "vsrrt/sim/simulator.h"
 
@@ -141,6 +142,11 @@ MissionResult RunMission(Simulator& sim, const MissionParams& params, const Miss
 /// `seed`: the scene's seed (nullopt: the scene file as it is); `scene`: its name or file.
 nlohmann::json MissionRunJson(const MissionResult& result, const MissionParams& params,
                               std::optional<std::uint64_t> seed, const std::string& scene);
+
+/// The servo's step check against a planning scene: a step is allowed when the straight joint motion
+/// q_from -> q_to is collision-free at `resolution_m` (PlanningScene::IsMotionFree); otherwise the
+/// reason names the colliding links and obstacles. `scene` must outlive the guard.
+ServoStepGuard PlanningSceneGuard(const PlanningScene& scene, double resolution_m);
 
 /// The perception obstacles as planning collision objects (boxes, names kept).
 std::vector<CollisionObject> ToCollisionObjects(const std::vector<Obstacle>& obstacles);

@@ -1,0 +1,193 @@
+#include "vsrrt/pipeline/mission.h"
+
+#include <gtest/gtest.h>
+
+#include "vsrrt/common/error.h"
+#include "vsrrt/common/file_io.h"
+#include "vsrrt/robot/kinematic_chain.h"
+#include "vsrrt/sim/scene_generator.h"
+
+namespace vsrrt {
+namespace {
+
+const Scene& DefaultScene() {
+  static const Scene scene = LoadScene(DefaultScenePath());
+  return scene;
+}
+
+// The fields the issue names for run.json.
+const char* const kRunFields[] = {"status",
+                                  "seed",
+                                  "scene",
+                                  "obstacles_detected",
+                                  "planner",
+                                  "planning_time_s",
+                                  "path_length_rad",
+                                  "execution_time_s",
+                                  "open_loop_position_error_mm",
+                                  "open_loop_orientation_error_deg",
+                                  "servo_status",
+                                  "servo_iterations",
+                                  "final_position_error_mm",
+                                  "final_orientation_error_deg",
+                                  "collisions",
+                                  "wall_time_s",
+                                  "parameters"};
+
+TEST(MissionTest, DefaultSceneSucceedsEndToEndAgainstGroundTruth) {
+  Simulator sim(DefaultScene());
+  std::vector<MissionStage> started, ended;
+  int servo_events = 0;
+  const MissionResult r = RunMission(sim, {}, [&](const MissionProgress& p) {
+    if (p.servo) ++servo_events;
+    else (p.stage_done ? ended : started).push_back(p.stage);
+  });
+  ASSERT_TRUE(r.success) << r.status;
+  EXPECT_EQ(r.status, "success");
+  EXPECT_FALSE(r.failed_stage);
+  ASSERT_EQ(r.stages.size(), 6u);
+  for (const StageRecord& s : r.stages) EXPECT_TRUE(s.ok) << to_string(s.stage) << ": " << s.message;
+  EXPECT_EQ(started.size(), 6u);
+  EXPECT_EQ(ended.size(), 6u);
+
+  // Perception found the table and every object; the planner reached the goal.
+  ASSERT_TRUE(r.perception);
+  EXPECT_EQ(r.perception->metrics.objects_matched, r.perception->metrics.objects_total);
+  EXPECT_EQ(r.obstacles.size(), DefaultScene().objects.size() + 1);
+  ASSERT_TRUE(r.plan);
+  EXPECT_TRUE(r.plan->ok());
+  EXPECT_FALSE(r.trajectory.empty());
+
+  // The open loop misses because the model is wrong; the servo removes the error; nothing was touched.
+  EXPECT_GT(r.open_loop_position_error_mm, 5.0);
+  EXPECT_LT(r.final_position_error_mm, 2.0);
+  EXPECT_LT(r.final_orientation_error_deg, 0.5);
+  EXPECT_LT(r.final_position_error_mm, 0.25 * r.open_loop_position_error_mm);
+  EXPECT_EQ(r.collisions, 0);
+  ASSERT_TRUE(r.servo);
+  EXPECT_TRUE(r.servo->converged());
+  EXPECT_TRUE(r.servo->refused_step.empty()) << r.servo->refused_step;
+  EXPECT_EQ(servo_events, r.servo->iterations);
+  // The score agrees with the simulator's own truth.
+  EXPECT_NEAR(r.final_position_error_mm, 1e3 * PositionError(sim.TrueEndEffectorPose(), DefaultScene().goal_X_WC),
+              1e-6);
+  // The servo started where the execution left the arm.
+  EXPECT_NEAR(r.servo->initial_position_error_mm, r.open_loop_position_error_mm, 0.5);
+
+  // Figures exist for the report.
+  EXPECT_FALSE(r.overview.empty());
+  EXPECT_FALSE(r.segmentation_image.empty());
+  EXPECT_FALSE(r.path_image.empty());
+
+  const nlohmann::json j = MissionRunJson(r, {}, std::nullopt, "tabletop");
+  for (const char* field : kRunFields) EXPECT_TRUE(j.contains(field)) << field;
+  EXPECT_EQ(j["status"], "success");
+  EXPECT_EQ(j["servo_status"], "converged");
+  EXPECT_EQ(j["collisions"], 0);
+  EXPECT_TRUE(j["seed"].is_null());
+  EXPECT_EQ(j["obstacles_detected"], r.obstacles.size());
+  EXPECT_EQ(j["servo_history"]["iteration"].size(), std::size_t(r.servo->iterations));
+  EXPECT_EQ(j["stages"].size(), 6u);
+  // The parameters read back into the same parameters.
+  const MissionParams back = MissionParams::FromYaml(YAML::Load(j["parameters"].dump()), "run.json");
+  EXPECT_EQ(back.ToJson(), j["parameters"]);
+}
+
+TEST(MissionTest, AGoalOutOfReachFailsAtCalibrationWithAStatusNotAnException) {
+  Scene scene = DefaultScene();
+  scene.goal_X_WC.translation() = Vector3(3.0, 0.0, 0.2);  // 3 m in front of the robot
+  Simulator sim(scene);
+  const MissionResult r = RunMission(sim, {});
+  EXPECT_FALSE(r.success);
+  ASSERT_TRUE(r.failed_stage);
+  EXPECT_EQ(*r.failed_stage, MissionStage::kCalibration);
+  EXPECT_EQ(r.status.rfind("calibration: ", 0), 0u) << r.status;
+  EXPECT_NE(r.status.find("out of reach"), std::string::npos) << r.status;
+  EXPECT_FALSE(r.perception);
+  EXPECT_FALSE(r.plan);
+  EXPECT_FALSE(r.servo);
+  const nlohmann::json j = MissionRunJson(r, {}, 7, "moved goal");
+  EXPECT_EQ(j["seed"], 7);
+  EXPECT_TRUE(j["planning_time_s"].is_null());
+  EXPECT_TRUE(j["final_position_error_mm"].is_null());
+  ASSERT_EQ(j["stages"].size(), 6u);
+  EXPECT_EQ(j["stages"][0]["status"], "failed");
+  for (int k = 1; k < 6; ++k) EXPECT_EQ(j["stages"][k]["status"], "skipped");
+}
+
+TEST(MissionTest, APlanningFailureReachesTheStatusAndKeepsWhatCameBefore) {
+  Simulator sim(DefaultScene());
+  MissionParams params;
+  params.planner.time_limit_s = 0.05;
+  params.collision.link_padding = 0.5;  // half a metre around every link: the start is in collision
+  const MissionResult r = RunMission(sim, params);
+  EXPECT_FALSE(r.success);
+  ASSERT_TRUE(r.failed_stage);
+  EXPECT_EQ(*r.failed_stage, MissionStage::kPlanning) << r.status;
+  EXPECT_EQ(r.status.rfind("planning: start_in_collision", 0), 0u) << r.status;
+  EXPECT_TRUE(r.perception);
+  EXPECT_FALSE(r.servo);
+  EXPECT_FALSE(r.path_image.empty()) << "the path figure shows start and goal even without a path";
+}
+
+TEST(MissionTest, TheGuardRefusesAStepIntoAnObstacleAndAllowsAFreeOne) {
+  auto model = std::make_shared<const RobotModel>(RobotModel::FromUrdfFile(ResolveDataPath("models/baxter/baxter.urdf")));
+  PlanningScene scene(model);
+  const KinematicChain arm(*model, "base", "left_hand");
+  VectorX q = model->PositionsFromMap(DefaultScene().robot.initial_q);
+  VectorX q_next = q;
+  q_next[arm.movable_indices()[0]] += 0.002;  // the shoulder turns by 2 mrad: the hand moves ~2 mm
+  const ServoStepGuard guard = PlanningSceneGuard(scene, 0.005);
+  EXPECT_EQ(guard(q, q_next), "");
+  // A box where the hand will be.
+  const Vector3 p_hand = model->LinkPose(q_next, "left_hand").translation();
+  scene.SetObstacles({MakeBox("in_the_way", Vector3(0.05, 0.05, 0.05), Pose(Eigen::Translation3d(p_hand)))});
+  const std::string why = guard(q, q_next);
+  EXPECT_NE(why.find("in_the_way"), std::string::npos) << why;
+  EXPECT_THROW(PlanningSceneGuard(scene, 0.0), Error);
+}
+
+TEST(MissionTest, ARefusedServoStepEndsTheRunAndTheArmHolds) {
+  Simulator sim(DefaultScene());
+  const ServoSimulationParams params;
+  const GoalSolutions goal = SolveGoalInBothModels(sim);
+  ServoSimulationResult result;
+  TakeReferenceAtGoal(sim, goal.q_true, params, &result);
+  sim.SetJointPositions(goal.q_nominal);
+  sim.SettleAt(goal.q_nominal, params.start_settle_time);
+  int calls = 0;
+  VectorX held;
+  ServoClosedLoop(sim, params, &result, [&](const VectorX& from, const VectorX&) -> std::string {
+    if (++calls < 5) return "";
+    held = from;
+    return "a test obstacle";
+  });
+  EXPECT_EQ(calls, 5);
+  EXPECT_EQ(result.refused_step, "a test obstacle");
+  EXPECT_EQ(result.status_name(), "step_refused");
+  EXPECT_FALSE(result.converged());
+  EXPECT_EQ(result.iterations, 5);
+  // Nothing after the refusal was commanded: the arm rests at the last accepted command.
+  EXPECT_LT((sim.CommandedJointPositions() - held).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_GT(result.final_position_error_mm, 2.0) << "five images cannot have removed the open-loop error";
+}
+
+TEST(MissionTest, ParametersFromYamlAreCheckedByName) {
+  EXPECT_THROW(MissionParams::FromYaml(YAML::Load("planer: {planner: RRT}"), "cfg.yaml"), Error);
+  EXPECT_THROW(MissionParams::FromYaml(YAML::Load("execution: {settle_time_s: -1}"), "cfg.yaml"), Error);
+  EXPECT_THROW(MissionParams::FromYaml(YAML::Load("success: {max_position_mm: 1}"), "cfg.yaml"), Error);
+  try {
+    MissionParams::FromYaml(YAML::Load("execution: {settle_time_s: -1}"), "cfg.yaml");
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cfg.yaml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("settle_time_s"), std::string::npos) << e.what();
+  }
+  const MissionParams p =
+      MissionParams::FromYaml(YAML::Load("planner: {planner: RRTstar}\ntiming: {velocity_scale: 0.3}"), "cfg.yaml");
+  EXPECT_EQ(p.planner.planner, "RRTstar");
+  EXPECT_DOUBLE_EQ(p.timing.velocity_scale, 0.3);
+  EXPECT_DOUBLE_EQ(p.timing.control_rate_hz, 30) << "fields not given keep the mission's defaults";
+}
+
+}  // namespace
+}  // namespace vsrrt
