@@ -19,6 +19,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # helper scripts (scripts/*.sh read the JSON outputs)
   jq
+  # the run report's test renders report.html in a headless browser (/usr/bin/chromium)
+  chromium
 )
 
 missing=()

@@ -11,6 +11,7 @@
 #include "vsrrt/common/error.h"
 #include "vsrrt/common/file_io.h"
 #include "vsrrt/pipeline/mission.h"
+#include "vsrrt/pipeline/report.h"
 #include "vsrrt/pipeline/servo_figures.h"
 
 namespace vsrrt::app {
@@ -119,9 +120,22 @@ int RunMissionAndWrite(const MissionRunOptions& o, const std::string& command) {
     if (!s.history.empty())
       images["error.png"] = DrawServoErrorCurves(s.history, params.servo.servo.convergence_threshold_px);
   }
+  const auto image = [&](const char* name) { return images.count(name) ? images.at(name) : ImageU8(); };
+  ReportFigures figures;
+  figures.overview = result.overview_final.empty() ? result.overview : result.overview_final;
+  figures.pedestal_rgb = image("pedestal_rgb.png");
+  figures.segmentation = result.segmentation_image;
+  figures.path = result.path_image;
+  figures.servo_frames = image("frames.png");
+  figures.wrist_reference = image("wrist_reference.png");
+  figures.wrist_open_loop = image("wrist_open_loop.png");
+  figures.wrist_final = image("wrist_final.png");
+  const std::string html = o.no_report ? std::string() : RenderReportHtml(run, figures);
+
   MakeDirectories(o.scene.out);
-  for (const auto& [name, image] : images)
-    if (!image.empty()) WritePng(o.scene.out + "/" + name, image);
+  for (const auto& [name, picture] : images)
+    if (!picture.empty()) WritePng(o.scene.out + "/" + name, picture);
+  if (!o.no_report) WriteFileAtomic(o.scene.out + "/report.html", html);
   WriteJson(o.scene.out + "/run.json", run);
 
   fmt::print("{}: {} | {} obstacles | {} {} | open loop {} | servo {} in {} images | final {} | {} collisions | "

@@ -16,3 +16,7 @@ set_target_properties(vsrrt_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
 vsrrt_add_test(common_test
   SOURCES test/camera_test.cc test/geometry_test.cc test/file_io_test.cc test/image_test.cc
   LIBS vsrrt_common)
+
+# SVG line charts (svg_plot.h): for the run report and the docs figures.
+target_sources(vsrrt_common PRIVATE svg_plot.cc)
+vsrrt_add_test(common_svg_plot_test SOURCES test/svg_plot_test.cc LIBS vsrrt_common)

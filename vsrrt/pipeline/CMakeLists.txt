@@ -29,3 +29,8 @@ target_link_libraries(vsrrt_pipeline PUBLIC vsrrt_planning)
 
 # The mission end to end in simulation (a few runs of a few seconds each).
 vsrrt_add_test(pipeline_mission_test SOURCES test/mission_test.cc LIBS vsrrt_pipeline)
+
+# The run report (report.html): one self-contained page; its test renders it in Debian's headless Chromium.
+target_sources(vsrrt_pipeline PRIVATE report.cc)
+target_link_libraries(vsrrt_pipeline PRIVATE opencv_imgcodecs)
+vsrrt_add_test(pipeline_report_test SOURCES test/report_test.cc LIBS vsrrt_pipeline)
