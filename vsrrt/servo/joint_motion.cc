@@ -64,16 +64,38 @@ JointMotion MapCameraTwistToJoints(const KinematicChain& chain, const VectorX& q
   Matrix6X J;
   chain.ForwardKinematicsAndJacobian(q_measured, &X_BT, &J);
   m.tip_twist = CameraTwistToTipTwist(X_BT, X_TC, v_c);
-  const Eigen::MatrixXd J_pinv =
-      DampedPseudoInverse(J, params.singular_value_threshold, params.max_damping, &m.damping, &m.min_singular_value);
-  VectorX q_dot = J_pinv * m.tip_twist;
-
-  // Uniform scaling keeps the direction of motion (and so the camera's straight-line image motion).
+  // Joint clamping: a joint whose step would cross its limit band is locked (its Jacobian column
+  // removed) and the twist is solved again with the others, so a redundant arm keeps moving the camera
+  // as asked instead of losing the clipped joint's share of the motion.
   const int n = chain.num_joints();
+  std::vector<bool> locked(n, false);
+  VectorX q_dot = VectorX::Zero(n);
   double scale = 1;
-  for (int i = 0; i < n; ++i) {
-    const double limit = params.joint_velocity_fraction * chain.velocity()[i];
-    if (limit > 0 && std::abs(q_dot[i]) * scale > limit) scale = limit / std::abs(q_dot[i]);
+  for (int pass = 0; pass <= n; ++pass) {
+    Eigen::MatrixXd J_free = J;
+    for (int i = 0; i < n; ++i)
+      if (locked[i]) J_free.col(i).setZero();
+    const Eigen::MatrixXd J_pinv = DampedPseudoInverse(J_free, params.singular_value_threshold, params.max_damping,
+                                                       &m.damping, &m.min_singular_value);
+    q_dot = J_pinv * m.tip_twist;
+    // Uniform scaling keeps the direction of motion (and so the camera's straight-line image motion).
+    scale = 1;
+    for (int i = 0; i < n; ++i) {
+      const double limit = params.joint_velocity_fraction * chain.velocity()[i];
+      if (limit > 0 && std::abs(q_dot[i]) * scale > limit) scale = limit / std::abs(q_dot[i]);
+    }
+    bool newly_locked = false;
+    for (int i = 0; i < n; ++i) {
+      if (locked[i]) continue;
+      const double next = q_from[i] + q_dot[i] * scale * dt;
+      if ((q_dot[i] < 0 && next < chain.lower()[i] + params.joint_limit_margin) ||
+          (q_dot[i] > 0 && next > chain.upper()[i] - params.joint_limit_margin)) {
+        locked[i] = true;
+        newly_locked = true;
+      }
+    }
+    if (!newly_locked) break;
+    m.joint_limited = true;
   }
   q_dot *= scale;
   m.velocity_scale = scale;

@@ -37,7 +37,9 @@ struct JointMotion {
 /// Maps the camera twist v_c ([v; w] of C in C [m/s; rad/s]) to joint motion: Jacobian and tip pose at
 /// `q_measured`, integration from `q_from` (the previous command) over `dt` [s], velocity limits
 /// `params.joint_velocity_fraction` x the chain's, damping and joint-limit margin from `params`.
-/// A joint already within the margin of a limit is never pushed further towards it.
+/// A joint whose step would cross its limit band is locked (its Jacobian column removed) and the twist
+/// solved again with the others (joint clamping), so the redundant arm still moves the camera as asked;
+/// a joint already within the margin of a limit is never pushed further towards it.
 /// @throws vsrrt::Error when a vector has the wrong size or a value is not finite (naming the joint),
 /// or dt <= 0.
 JointMotion MapCameraTwistToJoints(const KinematicChain& chain, const VectorX& q_measured, const VectorX& q_from,

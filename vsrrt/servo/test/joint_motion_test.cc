@@ -125,6 +125,34 @@ TEST(JointMotionTest, JointLimitsAreNeverCrossed) {
   }
 }
 
+TEST(JointMotionTest, AJointAtItsLimitIsLockedAndTheOthersStillGiveTheTwist) {
+  // The 7-joint arm is redundant: with one joint locked at a limit the other six still produce any
+  // tip twist away from singularities, so the clipped joint's share of the motion must not be lost.
+  const KinematicChain chain(Baxter());
+  ServoParams params;
+  params.joint_velocity_fraction = 1.0;
+  VectorX q = Ready();
+  Pose X_BT;
+  Matrix6X J;
+  chain.ForwardKinematicsAndJacobian(q, &X_BT, &J);
+  Vector6 v_c;
+  v_c << 0.01, -0.005, 0.004, 0.02, -0.03, 0.01;
+  const Vector6 tip = CameraTwistToTipTwist(X_BT, Pose::Identity(), v_c);
+  const VectorX free_q_dot = DampedPseudoInverse(J, params.singular_value_threshold, 0.0) * tip;
+  // Put the joint that moves most right at the limit it moves towards.
+  int k = 0;
+  free_q_dot.cwiseAbs().maxCoeff(&k);
+  q[k] = free_q_dot[k] > 0 ? chain.upper()[k] - params.joint_limit_margin : chain.lower()[k] + params.joint_limit_margin;
+  chain.ForwardKinematicsAndJacobian(q, &X_BT, &J);
+  const Vector6 tip_at_limit = CameraTwistToTipTwist(X_BT, Pose::Identity(), v_c);
+  const JointMotion m = MapCameraTwistToJoints(chain, q, q, Pose::Identity(), v_c, 0.01, params);
+  EXPECT_TRUE(m.joint_limited);
+  EXPECT_EQ(m.q_next[k], q[k]) << "the locked joint holds";
+  EXPECT_DOUBLE_EQ(m.velocity_scale, 1.0);
+  const Vector6 achieved = J * m.q_dot;
+  EXPECT_LT((achieved - tip_at_limit).norm(), 1e-6 * tip_at_limit.norm()) << achieved.transpose();
+}
+
 TEST(JointMotionTest, BadInputNamesTheJoint) {
   const KinematicChain chain(Baxter());
   const ServoParams params;
