@@ -10,3 +10,11 @@ foreach(stage perception planning servo pipeline)
     target_link_libraries(vsrrt PRIVATE vsrrt_${stage})
   endif()
 endforeach()
+
+# vsrrt batch, end to end (two seeds in two worker processes, ~15-30 s) and its bad-input exits.
+foreach(case end_to_end bad_input)
+  add_test(NAME vsrrt.BatchCommand.${case}
+           COMMAND ${CMAKE_COMMAND} -DVSRRT=$<TARGET_FILE:vsrrt> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_test_${case}
+                   -DCASE=${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/batch_test.cmake)
+  set_tests_properties(vsrrt.BatchCommand.${case} PROPERTIES TIMEOUT 180)
+endforeach()

@@ -27,10 +27,14 @@ vsrrt_add_test(pipeline_perception_test SOURCES test/perception_simulation_test.
 target_sources(vsrrt_pipeline PRIVATE mission.cc path_drawing.cc)
 target_link_libraries(vsrrt_pipeline PUBLIC vsrrt_planning)
 
-# The mission end to end in simulation (a few runs of a few seconds each).
-vsrrt_add_test(pipeline_mission_test SOURCES test/mission_test.cc LIBS vsrrt_pipeline)
+# Batch summary (vsrrt batch): run.json records -> success counts, failures by stage, percentiles, targets.
+target_sources(vsrrt_pipeline PRIVATE batch_summary.cc)
+vsrrt_add_test(pipeline_batch_test SOURCES test/batch_summary_test.cc LIBS vsrrt_pipeline)
 
 # The run report (report.html): one self-contained page; its test renders it in Debian's headless Chromium.
 target_sources(vsrrt_pipeline PRIVATE report.cc)
 target_link_libraries(vsrrt_pipeline PRIVATE opencv_imgcodecs)
 vsrrt_add_test(pipeline_report_test SOURCES test/report_test.cc LIBS vsrrt_pipeline)
+
+# The mission end to end in simulation (a few runs of a few seconds each).
+vsrrt_add_test(pipeline_mission_test SOURCES test/mission_test.cc LIBS vsrrt_pipeline)
