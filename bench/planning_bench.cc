@@ -12,7 +12,9 @@
 //                                             log format, for ompl_benchmark_statistics.py / Planner Arena)
 //                                             and DIR/tabletop_reach.json.
 //   planning_bench --mbm=DIR [--runs=10] [--time=10] [--range=0.25] [--resolution=0.03]
-//                                             The MotionBenchMaker Baxter problems in DIR with RRTConnect.
+//                  [--planners=BalancedRRTConnect,RRTConnect]
+//                                             The MotionBenchMaker Baxter problems in DIR (seeds 0..runs-1)
+//                                             with our balanced RRT-Connect and OMPL's RRTConnect.
 #include <algorithm>
 #include <chrono>
 #include <ctime>
@@ -414,32 +416,36 @@ int RunMbm(int argc, char** argv) {
   const double time_limit = std::stod(Arg(argc, argv, "time", "10"));
   const double range = std::stod(Arg(argc, argv, "range", "0.25"));
   const double resolution = std::stod(Arg(argc, argv, "resolution", "0.03"));
-  for (const std::string level : {"easy", "medium", "hard"}) {
-    const MoveItScene ms = LoadMoveItScene(dir + "/" + level + "_scene0007.yaml");
-    const MoveItRequest mr = LoadMoveItRequest(dir + "/" + level + "_request0007.yaml");
-    CollisionModelParams cp;  // as MoveIt: the scene's ACM, no robot padding
-    cp.link_padding = 0;
-    cp.allowed_links = AllowedLinksIn(ms, *Baxter());
-    cp.allowed_links.emplace_back("left_upper_elbow_visual", "torso");
-    cp.allowed_links.emplace_back("right_upper_elbow_visual", "torso");
-    PlanningScene scene(Baxter(), cp);
-    scene.SetObstacles(ms.obstacles);
-    const PlanRequest request = ToPlanRequest(mr, *Baxter(), ms.robot_state);
-    std::vector<double> times;
-    int solved = 0;
-    for (int s = 0; s < n; ++s) {
-      PlannerParams params;
-      params.planner = "RRTConnect";
-      params.time_limit_s = time_limit;
-      params.range = range;
-      params.motion_resolution_m = resolution;
-      params.seed = s;
-      const PlanResult r = Plan(scene, request, params);
-      times.push_back(r.planning_time_s * 1e3);
-      solved += r.ok();
+  const auto planners = Split(Arg(argc, argv, "planners", "BalancedRRTConnect,RRTConnect"));
+  for (const std::string& planner : planners) {
+    for (const std::string level : {"easy", "medium", "hard"}) {
+      const MoveItScene ms = LoadMoveItScene(dir + "/" + level + "_scene0007.yaml");
+      const MoveItRequest mr = LoadMoveItRequest(dir + "/" + level + "_request0007.yaml");
+      CollisionModelParams cp;  // as MoveIt: the scene's ACM, no robot padding
+      cp.link_padding = 0;
+      cp.allowed_links = AllowedLinksIn(ms, *Baxter());
+      cp.allowed_links.emplace_back("left_upper_elbow_visual", "torso");
+      cp.allowed_links.emplace_back("right_upper_elbow_visual", "torso");
+      PlanningScene scene(Baxter(), cp);
+      scene.SetObstacles(ms.obstacles);
+      const PlanRequest request = ToPlanRequest(mr, *Baxter(), ms.robot_state);
+      std::vector<double> times;
+      int solved = 0;
+      for (int s = 0; s < n; ++s) {
+        PlannerParams params;
+        params.planner = planner;
+        params.time_limit_s = time_limit;
+        params.range = range;
+        params.motion_resolution_m = resolution;
+        params.seed = s;
+        const PlanResult r = Plan(scene, request, params);
+        times.push_back(r.planning_time_s * 1e3);
+        solved += r.ok();
+      }
+      fmt::print("mbm {:<6}: {} (range {} rad, resolution {} m) median {:.1f} ms, solved {}/{} within {} s\n", level,
+                 planner, range, resolution, Median(times), solved, n, time_limit);
+      std::fflush(stdout);
     }
-    fmt::print("mbm {:<6}: RRTConnect (range {} rad, resolution {} m) median {:.1f} ms, solved {}/{} within {} s\n",
-               level, range, resolution, Median(times), solved, n, time_limit);
   }
   return 0;
 }

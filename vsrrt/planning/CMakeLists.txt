@@ -13,6 +13,7 @@ add_library(vsrrt_planning
   motion_planner.cc
   trajectory.cc
   moveit_io.cc
+  internal/balanced_rrt_connect.cc
 )
 target_include_directories(vsrrt_planning SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(vsrrt_planning

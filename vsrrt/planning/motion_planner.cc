@@ -48,6 +48,7 @@
 #include "vsrrt/common/file_io.h"
 #include "vsrrt/planning/fcl_collision_checker.h"
 #include "vsrrt/planning/group_collision_checker.h"
+#include "vsrrt/planning/internal/balanced_rrt_connect.h"
 #include "vsrrt/planning/internal/motion_check.h"
 #include "vsrrt/robot/inverse_kinematics.h"
 #include "vsrrt/robot/kinematic_chain.h"
@@ -149,6 +150,8 @@ const std::vector<std::pair<std::string, PlannerFactory>>& Factories() {
       {"RRT", [](const auto& si) { return std::make_shared<og::RRT>(si); }},
       {"RRTstar", [](const auto& si) { return std::make_shared<og::RRTstar>(si); }},
       {"RRTConnect", [](const auto& si) { return std::make_shared<og::RRTConnect>(si); }},
+      // RRT-Connect growing the smaller tree each iteration (ours): solves goals in pockets (see its header).
+      {"BalancedRRTConnect", [](const auto& si) { return std::make_shared<internal::BalancedRrtConnect>(si); }},
       {"InformedRRTstar", [](const auto& si) { return std::make_shared<og::InformedRRTstar>(si); }},
       {"SORRTstar", [](const auto& si) { return std::make_shared<og::SORRTstar>(si); }},
       {"RRTsharp", [](const auto& si) { return std::make_shared<og::RRTsharp>(si); }},
@@ -578,9 +581,24 @@ PlanResult Plan(const PlanningScene& scene, const PlanRequest& request, const Pl
     return result;
   }
   auto* solution = pdef->getSolutionPath()->as<og::PathGeometric>();
+  const bool approximate = status == ob::PlannerStatus::APPROXIMATE_SOLUTION || pdef->hasApproximateSolution();
+  if (approximate) {
+    // OMPL 1.5's RRTConnect can return a branch of its goal tree as the approximate solution (it starts at
+    // the goal and ends `range` away from it, "range rad from the goal"): only a path from the start counts.
+    bool from_start = solution->getStateCount() > 0;
+    for (int i = 0; from_start && i < d; ++i) from_start = Values(solution->getState(0))[i] == start_group[i];
+    if (!from_start) {
+      result.collision_checks = backend->num_checks();
+      result.status = PlanStatus::kTimeout;
+      result.message = fmt::format("{} found no path within {} s (its approximate solution does not begin at the "
+                                   "start: a branch of the goal tree, dropped)",
+                                   result.planner, params.time_limit_s);
+      return result;
+    }
+  }
   result.raw_path = to_full(*solution);
   result.raw_path_length_rad = PathLength(result.raw_path);
-  if (status == ob::PlannerStatus::APPROXIMATE_SOLUTION || pdef->hasApproximateSolution()) {
+  if (approximate) {
     result.status = PlanStatus::kApproximateOnly;
     result.goal_distance_rad = pdef->getSolutionDifference();
     result.path = result.raw_path;

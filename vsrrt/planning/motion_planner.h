@@ -57,7 +57,9 @@ PlannerParams ParsePlannerParams(const YAML::Node& node, const std::string& cont
 /// JSON of the parameters (for run records).
 nlohmann::json ToJson(const PlannerParams& params);
 
-/// OMPL planner names Plan() accepts: RRT, RRTstar, RRTConnect, InformedRRTstar, BITstar, PRMstar and more.
+/// Planner names Plan() accepts: OMPL's RRT, RRTstar, RRTConnect, InformedRRTstar, BITstar, PRMstar and more,
+/// and BalancedRRTConnect (ours: RRT-Connect growing the smaller tree; solves goals in pockets that OMPL's
+/// RRTConnect, alternating its trees, does not; parameters "range", "larger_tree_period").
 std::vector<std::string> PlannerNames();
 
 /// A planning problem. Exactly one of goal_joints / goal_pose is set.

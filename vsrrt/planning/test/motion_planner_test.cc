@@ -84,11 +84,12 @@ TEST_P(EveryPlanner, ReachesAPoseAboveTheTarget) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Planners, EveryPlanner,
-                         ::testing::Values("RRT", "RRTstar", "RRTConnect", "InformedRRTstar", "BITstar", "PRMstar"));
+                         ::testing::Values("RRT", "RRTstar", "RRTConnect", "BalancedRRTConnect", "InformedRRTstar",
+                                           "BITstar", "PRMstar"));
 
 TEST(Plan, SameSeedSamePath) {
   const PlanningScene scene = TabletopScene();
-  for (const std::string planner : {"RRTConnect", "RRT"}) {
+  for (const std::string planner : {"RRTConnect", "BalancedRRTConnect", "RRT"}) {
     PlannerParams params;
     params.planner = planner;
     params.seed = 42;
@@ -241,12 +242,16 @@ TEST(Plan, DisconnectedGoalTimesOutOrIsApproximate) {
   EXPECT_TRUE(none.path.empty());
   // Tree planners keep the branch that came closest: approximate only.
   params.time_limit_s = 0.3;
-  for (const std::string planner : {"RRT", "RRTConnect"}) {
+  for (const std::string planner : {"RRT", "RRTConnect", "BalancedRRTConnect"}) {
     params.planner = planner;
+    // The goal tree cannot grow here; by default the balanced planner then grows the start tree only every
+    // 1000th iteration: alternate instead, so that the start tree gets far within the short budget.
+    if (planner == "BalancedRRTConnect") params.planner_params["larger_tree_period"] = "2";
     const PlanResult tree = Plan(scene, r, params);
     EXPECT_EQ(tree.status, PlanStatus::kApproximateOnly) << planner << ": " << tree.message;
     EXPECT_GT(tree.goal_distance_rad, 0.1);
-    EXPECT_FALSE(tree.path.empty());
+    ASSERT_FALSE(tree.path.empty());
+    EXPECT_TRUE(tree.path.front().isApprox(r.start, 1e-12)) << planner;
     EXPECT_FALSE(tree.ok());
   }
 }
@@ -327,7 +332,7 @@ TEST(Plan, MoveItPlannerIdsParametersAndTheFclBackend) {
   EXPECT_EQ(j["waypoints"].size(), r.path.size());
   EXPECT_EQ(j["joint_names"][0], "left_s0");
   const std::vector<std::string> names = PlannerNames();
-  for (const std::string n : {"RRT", "RRTstar", "RRTConnect", "InformedRRTstar", "BITstar", "PRMstar"})
+  for (const std::string n : {"RRT", "RRTstar", "RRTConnect", "BalancedRRTConnect", "InformedRRTstar", "BITstar", "PRMstar"})
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
 }
 

@@ -161,14 +161,85 @@ TEST(MoveItIo, MotionBenchMakerBaxterProblems) {
     std::printf("[ mbm %s ] %s, planning %.1f ms, %zu waypoints, %.2f rad\n", level.c_str(),
                 to_string(result.status).c_str(), 1e3 * result.planning_time_s, result.path.size(), result.path_length_rad);
     if (level == "hard") {
-      // Not solved within minutes with our geometry (see docs/BENCHMARKS.md): only a clean outcome is asked.
-      EXPECT_TRUE(result.ok() || result.status == PlanStatus::kApproximateOnly) << result.message;
+      // OMPL's RRTConnect starves the goal tree of this problem (its goal is in a pocket; see
+      // MotionBenchMakerHardWithBalancedRrtConnect): only a clean outcome is asked. An approximate path
+      // begins at the start.
+      EXPECT_TRUE(result.ok() || result.status == PlanStatus::kApproximateOnly || result.status == PlanStatus::kTimeout)
+          << result.message;
+      if (!result.path.empty()) {
+        EXPECT_TRUE(result.path.front().isApprox(request.start, 1e-12));
+      }
       continue;
     }
     ASSERT_TRUE(result.ok()) << level << ": " << to_string(result.status) << ": " << result.message;
     EXPECT_EQ(result.joints.size(), 14u);
     for (std::size_t i = 1; i < result.path.size(); ++i)
       ASSERT_TRUE(scene.IsMotionFree(result.path[i - 1], result.path[i], 0.03)) << level << " segment " << i;
+  }
+}
+
+// The hard problem (both grippers between cans on the shelf), with the scene's own ACM only. OMPL's
+// RRTConnect alternates its trees: the goal tree, whose extensions nearly all fail, stays at a few dozen
+// states while the start tree grows to ~50,000 and the trees never meet (approximate only after 60 s).
+// Growing the smaller tree each iteration solves it in about a second.
+TEST(MoveItIo, MotionBenchMakerHardWithBalancedRrtConnect) {
+  const std::string dir = test::MbmDir();
+  if (dir.empty()) GTEST_SKIP() << "shared data folder " << VSRRT_SHARED_DATA_DIR << "/mbm-baxter is missing";
+  const MoveItScene ms = LoadMoveItScene(dir + "/hard_scene0007.yaml");
+  const MoveItRequest mr = LoadMoveItRequest(dir + "/hard_request0007.yaml");
+  CollisionModelParams cp;
+  cp.link_padding = 0;
+  cp.allowed_links = AllowedLinksIn(ms, *test::Baxter());
+  PlanningScene scene(test::Baxter(), cp);
+  scene.SetObstacles(ms.obstacles);
+  const PlanRequest request = ToPlanRequest(mr, scene.robot(), ms.robot_state);
+  PlannerParams params;
+  params.planner = "BalancedRRTConnect";
+  params.time_limit_s = 60;  // a bound far above the ~0.5 s it needs; the test is about solving, not speed
+  params.range = 0.25;
+  params.motion_resolution_m = 0.03;
+  params.seed = 1;
+  const PlanResult result = Plan(scene, request, params);
+  ASSERT_TRUE(result.ok()) << to_string(result.status) << ": " << result.message;
+  EXPECT_EQ(result.planner, "BalancedRRTConnect");
+  ASSERT_EQ(result.joints.size(), 14u);
+  EXPECT_TRUE(result.path.front().isApprox(request.start, 1e-12));
+  const RobotModel& robot = scene.robot();
+  for (const auto& [name, value] : request.goal_joints)
+    EXPECT_NEAR(result.path.back()[test::Q(robot, name)], value, 1e-12) << name;
+  for (std::size_t i = 1; i < result.raw_path.size(); ++i)
+    ASSERT_TRUE(scene.IsMotionFree(result.raw_path[i - 1], result.raw_path[i], 0.03)) << "raw segment " << i;
+  for (std::size_t i = 1; i < result.path.size(); ++i)
+    ASSERT_TRUE(scene.IsMotionFree(result.path[i - 1], result.path[i], 0.03)) << "segment " << i;
+}
+
+// OMPL 1.5's RRTConnect can hand back a branch of its goal tree as its approximate solution (it begins at
+// the goal and ends `range` from it). At range 0.1 on the hard problem it does; Plan() must not report
+// that as a path from the start.
+TEST(MoveItIo, ApproximatePathsBeginAtTheStart) {
+  const std::string dir = test::MbmDir();
+  if (dir.empty()) GTEST_SKIP() << "shared data folder " << VSRRT_SHARED_DATA_DIR << "/mbm-baxter is missing";
+  const MoveItScene ms = LoadMoveItScene(dir + "/hard_scene0007.yaml");
+  const MoveItRequest mr = LoadMoveItRequest(dir + "/hard_request0007.yaml");
+  CollisionModelParams cp;
+  cp.link_padding = 0;
+  cp.allowed_links = AllowedLinksIn(ms, *test::Baxter());
+  PlanningScene scene(test::Baxter(), cp);
+  scene.SetObstacles(ms.obstacles);
+  const PlanRequest request = ToPlanRequest(mr, scene.robot(), ms.robot_state);
+  PlannerParams params;
+  params.planner = "RRTConnect";
+  params.time_limit_s = 1;
+  params.range = 0.1;
+  params.motion_resolution_m = 0.03;
+  params.seed = 0;
+  const PlanResult result = Plan(scene, request, params);
+  if (result.status == PlanStatus::kApproximateOnly || result.ok()) {
+    ASSERT_FALSE(result.path.empty());
+    EXPECT_TRUE(result.path.front().isApprox(request.start, 1e-12)) << to_string(result.status);
+  } else {
+    EXPECT_EQ(result.status, PlanStatus::kTimeout) << result.message;
+    EXPECT_TRUE(result.path.empty());
   }
 }
 
