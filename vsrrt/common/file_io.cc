@@ -102,4 +102,11 @@ nlohmann::json ToJson(const Pose& X) {
           {"rpy", ToJson(RpyFromRotation(X.linear()))}};
 }
 
+YAML::Node OverlayYaml(const nlohmann::json& defaults, const YAML::Node& overrides, const std::string& context) {
+  if (!overrides.IsMap()) Throw("{} must be a map", context);
+  YAML::Node merged = YAML::Load(defaults.dump());  // JSON is YAML
+  for (const auto& entry : overrides) merged[entry.first.as<std::string>()] = entry.second;
+  return merged;
+}
+
 }  // namespace vsrrt

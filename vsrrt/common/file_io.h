@@ -42,6 +42,12 @@ T ReadField(const YAML::Node& node, const std::string& key, const std::string& c
 template <typename T>
 T ReadFieldOr(const YAML::Node& node, const std::string& key, const std::string& context, const T& fallback);
 
+/// A parameter section read over defaults: `defaults` (a JSON object, e.g. a params struct's ToJson)
+/// as YAML with the fields of `overrides` put on top, so fields the file does not give keep the
+/// defaults of the caller rather than those of the struct.
+/// @throws vsrrt::Error "`context` must be a map" when overrides is not a map.
+YAML::Node OverlayYaml(const nlohmann::json& defaults, const YAML::Node& overrides, const std::string& context);
+
 /// Reads a 3-vector from a YAML sequence of 3 finite numbers.
 Vector3 ReadVector3(const YAML::Node& node, const std::string& key, const std::string& context);
 

@@ -124,6 +124,12 @@ TimingParams MissionParams::DefaultTiming() {
   return t;
 }
 
+CollisionModelParams MissionParams::DefaultCollision() {
+  CollisionModelParams c;
+  c.self_padding = 0.01;
+  return c;
+}
+
 void MissionParams::Validate() const {
   segmentation.Validate();
   scoring.Validate();
@@ -133,6 +139,8 @@ void MissionParams::Validate() const {
   };
   positive(execution_settle_time, "execution.settle_time_s");
   positive(servo_step_resolution_m, "execution.servo_step_resolution_m");
+  if (!std::isfinite(servo_guard_link_padding) || servo_guard_link_padding < 0)
+    Throw("execution.servo_guard_link_padding = {} m must be >= 0", servo_guard_link_padding);
   positive(success_position_mm, "success.max_position_error_mm");
   positive(success_orientation_deg, "success.max_orientation_error_deg");
   positive(timing.control_rate_hz, "timing.control_rate_hz");
@@ -153,21 +161,19 @@ MissionParams MissionParams::FromYaml(const YAML::Node& node, const std::string&
     p.scoring.robot_sample_spacing =
         ReadFieldOr(s, "robot_sample_spacing", where("perception_scoring"), p.scoring.robot_sample_spacing);
   }
-  if (section("collision")) p.collision = ParseCollisionModelParams(section("collision"), where("collision"));
+  if (const YAML::Node s = section("collision"))
+    p.collision = ParseCollisionModelParams(OverlayYaml(vsrrt::ToJson(DefaultCollision()), s, where("collision")), where("collision"));
   if (section("planner")) p.planner = ParsePlannerParams(section("planner"), where("planner"));
-  if (const YAML::Node s = section("timing")) {
-    // Fields not given keep the mission's defaults (half speed, 30 Hz), not TimingParams' own.
-    YAML::Node merged = YAML::Load(vsrrt::ToJson(DefaultTiming()).dump());
-    for (const auto& entry : s) merged[entry.first.as<std::string>()] = entry.second;
-    p.timing = ParseTimingParams(merged, where("timing"));
-  }
+  // Fields not given keep the mission's defaults (half speed, 30 Hz), not TimingParams' own.
+  if (const YAML::Node s = section("timing")) p.timing = ParseTimingParams(OverlayYaml(vsrrt::ToJson(DefaultTiming()), s, where("timing")), where("timing"));
   if (section("servo")) p.servo = ServoSimulationParams::FromYaml(section("servo"), where("servo"));
   if (const YAML::Node s = section("execution")) {
     const std::string c = where("execution");
-    CheckKeys(s, {"settle_time_s", "guard_servo_steps", "servo_step_resolution_m"}, c);
+    CheckKeys(s, {"settle_time_s", "guard_servo_steps", "servo_step_resolution_m", "servo_guard_link_padding"}, c);
     p.execution_settle_time = ReadFieldOr(s, "settle_time_s", c, p.execution_settle_time);
     p.guard_servo_steps = ReadFieldOr(s, "guard_servo_steps", c, p.guard_servo_steps);
     p.servo_step_resolution_m = ReadFieldOr(s, "servo_step_resolution_m", c, p.servo_step_resolution_m);
+    p.servo_guard_link_padding = ReadFieldOr(s, "servo_guard_link_padding", c, p.servo_guard_link_padding);
   }
   if (const YAML::Node s = section("success")) {
     const std::string c = where("success");
@@ -192,7 +198,8 @@ nlohmann::json MissionParams::ToJson() const {
           {"servo", servo.ToJson()},
           {"execution", {{"settle_time_s", execution_settle_time},
                          {"guard_servo_steps", guard_servo_steps},
-                         {"servo_step_resolution_m", servo_step_resolution_m}}},
+                         {"servo_step_resolution_m", servo_step_resolution_m},
+                         {"servo_guard_link_padding", servo_guard_link_padding}}},
           {"success", {{"max_position_error_mm", success_position_mm},
                        {"max_orientation_error_deg", success_orientation_deg}}}};
 }
@@ -306,7 +313,12 @@ MissionResult RunMission(Simulator& sim, const MissionParams& params, const Miss
 
   // Servo: from the open-loop landing, every step checked against the planning scene.
   if (ok) {
-    const ServoStepGuard guard = PlanningSceneGuard(planning_scene, params.servo_step_resolution_m);
+    CollisionModelParams guard_collision = params.collision;
+    guard_collision.link_padding = params.servo_guard_link_padding;
+    guard_collision.self_padding = params.servo_guard_link_padding;
+    PlanningScene guard_scene(model, guard_collision);
+    guard_scene.SetObstacles(result.obstacles);
+    const ServoStepGuard guard = PlanningSceneGuard(guard_scene, params.servo_step_resolution_m);
     ok = stages.Run(MissionStage::kServo, [&] {
       ServoClosedLoop(sim, params.servo, &servo, params.guard_servo_steps ? guard : ServoStepGuard{},
                       [&](const ServoIterationRecord& r) { stages.Emit(MissionStage::kServo, false, true, "", &r); });

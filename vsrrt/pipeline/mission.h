@@ -38,7 +38,7 @@ namespace vsrrt {
 struct MissionParams {
   SegmentationParams segmentation;        ///< Perception (YAML section `perception`).
   PerceptionSimulationOptions scoring;    ///< How perception is scored against truth (`perception_scoring`).
-  CollisionModelParams collision;         ///< The robot's collision model for planning (`collision`).
+  CollisionModelParams collision = DefaultCollision();  ///< The robot's collision model for planning (`collision`).
   PlannerParams planner;                  ///< OMPL planner, time limit, seed (`planner`).
   TimingParams timing = DefaultTiming();  ///< Time parameterization (`timing`).
   ServoSimulationParams servo;            ///< The servo run (`servo`, as `vsrrt servo --config`).
@@ -49,16 +49,23 @@ struct MissionParams {
   /// A servo step is checked along its straight motion, no robot point moving more than this between
   /// checked states [m]; @pre > 0.
   double servo_step_resolution_m = 0.005;
+  /// The step check's robot padding [m], against obstacles and itself (planning's paddings cover the
+  /// tracking error of a fast trajectory and keep clearance at the goal; the servo moves millimetres at a
+  /// time, so its check uses the links as they are, the obstacles still padded by perception); @pre >= 0.
+  double servo_guard_link_padding = 0.0;
   double success_position_mm = 2.0;     ///< Success: final position error at most this [mm]; @pre > 0.
   double success_orientation_deg = 0.5; ///< ...and final orientation error at most this [deg]; @pre > 0.
 
   /// The execution's timing: the model's limits at half speed (the simulated position servos track the
   /// trajectory within a few mrad at this speed), 30 Hz like the servo's images.
   static TimingParams DefaultTiming();
+  /// Planning's collision model: the defaults plus 1 cm of self-collision padding, so the goal state
+  /// keeps clearance between the arm and the body for the servo's corrections.
+  static CollisionModelParams DefaultCollision();
   /// @throws vsrrt::Error naming the field and value.
   void Validate() const;
   /// Reads the sections `perception`, `perception_scoring`, `collision`, `planner`, `timing`, `servo`,
-  /// `execution` {settle_time_s, guard_servo_steps, servo_step_resolution_m} and `success`
+  /// `execution` {settle_time_s, guard_servo_steps, servo_step_resolution_m, servo_guard_link_padding} and `success`
   /// {max_position_error_mm, max_orientation_error_deg}; absent ones keep their defaults.
   /// @throws vsrrt::Error naming `context`, the section and the field on an unknown or bad value.
   static MissionParams FromYaml(const YAML::Node& node, const std::string& context);

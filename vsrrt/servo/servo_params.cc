@@ -28,20 +28,6 @@ const std::set<std::string>& KnownFields() {
   return kFields;
 }
 
-// YAML map of the scalar fields of `defaults` with the fields of `overrides` (a map) on top.
-YAML::Node Overlay(const nlohmann::json& defaults, const YAML::Node& overrides, const std::string& context) {
-  if (!overrides.IsMap()) Throw("{} must be a map", context);
-  YAML::Node merged(YAML::NodeType::Map);
-  for (const auto& [key, value] : defaults.items()) {
-    if (value.is_boolean()) merged[key] = value.get<bool>();
-    else if (value.is_number_integer()) merged[key] = value.get<long long>();
-    else if (value.is_number()) merged[key] = value.get<double>();
-    else if (value.is_string()) merged[key] = value.get<std::string>();
-  }
-  for (const auto& entry : overrides) merged[entry.first.as<std::string>()] = entry.second;
-  return merged;
-}
-
 }  // namespace
 
 std::string to_string(InteractionMatrixType type) {
@@ -130,8 +116,8 @@ ServoParams ServoParams::FromYaml(const YAML::Node& node, const std::string& con
     if (!KnownFields().count(key)) Throw("{}: unknown field '{}'", context, key);
   }
   // Nested blocks start from the servo defaults (not the struct defaults), overridden by the file.
-  if (node["features"]) p.features = FeatureParams::FromYaml(Overlay(DefaultFeatures().ToJson(), node["features"], context + ": features"), context + ": features");
-  if (node["matching"]) p.matching = MatchParams::FromYaml(Overlay(DefaultMatching().ToJson(), node["matching"], context + ": matching"), context + ": matching");
+  if (node["features"]) p.features = FeatureParams::FromYaml(OverlayYaml(DefaultFeatures().ToJson(), node["features"], context + ": features"), context + ": features");
+  if (node["matching"]) p.matching = MatchParams::FromYaml(OverlayYaml(DefaultMatching().ToJson(), node["matching"], context + ": matching"), context + ": matching");
   try {
     if (node["interaction"]) p.interaction = ParseInteractionMatrixType(ReadField<std::string>(node, "interaction", context));
     if (node["depth_source"]) p.depth_source = ParseDepthSource(ReadField<std::string>(node, "depth_source", context));
