@@ -293,7 +293,7 @@ int RunBatch(const BatchOptions& o) {
   const std::vector<std::uint64_t> seeds = ParseSeedList(o.seeds);
   if (o.jobs < 1) Throw("--jobs {} must be at least 1", o.jobs);
   if (!o.scene.empty()) (void)LoadScene(o.scene);  // names the file and field of a bad scene
-  if (!o.config.empty()) (void)MissionParams::FromYaml(LoadYamlFile(o.config), o.config);
+  if (!o.config.empty()) (void)MissionParams::FromFile(o.config);
   const std::string exe = SelfExecutable();
   const std::string command_line = OwnCommandLine();
   if (fs::exists(o.out) && !fs::is_directory(o.out)) Throw("--out '{}' exists and is not a folder", o.out);

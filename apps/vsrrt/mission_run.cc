@@ -52,10 +52,10 @@ class ProgressDisplay {
 void AddMissionRunOptions(CLI::App& sub, MissionRunOptions* o, bool out_required) {
   AddSceneOptions(sub, &o->scene, out_required);
   sub.add_option("--config", o->config,
-                 "Mission parameters (YAML with sections perception, collision, planner, timing, servo, execution, "
-                 "success; see vsrrt/pipeline/mission.h); the flags below override it")
+                 "Mission parameters: YAML with sections perception, collision, planner, timing, servo, execution, "
+                 "success (see vsrrt/pipeline/mission.h), or a run.json to repeat its run; the flags below override it")
       ->check(CLI::ExistingFile);
-  sub.add_option("--planner", o->planner, "OMPL planner: RRTConnect (default), RRT, RRTstar, InformedRRTstar, ...");
+  sub.add_option("--planner", o->planner, "OMPL planner: RRTConnect (default), RRT, RRTstar, InformedRRTstar, BalancedRRTConnect, ...");
   sub.add_option("--planning-time", o->planning_time, "Planner time limit [s] (default 1; RRT* uses all of it)");
   sub.add_option("--detector", o->detector, "Servo keypoint detector: surf (default), sift, orb, akaze, brisk");
   sub.add_option("--ratio", o->ratio, "Lowe's ratio test threshold in (0, 1] (default 0.5)");
@@ -67,7 +67,7 @@ void AddMissionRunOptions(CLI::App& sub, MissionRunOptions* o, bool out_required
 int RunMissionAndWrite(const MissionRunOptions& o, const std::string& command) {
   // Parameters: the config file, then the flags; all checked before anything runs.
   MissionParams params;
-  if (!o.config.empty()) params = MissionParams::FromYaml(LoadYamlFile(o.config), o.config);
+  if (!o.config.empty()) params = MissionParams::FromFile(o.config);
   if (!o.planner.empty()) params.planner.planner = o.planner;
   if (o.planning_time != 0) params.planner.time_limit_s = o.planning_time;
   if (!o.detector.empty()) params.servo.servo.features.detector = o.detector;

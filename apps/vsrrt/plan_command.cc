@@ -240,7 +240,9 @@ const int kRegistered = RegisterCommand({
       sub.add_option("--group", o->group, "Planning group: left_arm, right_arm, both_arms (default: the request's / left_arm)");
       sub.add_option("--tip-link", o->tip_link, "Link of a pose goal (default: the group's wrist camera)");
       sub.add_option("--planner", o->planner,
-                     "OMPL planner: RRT, RRTstar, RRTConnect, InformedRRTstar, BITstar, PRMstar, ... (default RRTConnect)");
+                     "OMPL planner: RRT, RRTstar, RRTConnect, InformedRRTstar, BITstar, PRMstar, ..., or BalancedRRTConnect "
+                     "(RRT-Connect growing the smaller tree: goals in tight pockets, e.g. the MoveIt hard problem); "
+                     "default RRTConnect or the MoveIt request's planner_id");
       sub.add_option("--time", o->time, "Time limit [s] (default 1, or the MoveIt request's allowed_planning_time)");
       sub.add_option("--seed", o->seed,
                      "Seed of OMPL and IK (default 0; a run is reproducible from it); in the scene mode also draws "

@@ -188,6 +188,12 @@ MissionParams MissionParams::FromYaml(const YAML::Node& node, const std::string&
   return p;
 }
 
+MissionParams MissionParams::FromFile(const std::string& path) {
+  const YAML::Node node = LoadYamlFile(path);
+  if (node.IsMap() && node["parameters"] && node["status"]) return FromYaml(node["parameters"], path + ": parameters");
+  return FromYaml(node, path);
+}
+
 nlohmann::json MissionParams::ToJson() const {
   return {{"perception", segmentation.ToJson()},
           {"perception_scoring", {{"truth_margin", scoring.truth_margin},

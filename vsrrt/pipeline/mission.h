@@ -69,6 +69,10 @@ struct MissionParams {
   /// {max_position_error_mm, max_orientation_error_deg}; absent ones keep their defaults.
   /// @throws vsrrt::Error naming `context`, the section and the field on an unknown or bad value.
   static MissionParams FromYaml(const YAML::Node& node, const std::string& context);
+  /// Loads a parameter file: a YAML (or JSON) file of sections as FromYaml, or a run.json, whose
+  /// `parameters` are read (repeats that run's parameters).
+  /// @throws vsrrt::Error naming the file, section and field.
+  static MissionParams FromFile(const std::string& path);
   /// Every parameter, by section (FromYaml reads it back).
   nlohmann::json ToJson() const;
 };

@@ -91,6 +91,10 @@ TEST(MissionTest, DefaultSceneSucceedsEndToEndAgainstGroundTruth) {
   // The parameters read back into the same parameters.
   const MissionParams back = MissionParams::FromYaml(YAML::Load(j["parameters"].dump()), "run.json");
   EXPECT_EQ(back.ToJson(), j["parameters"]);
+  // A run.json given as the parameter file repeats the run's parameters.
+  const std::string file = ::testing::TempDir() + "/mission_test_run.json";
+  WriteJson(file, j);
+  EXPECT_EQ(MissionParams::FromFile(file).ToJson(), j["parameters"]);
 }
 
 TEST(MissionTest, AGoalOutOfReachFailsAtCalibrationWithAStatusNotAnException) {
