@@ -18,5 +18,5 @@ vsrrt_add_test(common_test
   LIBS vsrrt_common)
 
 # SVG line charts (svg_plot.h): for the run report and the docs figures.
-target_sources(vsrrt_common PRIVATE svg_plot.cc)
+target_sources(vsrrt_common PRIVATE svg_plot.cc xml_escape.cc)
 vsrrt_add_test(common_svg_plot_test SOURCES test/svg_plot_test.cc LIBS vsrrt_common)

@@ -97,22 +97,6 @@ std::uint64_t Hash(const std::string& s, std::uint64_t h = 1469598103934665603ul
 
 }  // namespace
 
-std::string EscapeXml(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 std::string LinePlotSvg(const std::vector<PlotSeries>& series, const PlotOptions& options) {
   // Check the input.
   if (series.empty()) Throw("LinePlotSvg '{}': no series to plot", options.title);

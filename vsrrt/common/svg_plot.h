@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "vsrrt/common/xml_escape.h"  // EscapeXml, used with the charts
+
 namespace vsrrt {
 
 /// One line of a chart. Points whose x or y is not finite (or y <= 0 on a log axis) leave a gap.
@@ -39,8 +41,5 @@ struct PlotOptions {
 /// @throws vsrrt::Error when there are no series, a series' x and y sizes differ, no point is drawable,
 ///         the size is below 200 x 150, or y_min/y_max are not finite, not increasing, or <= 0 on a log axis.
 std::string LinePlotSvg(const std::vector<PlotSeries>& series, const PlotOptions& options);
-
-/// Escapes &, <, >, " and ' so that `text` can stand in XML or HTML text and attribute values.
-std::string EscapeXml(const std::string& text);
 
 }  // namespace vsrrt

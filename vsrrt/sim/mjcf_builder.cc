@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "vsrrt/common/error.h"
+#include "vsrrt/common/xml_escape.h"
 
 namespace vsrrt {
 namespace {
@@ -52,7 +53,7 @@ std::string ShapeGeom(const Shape& s, const std::string& name) {
       break;
   }
   return fmt::format("<geom name=\"{}\" type=\"{}\" size=\"{}\" {} rgba=\"{}\" contype=\"1\" conaffinity=\"2\"/>",
-                     XmlEscape(name), type, size, PoseAttributes(s.X_LS), Rgba(s.rgba));
+                     EscapeXml(name), type, size, PoseAttributes(s.X_LS), Rgba(s.rgba));
 }
 
 struct Builder {
@@ -88,14 +89,14 @@ struct Builder {
   void EmitJointBody(int joint_index, int indent) {
     const Joint& joint = robot.joints()[joint_index];
     const Link& child = robot.links()[joint.child_link];
-    Line(indent, fmt::format("<body name=\"{}\" {}>", XmlEscape(child.name), PoseAttributes(joint.origin)));
+    Line(indent, fmt::format("<body name=\"{}\" {}>", EscapeXml(child.name), PoseAttributes(joint.origin)));
     if (joint.type == JointType::kRevolute) {
       std::string range;
       if (std::isfinite(joint.lower) && std::isfinite(joint.upper)) {
         range = fmt::format(" range=\"{} {}\"", Num(joint.lower), Num(joint.upper));
       }
       Line(indent + 1, fmt::format("<joint name=\"{}\" type=\"hinge\" axis=\"{}\"{} armature=\"{}\"/>",
-                                   XmlEscape(joint.name), Vec(joint.axis), range, Num(options.joint_armature)));
+                                   EscapeXml(joint.name), Vec(joint.axis), range, Num(options.joint_armature)));
     }
     EmitLinkContents(joint.child_link, indent + 1);
     Line(indent, "</body>");
@@ -103,22 +104,6 @@ struct Builder {
 };
 
 }  // namespace
-
-std::string XmlEscape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 MjcfModel BuildMjcf(const Scene& scene, const RobotModel& robot, const SimOptions& options, int offscreen_width,
                     int offscreen_height) {
@@ -136,7 +121,7 @@ MjcfModel BuildMjcf(const Scene& scene, const RobotModel& robot, const SimOption
 
   MjcfModel model;
   Builder b{scene, robot, options, *wrist, {}};
-  b.Line(0, fmt::format("<mujoco model=\"vsrrt {}\">", XmlEscape(scene.name)));
+  b.Line(0, fmt::format("<mujoco model=\"vsrrt {}\">", EscapeXml(scene.name)));
   b.Line(1, "<compiler angle=\"radian\" autolimits=\"true\" inertiafromgeom=\"false\" boundmass=\"1e-4\" "
             "boundinertia=\"1e-8\" balanceinertia=\"true\"/>");
   b.Line(1, fmt::format("<option timestep=\"{}\" integrator=\"Euler\" gravity=\"0 0 -9.81\"/>", Num(options.timestep)));
@@ -213,7 +198,7 @@ MjcfModel BuildMjcf(const Scene& scene, const RobotModel& robot, const SimOption
     const std::string size = o.shape == ObjectShape::kBox ? Vec(o.size / 2) : Num(o.size.x() / 2) + " " + Num(o.size.z() / 2);
     b.Line(2, fmt::format("<geom name=\"{}{}\" type=\"{}\" size=\"{}\" {} material=\"mat_object_{}\" contype=\"2\" "
                           "conaffinity=\"1\"/>",
-                          kObjectGeomPrefix, XmlEscape(o.name), type, size, PoseAttributes(o.X_WO), i));
+                          kObjectGeomPrefix, EscapeXml(o.name), type, size, PoseAttributes(o.X_WO), i));
   }
 
   // The pedestal camera, fixed in the world.
@@ -223,7 +208,7 @@ MjcfModel BuildMjcf(const Scene& scene, const RobotModel& robot, const SimOption
                         Num(FovyDeg(scene.depth_camera.intrinsics))));
 
   // The robot: its root link is a body welded to the world at the origin (world = robot base frame).
-  b.Line(2, fmt::format("<body name=\"{}\" pos=\"0 0 0\">", XmlEscape(robot.links()[0].name)));
+  b.Line(2, fmt::format("<body name=\"{}\" pos=\"0 0 0\">", EscapeXml(robot.links()[0].name)));
   b.EmitLinkContents(0, 3);
   b.Line(2, "</body>");
   b.Line(1, "</worldbody>");
@@ -235,8 +220,8 @@ MjcfModel BuildMjcf(const Scene& scene, const RobotModel& robot, const SimOption
     if (std::isfinite(joint.lower) && std::isfinite(joint.upper)) {
       range = fmt::format(" ctrlrange=\"{} {}\"", Num(joint.lower), Num(joint.upper));
     }
-    b.Line(2, fmt::format("<position name=\"{}{}\" joint=\"{}\" kp=\"100\"{}/>", kServoPrefix, XmlEscape(joint.name),
-                          XmlEscape(joint.name), range));
+    b.Line(2, fmt::format("<position name=\"{}{}\" joint=\"{}\" kp=\"100\"{}/>", kServoPrefix, EscapeXml(joint.name),
+                          EscapeXml(joint.name), range));
   }
   b.Line(1, "</actuator>");
   b.Line(0, "</mujoco>");

@@ -53,7 +53,4 @@ struct MjcfModel {
 MjcfModel BuildMjcf(const Scene& scene, const RobotModel& true_robot, const SimOptions& options,
                     int offscreen_width, int offscreen_height);
 
-/// Escapes &, <, >, " and ' for an XML attribute value.
-std::string XmlEscape(const std::string& text);
-
 }  // namespace vsrrt

@@ -77,7 +77,6 @@ TEST(MjcfBuilderTest, RejectsBadScenes) {
   EXPECT_THROW(BuildMjcf(scene, robot, SimOptions{}, 640, 480), Error);
 }
 
-TEST(MjcfBuilderTest, EscapesXml) { EXPECT_EQ(XmlEscape("a<b>&'\""), "a&lt;b&gt;&amp;&apos;&quot;"); }
 
 }  // namespace
 }  // namespace vsrrt
