@@ -17,7 +17,7 @@ const int kRegistered = RegisterCommand({
       o->scene.out = "out/demo";
       sub.footer(
           "Senses the table with the pedestal depth camera, plans around the boxes it found with\n"
-          "RRT-Connect, follows the path open-loop on the miscalibrated robot (it lands about 2.5 cm\n"
+          "RRT-Connect, follows the path open-loop on the miscalibrated robot (it lands about 8 mm\n"
           "off), then servos the wrist camera onto the reference image until it is within 2 mm and\n"
           "0.5 deg. Writes out/demo/report.html (open it in a browser), run.json and the images.\n"
           "Takes a few seconds. Same options as 'vsrrt run' (see vsrrt run --help).");
