@@ -18,3 +18,12 @@ foreach(case end_to_end bad_input)
                    -DCASE=${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/batch_test.cmake)
   set_tests_properties(vsrrt.BatchCommand.${case} PROPERTIES TIMEOUT 180)
 endforeach()
+
+# vsrrt demo / run through the program: the demo end to end, a stage failure, bad input (see run_test.cmake).
+foreach(case demo stage_failure bad_input)
+  add_test(NAME vsrrt.RunCommand.${case}
+           COMMAND ${CMAKE_COMMAND} -DVSRRT=$<TARGET_FILE:vsrrt> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/run_test_${case}
+                   -DCONFIG_DIR=${CMAKE_CURRENT_BINARY_DIR}/run_test_${case}_config -DCASE=${case}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/run_test.cmake)
+  set_tests_properties(vsrrt.RunCommand.${case} PROPERTIES TIMEOUT 180)
+endforeach()

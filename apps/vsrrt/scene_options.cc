@@ -9,7 +9,15 @@ void AddSceneOptions(CLI::App& sub, SceneOptions* options, bool out_required) {
                  "Scene file (YAML, see scenes/tabletop.yaml); default: the built-in tabletop scene");
   sub.add_option("--seed", options->seed,
                  "Draw a random cluttered tabletop from this seed (objects, target, goal, kinematic error), "
-                 "on top of --scene's robot, table and cameras");
+                 "on top of --scene's robot, table and cameras")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            // Without this CLI11 wraps "-3" around into a huge unsigned seed.
+            if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos)
+              return "a seed is a whole number >= 0, got '" + text + "'";
+            return "";
+          },
+          "SEED"));
   auto* out = sub.add_option("--out", options->out, "Output folder (created if missing)");
   if (out_required) out->required();
 }
