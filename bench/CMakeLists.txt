@@ -5,3 +5,10 @@ foreach(stage robot sim perception planning servo)
     target_link_libraries(${stage}_bench PRIVATE vsrrt_${stage} $<$<STREQUAL:${stage},perception>:vsrrt_sim> benchmark::benchmark)
   endif()
 endforeach()
+
+# servo_experiments: the paper's servo experiments (Figs. 8-10) and its future work, in simulation; data and
+# figures for docs/EXPERIMENTS.md (scripts/experiments/*.sh run it). Not a Google Benchmark program.
+if(TARGET vsrrt_pipeline)
+  add_executable(servo_experiments servo_experiments.cc)
+  target_link_libraries(servo_experiments PRIVATE vsrrt_pipeline)
+endif()
