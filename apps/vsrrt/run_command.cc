@@ -25,7 +25,8 @@ const int kRegistered = RegisterCommand({
           "Writes into --out: run.json (status, every figure, every parameter), report.html (open it in a\n"
           "browser), and the images it shows (overview, segmentation, path, frames, error curves).\n"
           "Exit 0 on success, 1 when a stage failed (run.json says which and why), 2 on bad input.\n"
-          "Example: vsrrt run --seed 3 --planner RRTstar --out out/run3");
+          "Example: vsrrt run --seed 3 --planner RRTstar --out out/run3\n"
+          "Repeat a run exactly: vsrrt run --seed 3 --config out/run3/run.json --out out/run3_again");
       return [o] { return RunMissionAndWrite(*o, "run"); };
     },
 });
