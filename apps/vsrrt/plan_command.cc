@@ -147,6 +147,11 @@ int RunPlan(const PlanOptions& o) {
     if (o.planner.empty() && !mr.planner_id.empty()) params.planner = mr.planner_id;
     if (o.time <= 0 && !time_in_config && mr.allowed_planning_time > 0)
       params.time_limit_s = mr.allowed_planning_time;
+    // Two arms, 14 joints: OMPL's default range (a fifth of the space's extent) makes long extensions that
+    // the cluttered MoveIt scenes refuse; these are the settings docs/BENCHMARKS.md measures with.
+    const auto in_config = [&](const char* field) { return section("planner") && section("planner")[field]; };
+    if (!in_config("range")) params.range = 0.25;
+    if (!in_config("motion_resolution_m")) params.motion_resolution_m = 0.03;
     inputs = {{"moveit_scene", o.moveit_scene}, {"moveit_request", o.moveit_request}, {"scene_name", ms.name},
               {"goal_constraint_sets", mr.num_goal_constraints}};
   } else {
@@ -247,7 +252,7 @@ const int kRegistered = RegisterCommand({
       sub.add_option("--seed", o->seed,
                      "Seed of OMPL and IK (default 0; a run is reproducible from it); in the scene mode also draws "
                      "a random tabletop from it on top of --scene");
-      sub.add_option("--range", o->range, "Tree planners' max extension [rad] (default: OMPL's)");
+      sub.add_option("--range", o->range, "Tree planners' max extension [rad] (default: OMPL's; 0.25 for MoveIt problems)");
       sub.add_option("--padding", o->padding, "Padding added around every obstacle [m]")->capture_default_str();
       sub.add_option("--allow-collision", o->allow, "Allow a link pair: LINK_A,LINK_B (repeatable)");
       sub.add_option("--config", o->config, "YAML with sections planner:, collision:, timing: (see vsrrt/planning/*.h)")
@@ -261,7 +266,10 @@ const int kRegistered = RegisterCommand({
           "raw_path_length_rad, ee_path_length_m, waypoints, duration_s, parameters) and, on success,\n"
           "trajectory.json (samples at the controller rate); in the scene mode also path.png (the hand camera's\n"
           "path over the pedestal camera's view: start green, goal red). Exit 1 when planning fails (plan.json says why),\n"
-          "2 on bad input (nothing written).");
+          "2 on bad input (nothing written).\n"
+          "MoveIt problems (../shared/data/mbm-baxter): the tight hard_0007 goal wants --planner BalancedRRTConnect;\n"
+          "easy_0007's goal puts left_upper_elbow_visual 5 mm into this model's torso box, which MoveIt's meshes\n"
+          "do not: --allow-collision left_upper_elbow_visual,torso (docs/BENCHMARKS.md).");
       return [o] { return RunPlan(*o); };
     },
 });
