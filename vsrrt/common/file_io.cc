@@ -109,4 +109,17 @@ YAML::Node OverlayYaml(const nlohmann::json& defaults, const YAML::Node& overrid
   return merged;
 }
 
+void CheckFields(const YAML::Node& node, const std::set<std::string>& known, const std::string& context) {
+  if (!node || node.IsNull()) return;
+  if (!node.IsMap()) Throw("{}: must be a map of fields, got '{}'", context, YAML::Dump(node));
+  for (const auto& entry : node) {
+    const std::string key = entry.first.as<std::string>();
+    if (!known.count(key)) {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+      Throw("{}: unknown field '{}' (known: {})", context, key, list);
+    }
+  }
+}
+
 }  // namespace vsrrt

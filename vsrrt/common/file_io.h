@@ -1,6 +1,7 @@
 #pragma once
 // Files, YAML and JSON with errors that name the file and field, and atomic writes.
 
+#include <set>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -41,6 +42,11 @@ T ReadField(const YAML::Node& node, const std::string& key, const std::string& c
 /// As ReadField, but returns `fallback` when the key is absent.
 template <typename T>
 T ReadFieldOr(const YAML::Node& node, const std::string& key, const std::string& context, const T& fallback);
+
+/// Checks that `node` (absent or null: nothing to check) is a map whose keys are all in `known`: a typo
+/// must not silently keep a default.
+/// @throws vsrrt::Error "`context`: unknown field 'x' (known: a, b, c)" or "`context`: must be a map of fields".
+void CheckFields(const YAML::Node& node, const std::set<std::string>& known, const std::string& context);
 
 /// A parameter section read over defaults: `defaults` (a JSON object, e.g. a params struct's ToJson)
 /// as YAML with the fields of `overrides` put on top, so fields the file does not give keep the

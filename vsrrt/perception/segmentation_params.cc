@@ -10,18 +10,6 @@
 namespace vsrrt {
 namespace {
 
-// Rejects keys we do not know (a typo must not silently keep a default).
-void CheckKeys(const YAML::Node& node, const std::set<std::string>& allowed, const std::string& context) {
-  if (!node) return;
-  if (!node.IsMap()) Throw("{}: expected a map of fields, got '{}'", context, YAML::Dump(node));
-  for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
-    if (!allowed.count(key)) {
-      std::vector<std::string> names(allowed.begin(), allowed.end());
-      Throw("{}: unknown field '{}' (known: {})", context, key, fmt::join(names, ", "));
-    }
-  }
-}
 
 template <typename T>
 void Read(const YAML::Node& node, const std::string& key, const std::string& context, T* value) {
@@ -87,7 +75,7 @@ SegmentationParams SegmentationParams::CameraFramePreset() {
 }
 
 SegmentationParams SegmentationParams::FromYaml(const YAML::Node& node, const std::string& context) {
-  CheckKeys(node, {"preset", "crop", "plane", "table", "self_filter", "cluster", "box"}, context);
+  CheckFields(node, {"preset", "crop", "plane", "table", "self_filter", "cluster", "box"}, context);
   SegmentationParams p;
   const std::string preset = ReadFieldOr<std::string>(node, "preset", context, "world");
   if (preset == "camera")
@@ -97,14 +85,14 @@ SegmentationParams SegmentationParams::FromYaml(const YAML::Node& node, const st
 
   const YAML::Node crop = node["crop"];
   const std::string crop_ctx = context + ": crop";
-  CheckKeys(crop, {"enabled", "min", "max"}, crop_ctx);
+  CheckFields(crop, {"enabled", "min", "max"}, crop_ctx);
   Read(crop, "enabled", crop_ctx, &p.crop.enabled);
   ReadVec(crop, "min", crop_ctx, &p.crop.min);
   ReadVec(crop, "max", crop_ctx, &p.crop.max);
 
   const YAML::Node plane = node["plane"];
   const std::string plane_ctx = context + ": plane";
-  CheckKeys(plane,
+  CheckFields(plane,
             {"method", "distance_threshold", "constrain_normal", "expected_normal", "max_normal_angle_deg",
              "max_iterations", "probability", "sample_size", "refine_iterations", "min_inliers", "below_margin", "seed"},
             plane_ctx);
@@ -123,13 +111,13 @@ SegmentationParams SegmentationParams::FromYaml(const YAML::Node& node, const st
 
   const YAML::Node table = node["table"];
   const std::string table_ctx = context + ": table";
-  CheckKeys(table, {"thickness", "padding"}, table_ctx);
+  CheckFields(table, {"thickness", "padding"}, table_ctx);
   Read(table, "thickness", table_ctx, &p.table.thickness);
   Read(table, "padding", table_ctx, &p.table.padding);
 
   const YAML::Node self = node["self_filter"];
   const std::string self_ctx = context + ": self_filter";
-  CheckKeys(self, {"enabled", "arms", "radius_from_model", "radius", "link_radius", "padding", "tip_extension", "hand_link_capsules"}, self_ctx);
+  CheckFields(self, {"enabled", "arms", "radius_from_model", "radius", "link_radius", "padding", "tip_extension", "hand_link_capsules"}, self_ctx);
   Read(self, "enabled", self_ctx, &p.self_filter.enabled);
   Read(self, "radius_from_model", self_ctx, &p.self_filter.radius_from_model);
   Read(self, "radius", self_ctx, &p.self_filter.radius);
@@ -142,7 +130,7 @@ SegmentationParams SegmentationParams::FromYaml(const YAML::Node& node, const st
     p.self_filter.arms.clear();
     for (std::size_t i = 0; i < arms.size(); ++i) {
       const std::string arm_ctx = fmt::format("{}.arms[{}]", self_ctx, i);
-      CheckKeys(arms[i], {"base_link", "tip_link"}, arm_ctx);
+      CheckFields(arms[i], {"base_link", "tip_link"}, arm_ctx);
       p.self_filter.arms.push_back({ReadField<std::string>(arms[i], "base_link", arm_ctx),
                                     ReadField<std::string>(arms[i], "tip_link", arm_ctx)});
     }
@@ -157,7 +145,7 @@ SegmentationParams SegmentationParams::FromYaml(const YAML::Node& node, const st
 
   const YAML::Node cluster = node["cluster"];
   const std::string cluster_ctx = context + ": cluster";
-  CheckKeys(cluster, {"method", "tolerance", "min_size", "max_size", "max_pixel_gap"}, cluster_ctx);
+  CheckFields(cluster, {"method", "tolerance", "min_size", "max_size", "max_pixel_gap"}, cluster_ctx);
   ReadEnum(cluster, "method", cluster_ctx, kClusterMethods, &p.cluster.method);
   Read(cluster, "tolerance", cluster_ctx, &p.cluster.tolerance);
   Read(cluster, "min_size", cluster_ctx, &p.cluster.min_size);
@@ -166,7 +154,7 @@ SegmentationParams SegmentationParams::FromYaml(const YAML::Node& node, const st
 
   const YAML::Node box = node["box"];
   const std::string box_ctx = context + ": box";
-  CheckKeys(box, {"padding", "extend_to_table", "obstacle", "hull_bin", "trim_fraction"}, box_ctx);
+  CheckFields(box, {"padding", "extend_to_table", "obstacle", "hull_bin", "trim_fraction"}, box_ctx);
   Read(box, "padding", box_ctx, &p.box.padding);
   Read(box, "extend_to_table", box_ctx, &p.box.extend_to_table);
   ReadEnum(box, "obstacle", box_ctx, kBoxTypes, &p.box.obstacle);

@@ -232,14 +232,10 @@ void SuccessCriteria::Validate() const {
 SuccessCriteria SuccessCriteria::FromYaml(const YAML::Node& node, const std::string& context) {
   SuccessCriteria c;
   if (!node) return c;
-  if (!node.IsMap()) Throw("{}: expected a map of fields, got '{}'", context, YAML::Dump(node));
-  const std::set<std::string> known = {"max_final_position_error_mm",  "max_final_orientation_error_deg",
-                                       "max_collisions",               "min_success_rate",
-                                       "max_total_collisions",         "max_median_final_position_error_mm"};
-  for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
-    if (!known.count(key)) Throw("{}: unknown field '{}' (known: {})", context, key, fmt::join(known, ", "));
-  }
+  CheckFields(node,
+              {"max_final_position_error_mm", "max_final_orientation_error_deg", "max_collisions", "min_success_rate",
+               "max_total_collisions", "max_median_final_position_error_mm"},
+              context);
   c.max_final_position_error_mm = ReadFieldOr(node, "max_final_position_error_mm", context, c.max_final_position_error_mm);
   c.max_final_orientation_error_deg =
       ReadFieldOr(node, "max_final_orientation_error_deg", context, c.max_final_orientation_error_deg);

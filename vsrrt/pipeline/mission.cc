@@ -89,19 +89,6 @@ const std::set<std::string>& KnownSections() {
   return kSections;
 }
 
-void CheckKeys(const YAML::Node& node, const std::set<std::string>& known, const std::string& context) {
-  if (!node || node.IsNull()) return;
-  if (!node.IsMap()) Throw("{}: expected a map", context);
-  for (const auto& entry : node) {
-    const std::string key = entry.first.as<std::string>();
-    if (!known.count(key)) {
-      std::string list;
-      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-      Throw("{}: unknown field '{}' (expected one of {})", context, key, list);
-    }
-  }
-}
-
 }  // namespace
 
 std::string to_string(MissionStage stage) {
@@ -150,13 +137,13 @@ void MissionParams::Validate() const {
 MissionParams MissionParams::FromYaml(const YAML::Node& node, const std::string& context) {
   MissionParams p;
   if (!node || node.IsNull()) return p;
-  CheckKeys(node, KnownSections(), context);
+  CheckFields(node, KnownSections(), context);
   const auto section = [&](const char* name) { return node[name]; };
   const auto where = [&](const char* name) { return context + ": " + name; };
   if (section("perception"))
     p.segmentation = SegmentationParams::FromYaml(section("perception"), where("perception"));
   if (const YAML::Node s = section("perception_scoring")) {
-    CheckKeys(s, {"truth_margin", "robot_sample_spacing"}, where("perception_scoring"));
+    CheckFields(s, {"truth_margin", "robot_sample_spacing"}, where("perception_scoring"));
     p.scoring.truth_margin = ReadFieldOr(s, "truth_margin", where("perception_scoring"), p.scoring.truth_margin);
     p.scoring.robot_sample_spacing =
         ReadFieldOr(s, "robot_sample_spacing", where("perception_scoring"), p.scoring.robot_sample_spacing);
@@ -169,7 +156,7 @@ MissionParams MissionParams::FromYaml(const YAML::Node& node, const std::string&
   if (section("servo")) p.servo = ServoSimulationParams::FromYaml(section("servo"), where("servo"));
   if (const YAML::Node s = section("execution")) {
     const std::string c = where("execution");
-    CheckKeys(s, {"settle_time_s", "guard_servo_steps", "servo_step_resolution_m", "servo_guard_link_padding"}, c);
+    CheckFields(s, {"settle_time_s", "guard_servo_steps", "servo_step_resolution_m", "servo_guard_link_padding"}, c);
     p.execution_settle_time = ReadFieldOr(s, "settle_time_s", c, p.execution_settle_time);
     p.guard_servo_steps = ReadFieldOr(s, "guard_servo_steps", c, p.guard_servo_steps);
     p.servo_step_resolution_m = ReadFieldOr(s, "servo_step_resolution_m", c, p.servo_step_resolution_m);
@@ -177,7 +164,7 @@ MissionParams MissionParams::FromYaml(const YAML::Node& node, const std::string&
   }
   if (const YAML::Node s = section("success")) {
     const std::string c = where("success");
-    CheckKeys(s, {"max_position_error_mm", "max_orientation_error_deg"}, c);
+    CheckFields(s, {"max_position_error_mm", "max_orientation_error_deg"}, c);
     p.success_position_mm = ReadFieldOr(s, "max_position_error_mm", c, p.success_position_mm);
     p.success_orientation_deg = ReadFieldOr(s, "max_orientation_error_deg", c, p.success_orientation_deg);
   }

@@ -90,11 +90,7 @@ void ServoSimulationParams::Validate() const {
 ServoSimulationParams ServoSimulationParams::FromYaml(const YAML::Node& node, const std::string& context) {
   ServoSimulationParams p;
   if (!node || node.IsNull()) return p;
-  if (!node.IsMap()) Throw("{}: servo simulation parameters must be a map", context);
-  for (const auto& entry : node) {
-    const std::string key = entry.first.as<std::string>();
-    if (!KnownFields().count(key)) Throw("{}: unknown field '{}'", context, key);
-  }
+  CheckFields(node, KnownFields(), context);
   p.servo = ServoParams::FromYaml(node["servo"], context + ": servo");
   p.mask_robot = ReadFieldOr(node, "mask_robot", context, p.mask_robot);
   p.robot_mask_margin_px = ReadFieldOr(node, "robot_mask_margin_px", context, p.robot_mask_margin_px);

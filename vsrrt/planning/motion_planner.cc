@@ -84,7 +84,10 @@ std::string to_string(PlanStatus status) {
 PlannerParams ParsePlannerParams(const YAML::Node& node, const std::string& context) {
   PlannerParams p;
   if (!node || node.IsNull()) return p;
-  if (!node.IsMap()) Throw("{}: planner parameters must be a map", context);
+  CheckFields(node,
+              {"planner", "time_limit_s", "seed", "range", "goal_bias", "planner_params", "motion_resolution_m",
+               "simplify", "simplify_time_s", "ik_solutions", "ik_attempts_per_solution", "collision_backend"},
+              context);
   p.planner = ReadFieldOr(node, "planner", context, p.planner);
   p.time_limit_s = ReadFieldOr(node, "time_limit_s", context, p.time_limit_s);
   p.seed = ReadFieldOr(node, "seed", context, p.seed);

@@ -40,7 +40,11 @@ std::string to_string(AllowedReason reason) {
 CollisionModelParams ParseCollisionModelParams(const YAML::Node& node, const std::string& context) {
   CollisionModelParams p;
   if (!node || node.IsNull()) return p;
-  if (!node.IsMap()) Throw("{}: collision model parameters must be a map", context);
+  CheckFields(node,
+              {"link_padding", "self_padding", "cylinder_excess", "box_cell_ratio", "box_max_cells", "box_min_cell",
+               "exact_static_links", "acm_samples", "acm_seed", "acm_always_fraction", "acm_prune_never",
+               "allowed_links", "robot_default_allowed"},
+              context);
   p.link_padding = ReadFieldOr(node, "link_padding", context, p.link_padding);
   p.self_padding = ReadFieldOr(node, "self_padding", context, p.self_padding);
   p.cylinder_excess = ReadFieldOr(node, "cylinder_excess", context, p.cylinder_excess);

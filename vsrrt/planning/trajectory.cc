@@ -11,7 +11,10 @@ namespace vsrrt {
 TimingParams ParseTimingParams(const YAML::Node& node, const std::string& context) {
   TimingParams p;
   if (!node || node.IsNull()) return p;
-  if (!node.IsMap()) Throw("{}: timing parameters must be a map", context);
+  CheckFields(node,
+              {"velocity_scale", "acceleration_scale", "default_acceleration", "default_velocity", "max_acceleration",
+               "control_rate_hz", "max_blend_deviation", "check_resolution_m"},
+              context);
   p.velocity_scale = ReadFieldOr(node, "velocity_scale", context, p.velocity_scale);
   p.acceleration_scale = ReadFieldOr(node, "acceleration_scale", context, p.acceleration_scale);
   p.default_acceleration = ReadFieldOr(node, "default_acceleration", context, p.default_acceleration);

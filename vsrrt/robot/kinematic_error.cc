@@ -67,16 +67,9 @@ KinematicErrorParams DefaultKinematicError() {
 KinematicErrorParams ParseKinematicError(const YAML::Node& node, const std::string& context) {
   KinematicErrorParams params = DefaultKinematicError();
   if (!node || node.IsNull()) return params;
-  if (!node.IsMap()) Throw("{}: kinematic error must be a map of fields, got '{}'", context, YAML::Dump(node));
-  static const std::set<std::string> kFields = {"enabled",          "seed", "joint_offset_std_deg", "link_length_std_mm",
-                                                "joint_offsets_deg", "link_length_changes_mm"};
-  for (const auto& entry : node) {
-    const std::string key = entry.first.as<std::string>();
-    if (!kFields.count(key))
-      Throw("{}: unknown field '{}' (known: enabled, seed, joint_offset_std_deg, link_length_std_mm, "
-            "joint_offsets_deg, link_length_changes_mm)",
-            context, key);
-  }
+  CheckFields(node, {"enabled", "seed", "joint_offset_std_deg", "link_length_std_mm", "joint_offsets_deg",
+                     "link_length_changes_mm"},
+              context);
   params.enabled = ReadFieldOr<bool>(node, "enabled", context, params.enabled);
   params.seed = ReadFieldOr<std::uint64_t>(node, "seed", context, params.seed);
   const double offset_deg = ReadFieldOr<double>(node, "joint_offset_std_deg", context, params.joint_offset_std / kDeg);

@@ -62,7 +62,10 @@ void FeatureParams::Validate() const {
 
 FeatureParams FeatureParams::FromYaml(const YAML::Node& node, const std::string& context) {
   FeatureParams p;
-  if (node && !node.IsMap()) Throw("{}: feature parameters must be a map", context);
+  CheckFields(node,
+              {"detector", "max_features", "surf_hessian_threshold", "surf_octaves", "surf_octave_layers",
+               "surf_extended", "surf_upright", "surf_upsample"},
+              context);
   p.detector = ReadFieldOr<std::string>(node, "detector", context, p.detector);
   p.max_features = ReadFieldOr<int>(node, "max_features", context, p.max_features);
   p.surf_hessian_threshold = ReadFieldOr<double>(node, "surf_hessian_threshold", context, p.surf_hessian_threshold);

@@ -129,7 +129,10 @@ void MatchParams::Validate() const {
 
 MatchParams MatchParams::FromYaml(const YAML::Node& node, const std::string& context) {
   MatchParams p;
-  if (node && !node.IsMap()) Throw("{}: match parameters must be a map", context);
+  CheckFields(node,
+              {"matcher", "ratio", "max_matches", "cross_check", "ransac_homography", "ransac_reprojection_px",
+               "use_laplacian_sign", "min_matches"},
+              context);
   p.matcher = ReadFieldOr<std::string>(node, "matcher", context, p.matcher);
   p.ratio = ReadFieldOr<double>(node, "ratio", context, p.ratio);
   p.max_matches = ReadFieldOr<int>(node, "max_matches", context, p.max_matches);

@@ -110,11 +110,7 @@ void ServoParams::Validate() const {
 ServoParams ServoParams::FromYaml(const YAML::Node& node, const std::string& context) {
   ServoParams p;
   if (!node || node.IsNull()) return p;
-  if (!node.IsMap()) Throw("{}: servo parameters must be a map", context);
-  for (const auto& entry : node) {
-    const std::string key = entry.first.as<std::string>();
-    if (!KnownFields().count(key)) Throw("{}: unknown field '{}'", context, key);
-  }
+  CheckFields(node, KnownFields(), context);
   // Nested blocks start from the servo defaults (not the struct defaults), overridden by the file.
   if (node["features"]) p.features = FeatureParams::FromYaml(OverlayYaml(DefaultFeatures().ToJson(), node["features"], context + ": features"), context + ": features");
   if (node["matching"]) p.matching = MatchParams::FromYaml(OverlayYaml(DefaultMatching().ToJson(), node["matching"], context + ": matching"), context + ": matching");

@@ -11,19 +11,6 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-// Fields a section may hold; anything else is a typo the user wants to hear about.
-void CheckKeys(const YAML::Node& node, const std::string& context, const std::set<std::string>& allowed) {
-  if (!node) return;
-  if (!node.IsMap()) Throw("{}: must be a mapping of fields, got '{}'", context, YAML::Dump(node));
-  for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
-    if (!allowed.count(key)) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      Throw("{}: unknown field '{}' (expected one of: {})", context, key, list);
-    }
-  }
-}
 
 double ReadPositive(const YAML::Node& node, const std::string& key, const std::string& context, double fallback) {
   const double value = ReadFieldOr<double>(node, key, context, fallback);
@@ -54,7 +41,7 @@ Pose LookAt(const Vector3& eye, const Vector3& target, const std::string& contex
 }
 
 Pose ReadPose(const YAML::Node& node, const std::string& context) {
-  CheckKeys(node, context, {"position", "rpy_deg"});
+  CheckFields(node, {"position", "rpy_deg"}, context);
   const Vector3 p = ReadVector3(node, "position", context);
   const Vector3 rpy = node["rpy_deg"] ? Vector3(ReadVector3(node, "rpy_deg", context) * kDeg) : Vector3::Zero();
   return MakePose(p, rpy);
@@ -62,7 +49,7 @@ Pose ReadPose(const YAML::Node& node, const std::string& context) {
 
 void ReadTable(const YAML::Node& node, const std::string& context, TableSpec* table) {
   if (!node) return;
-  CheckKeys(node, context, {"center", "size", "yaw_deg", "leg_height", "texture_seed"});
+  CheckFields(node, {"center", "size", "yaw_deg", "leg_height", "texture_seed"}, context);
   if (node["size"]) table->size = ReadPositive3(node, "size", context);
   const Vector3 center = node["center"] ? ReadVector3(node, "center", context) : Vector3(table->X_WT.translation());
   const double yaw = ReadFieldOr<double>(node, "yaw_deg", context, 0.0) * kDeg;
@@ -72,7 +59,7 @@ void ReadTable(const YAML::Node& node, const std::string& context, TableSpec* ta
 }
 
 SceneObject ReadObject(const YAML::Node& node, const std::string& context, const TableSpec& table) {
-  CheckKeys(node, context, {"name", "shape", "size", "diameter", "height", "position", "yaw_deg", "texture_seed"});
+  CheckFields(node, {"name", "shape", "size", "diameter", "height", "position", "yaw_deg", "texture_seed"}, context);
   SceneObject object;
   object.name = ReadField<std::string>(node, "name", context);
   const std::string shape = ReadFieldOr<std::string>(node, "shape", context, "box");
@@ -108,9 +95,10 @@ SceneObject ReadObject(const YAML::Node& node, const std::string& context, const
 
 void ReadDepthCamera(const YAML::Node& node, const std::string& context, DepthCameraSpec* camera) {
   if (!node) return;
-  CheckKeys(node, context,
-            {"width", "height", "hfov_deg", "position", "look_at", "rpy_deg", "z_near", "z_far", "noise",
-             "calibration_error"});
+  CheckFields(node,
+              {"width", "height", "hfov_deg", "position", "look_at", "rpy_deg", "z_near", "z_far", "noise",
+               "calibration_error"},
+              context);
   const int width = ReadFieldOr<int>(node, "width", context, camera->intrinsics.width);
   const int height = ReadFieldOr<int>(node, "height", context, camera->intrinsics.height);
   if (width < 16 || height < 16 || width > 4096 || height > 4096)
@@ -132,7 +120,7 @@ void ReadDepthCamera(const YAML::Node& node, const std::string& context, DepthCa
   if (camera->z_far <= camera->z_near) Throw("{}: z_far {} must exceed z_near {}", context, camera->z_far, camera->z_near);
   if (const YAML::Node n = node["noise"]) {
     const std::string c = context + ".noise";
-    CheckKeys(n, c, {"enabled", "sigma_base_mm", "sigma_quadratic_mm", "dropout", "seed"});
+    CheckFields(n, {"enabled", "sigma_base_mm", "sigma_quadratic_mm", "dropout", "seed"}, c);
     camera->noise.enabled = ReadFieldOr<bool>(n, "enabled", c, true);
     camera->noise.sigma_base = ReadFieldOr<double>(n, "sigma_base_mm", c, camera->noise.sigma_base * 1e3) * 1e-3;
     camera->noise.sigma_quadratic =
@@ -146,7 +134,7 @@ void ReadDepthCamera(const YAML::Node& node, const std::string& context, DepthCa
   }
   if (const YAML::Node e = node["calibration_error"]) {
     const std::string c = context + ".calibration_error";
-    CheckKeys(e, c, {"translation_mm", "rotation_deg"});
+    CheckFields(e, {"translation_mm", "rotation_deg"}, c);
     const Vector3 t = e["translation_mm"] ? Vector3(ReadVector3(e, "translation_mm", c) * 1e-3) : Vector3::Zero();
     const Vector3 r = e["rotation_deg"] ? Vector3(ReadVector3(e, "rotation_deg", c) * kDeg) : Vector3::Zero();
     camera->calibration_error = MakePose(t, r);
@@ -155,7 +143,7 @@ void ReadDepthCamera(const YAML::Node& node, const std::string& context, DepthCa
 
 void ReadWristCamera(const YAML::Node& node, const std::string& context, WristCameraSpec* camera) {
   if (!node) return;
-  CheckKeys(node, context, {"link", "width", "height", "fx", "fy", "cx", "cy", "distortion", "z_near", "z_far"});
+  CheckFields(node, {"link", "width", "height", "fx", "fy", "cx", "cy", "distortion", "z_near", "z_far"}, context);
   camera->link = ReadFieldOr<std::string>(node, "link", context, camera->link);
   CameraIntrinsics& k = camera->intrinsics;
   k.width = ReadFieldOr<int>(node, "width", context, k.width);
@@ -179,7 +167,7 @@ void ReadWristCamera(const YAML::Node& node, const std::string& context, WristCa
 
 void ReadRobot(const YAML::Node& node, const std::string& context, RobotSpec* robot) {
   if (!node) return;
-  CheckKeys(node, context, {"urdf", "initial_q", "kinematic_error", "arm_chain_base", "arm_chain_tip"});
+  CheckFields(node, {"urdf", "initial_q", "kinematic_error", "arm_chain_base", "arm_chain_tip"}, context);
   robot->urdf = ReadFieldOr<std::string>(node, "urdf", context, robot->urdf);
   robot->arm_chain_base = ReadFieldOr<std::string>(node, "arm_chain_base", context, robot->arm_chain_base);
   robot->arm_chain_tip = ReadFieldOr<std::string>(node, "arm_chain_tip", context, robot->arm_chain_tip);
@@ -213,8 +201,8 @@ Scene LoadScene(const std::string& path) {
   const std::string resolved = ResolveDataPath(path);
   const YAML::Node root = LoadYamlFile(resolved);
   const std::string file = resolved;
-  CheckKeys(root, file,
-            {"name", "floor_z", "robot", "table", "objects", "target", "goal", "depth_camera", "wrist_camera"});
+  CheckFields(root, {"name", "floor_z", "robot", "table", "objects", "target", "goal", "depth_camera", "wrist_camera"},
+              file);
   Scene scene = DefaultSceneStructs();
   scene.source = resolved;
   scene.name = ReadFieldOr<std::string>(root, "name", file, scene.name);
@@ -240,9 +228,9 @@ Scene LoadScene(const std::string& path) {
   if (const YAML::Node goal = root["goal"]) {
     const std::string c = file + ": goal";
     if (goal["look_at_target"]) {
-      CheckKeys(goal, c, {"look_at_target"});
+      CheckFields(goal, {"look_at_target"}, c);
       const YAML::Node look = goal["look_at_target"];
-      CheckKeys(look, c + ".look_at_target", {"standoff", "yaw_deg"});
+      CheckFields(look, {"standoff", "yaw_deg"}, c + ".look_at_target");
       if (!target) Throw("{}: 'look_at_target' needs a 'target' object", c);
       const double standoff = ReadPositive(look, "standoff", c + ".look_at_target", 0.3);
       const double yaw = ReadFieldOr<double>(look, "yaw_deg", c + ".look_at_target", 0.0) * kDeg;

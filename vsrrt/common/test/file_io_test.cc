@@ -61,3 +61,30 @@ TEST(FileIoTest, AtomicWriteLeavesNoTemporaryAndRefusesMissingFolder) {
 
 }  // namespace
 }  // namespace vsrrt
+
+namespace vsrrt {
+namespace {
+
+TEST(CheckFieldsTest, UnknownFieldsAreNamedWithTheKnownOnes) {
+  EXPECT_NO_THROW(CheckFields(YAML::Load("{a: 1, b: 2}"), {"a", "b", "c"}, "f.yaml: x"));
+  EXPECT_NO_THROW(CheckFields(YAML::Node(), {"a"}, "absent"));
+  EXPECT_NO_THROW(CheckFields(YAML::Load("~"), {"a"}, "null"));
+  try {
+    CheckFields(YAML::Load("{a: 1, d: 2}"), {"a", "b"}, "f.yaml: x");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "f.yaml: x: unknown field 'd' (known: a, b)");
+  }
+  EXPECT_THROW(CheckFields(YAML::Load("[1, 2]"), {"a"}, "seq"), Error);
+}
+
+TEST(OverlayYamlTest, GivenFieldsOverTheCallersDefaults) {
+  const YAML::Node merged = OverlayYaml({{"a", 1}, {"b", {{"c", 2.5}}}, {"d", "x"}}, YAML::Load("{a: 7}"), "ctx");
+  EXPECT_EQ(merged["a"].as<int>(), 7);
+  EXPECT_DOUBLE_EQ(merged["b"]["c"].as<double>(), 2.5);
+  EXPECT_EQ(merged["d"].as<std::string>(), "x");
+  EXPECT_THROW(OverlayYaml({{"a", 1}}, YAML::Load("3"), "ctx"), Error);
+}
+
+}  // namespace
+}  // namespace vsrrt
