@@ -1,5 +1,5 @@
-# vsrrt_pipeline: the stages put together on the simulator. For now: a visual-servo run in simulation
-# (calibration, open loop, closed loop, scoring against ground truth) and its figures.
+# vsrrt_pipeline: the stages put together on the simulator: the whole mission (mission.h), its parts on
+# their own (perception and servo runs scored against ground truth), run records, the report, batches.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 
 add_library(vsrrt_pipeline
