@@ -24,7 +24,7 @@ target_link_libraries(vsrrt_pipeline PUBLIC vsrrt_perception)
 vsrrt_add_test(pipeline_perception_test SOURCES test/perception_simulation_test.cc LIBS vsrrt_pipeline)
 
 # The whole mission: calibration -> perception -> planning (OMPL) -> open-loop execution -> servo -> scoring.
-target_sources(vsrrt_pipeline PRIVATE mission.cc path_drawing.cc)
+target_sources(vsrrt_pipeline PRIVATE mission.cc path_drawing.cc obstacle_depth.cc)
 target_link_libraries(vsrrt_pipeline PUBLIC vsrrt_planning)
 
 # Batch summary (vsrrt batch): run.json records -> success counts, failures by stage, percentiles, targets.
@@ -38,3 +38,6 @@ vsrrt_add_test(pipeline_report_test SOURCES test/report_test.cc LIBS vsrrt_pipel
 
 # The mission end to end in simulation (a few runs of a few seconds each).
 vsrrt_add_test(pipeline_mission_test SOURCES test/mission_test.cc LIBS vsrrt_pipeline)
+
+# The reference view's depth from perception's boxes (the servo's Z* without the simulator's truth).
+vsrrt_add_test(pipeline_obstacle_depth_test SOURCES test/obstacle_depth_test.cc LIBS vsrrt_pipeline)

@@ -9,6 +9,7 @@
 #include "vsrrt/common/error.h"
 #include "vsrrt/common/file_io.h"
 #include "vsrrt/perception/segmentation_drawing.h"
+#include "vsrrt/pipeline/obstacle_depth.h"
 #include "vsrrt/pipeline/path_drawing.h"
 #include "vsrrt/planning/collision_object.h"
 #include "vsrrt/planning/planning_scene.h"
@@ -156,11 +157,15 @@ MissionParams MissionParams::FromYaml(const YAML::Node& node, const std::string&
   if (section("servo")) p.servo = ServoSimulationParams::FromYaml(section("servo"), where("servo"));
   if (const YAML::Node s = section("execution")) {
     const std::string c = where("execution");
-    CheckFields(s, {"settle_time_s", "guard_servo_steps", "servo_step_resolution_m", "servo_guard_link_padding"}, c);
+    CheckFields(s,
+                {"settle_time_s", "guard_servo_steps", "servo_step_resolution_m", "servo_guard_link_padding",
+                 "servo_depth_from_perception"},
+                c);
     p.execution_settle_time = ReadFieldOr(s, "settle_time_s", c, p.execution_settle_time);
     p.guard_servo_steps = ReadFieldOr(s, "guard_servo_steps", c, p.guard_servo_steps);
     p.servo_step_resolution_m = ReadFieldOr(s, "servo_step_resolution_m", c, p.servo_step_resolution_m);
     p.servo_guard_link_padding = ReadFieldOr(s, "servo_guard_link_padding", c, p.servo_guard_link_padding);
+    p.servo_depth_from_perception = ReadFieldOr(s, "servo_depth_from_perception", c, p.servo_depth_from_perception);
   }
   if (const YAML::Node s = section("success")) {
     const std::string c = where("success");
@@ -192,7 +197,8 @@ nlohmann::json MissionParams::ToJson() const {
           {"execution", {{"settle_time_s", execution_settle_time},
                          {"guard_servo_steps", guard_servo_steps},
                          {"servo_step_resolution_m", servo_step_resolution_m},
-                         {"servo_guard_link_padding", servo_guard_link_padding}}},
+                         {"servo_guard_link_padding", servo_guard_link_padding},
+                         {"servo_depth_from_perception", servo_depth_from_perception}}},
           {"success", {{"max_position_error_mm", success_position_mm},
                        {"max_orientation_error_deg", success_orientation_deg}}}};
 }
@@ -313,7 +319,14 @@ MissionResult RunMission(Simulator& sim, const MissionParams& params, const Miss
     guard_scene.SetObstacles(result.obstacles);
     const ServoStepGuard guard = PlanningSceneGuard(guard_scene, params.servo_step_resolution_m);
     ok = stages.Run(MissionStage::kServo, [&] {
-      ServoClosedLoop(sim, params.servo, &servo, params.guard_servo_steps ? guard : ServoStepGuard{},
+      ServoSimulationParams servo_params = params.servo;
+      if (params.servo_depth_from_perception) {
+        // What a real robot knows: where the camera was when it took the reference, and the boxes.
+        servo.reference.depth =
+            DepthFromBoxes(servo.reference.intrinsics, scene.goal_X_WC, result.perception->segmentation.obstacles);
+        servo_params.servo.depth_source = DepthSource::kReferenceDepth;
+      }
+      ServoClosedLoop(sim, servo_params, &servo, params.guard_servo_steps ? guard : ServoStepGuard{},
                       [&](const ServoIterationRecord& r) { stages.Emit(MissionStage::kServo, false, true, "", &r); });
       result.collisions += servo.robot_contacts;
       result.final_position_error_mm = servo.final_position_error_mm;

@@ -53,6 +53,10 @@ struct MissionParams {
   /// tracking error of a fast trajectory and keep clearance at the goal; the servo moves millimetres at a
   /// time, so its check uses the links as they are, the obstacles still padded by perception); @pre >= 0.
   double servo_guard_link_padding = 0.0;
+  /// The servo's depths Z* from perception: the reference view's depth estimated by casting its rays from
+  /// the goal pose against the obstacle boxes (DepthFromBoxes), used as servo.depth_source =
+  /// reference_depth. False (the paper's): servo.servo.depth_source as given (constant Z* by default).
+  bool servo_depth_from_perception = false;
   double success_position_mm = 2.0;     ///< Success: final position error at most this [mm]; @pre > 0.
   double success_orientation_deg = 0.5; ///< ...and final orientation error at most this [deg]; @pre > 0.
 
@@ -65,7 +69,8 @@ struct MissionParams {
   /// @throws vsrrt::Error naming the field and value.
   void Validate() const;
   /// Reads the sections `perception`, `perception_scoring`, `collision`, `planner`, `timing`, `servo`,
-  /// `execution` {settle_time_s, guard_servo_steps, servo_step_resolution_m, servo_guard_link_padding} and `success`
+  /// `execution` {settle_time_s, guard_servo_steps, servo_step_resolution_m, servo_guard_link_padding,
+  /// servo_depth_from_perception} and `success`
   /// {max_position_error_mm, max_orientation_error_deg}; absent ones keep their defaults.
   /// @throws vsrrt::Error naming `context`, the section and the field on an unknown or bad value.
   static MissionParams FromYaml(const YAML::Node& node, const std::string& context);
