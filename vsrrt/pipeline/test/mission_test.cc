@@ -191,6 +191,11 @@ TEST(MissionTest, ParametersFromYamlAreCheckedByName) {
   EXPECT_EQ(p.planner.planner, "RRTstar");
   EXPECT_DOUBLE_EQ(p.timing.velocity_scale, 0.3);
   EXPECT_DOUBLE_EQ(p.timing.control_rate_hz, 30) << "fields not given keep the mission's defaults";
+  // The shipped config loads and says what it claims.
+  const MissionParams shipped = MissionParams::FromFile(ResolveDataPath("configs/servo_depth_from_perception.yaml"));
+  EXPECT_TRUE(shipped.servo_depth_from_perception);
+  EXPECT_DOUBLE_EQ(shipped.servo.servo.convergence_threshold_px, 0.3);
+  EXPECT_EQ(shipped.planner.planner, MissionParams().planner.planner);
 }
 
 }  // namespace
