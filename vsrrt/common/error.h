@@ -20,4 +20,16 @@ template <typename... Args>
   throw Error(fmt::format(format, std::forward<Args>(args)...));
 }
 
+/// Runs `f`; a vsrrt::Error it throws is thrown again with "`context`: " in front of its message, unless
+/// the message already starts with `context` (e.g. validating parameters read from a named file).
+template <typename F>
+auto WithErrorContext(const std::string& context, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    throw Error(what.rfind(context, 0) == 0 ? what : context + ": " + what);
+  }
+}
+
 }  // namespace vsrrt

@@ -22,17 +22,6 @@ constexpr double kRadToDeg = 180.0 / M_PI;
 using Clock = std::chrono::steady_clock;
 double SecondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-// Prefixes a parameter error with the mission's context unless it already carries it.
-template <typename F>
-auto WithContext(const std::string& context, F&& read) {
-  try {
-    return read();
-  } catch (const Error& e) {
-    const std::string what = e.what();
-    throw Error(what.rfind(context, 0) == 0 ? what : context + ": " + what);
-  }
-}
-
 nlohmann::json OrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 // Runs the stages in order, recording each; the first failure ends the mission.
@@ -173,10 +162,7 @@ MissionParams MissionParams::FromYaml(const YAML::Node& node, const std::string&
     p.success_position_mm = ReadFieldOr(s, "max_position_error_mm", c, p.success_position_mm);
     p.success_orientation_deg = ReadFieldOr(s, "max_orientation_error_deg", c, p.success_orientation_deg);
   }
-  WithContext(context, [&] {
-    p.Validate();
-    return 0;
-  });
+  WithErrorContext(context, [&] { p.Validate(); });
   return p;
 }
 

@@ -98,12 +98,7 @@ ServoSimulationParams ServoSimulationParams::FromYaml(const YAML::Node& node, co
   p.start_settle_time = ReadFieldOr(node, "start_settle_time", context, p.start_settle_time);
   p.final_settle_time = ReadFieldOr(node, "final_settle_time", context, p.final_settle_time);
   p.max_frames_kept = ReadFieldOr(node, "max_frames_kept", context, p.max_frames_kept);
-  try {
-    p.Validate();
-  } catch (const Error& e) {
-    const std::string what = e.what();
-    throw Error(what.rfind(context, 0) == 0 ? what : context + ": " + what);
-  }
+  WithErrorContext(context, [&] { p.Validate(); });
   return p;
 }
 

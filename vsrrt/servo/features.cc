@@ -22,7 +22,9 @@ std::string Lower(std::string s) {
   return s;
 }
 
-// Keeps the n strongest keypoints and their descriptor rows (stable on ties).
+
+}  // namespace
+
 void RetainStrongest(std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors, int n) {
   if (n <= 0 || int(keypoints.size()) <= n) return;
   std::vector<int> order(keypoints.size());
@@ -39,8 +41,6 @@ void RetainStrongest(std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors,
   keypoints = std::move(kept);
   descriptors = kept_desc;
 }
-
-}  // namespace
 
 const std::vector<std::string>& DetectorNames() {
   static const std::vector<std::string> kNames = {"surf", "sift", "orb", "akaze", "brisk"};

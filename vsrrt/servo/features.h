@@ -34,6 +34,10 @@ struct FeatureParams {
   nlohmann::json ToJson() const;
 };
 
+/// Keeps the n strongest keypoints (by response) and their descriptor rows, stable on ties; n <= 0 or
+/// fewer keypoints keeps all. For detectors without a keypoint budget of their own.
+void RetainStrongest(std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors, int n);
+
 /// Names accepted by FeatureParams::detector, lower case.
 const std::vector<std::string>& DetectorNames();
 

@@ -2,36 +2,12 @@
 
 #include <algorithm>
 #include <cctype>
-#include <numeric>
 
 #include <opencv2/imgproc.hpp>
 
 #include "vsrrt/common/error.h"
 
 namespace vsrrt {
-namespace {
-
-// Keeps the n strongest keypoints and their descriptor rows (stable on ties), as FeatureExtractor does
-// for the detectors without a budget of their own.
-void RetainStrongest(std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors, int n) {
-  if (n <= 0 || int(keypoints.size()) <= n) return;
-  std::vector<int> order(keypoints.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return keypoints[a].response > keypoints[b].response; });
-  order.resize(n);
-  std::vector<cv::KeyPoint> kept(n);
-  cv::Mat kept_desc(n, descriptors.cols, descriptors.type());
-  for (int i = 0; i < n; ++i) {
-    kept[i] = keypoints[order[i]];
-    descriptors.row(order[i]).copyTo(kept_desc.row(i));
-  }
-  keypoints = std::move(kept);
-  descriptors = kept_desc;
-}
-
-}  // namespace
-
 MaskedFeatureExtractor::MaskedFeatureExtractor(const FeatureParams& params) : params_(params) {
   feature2d_ = CreateFeature2D(params_);
   std::transform(params_.detector.begin(), params_.detector.end(), params_.detector.begin(),

@@ -114,13 +114,10 @@ ServoParams ServoParams::FromYaml(const YAML::Node& node, const std::string& con
   // Nested blocks start from the servo defaults (not the struct defaults), overridden by the file.
   if (node["features"]) p.features = FeatureParams::FromYaml(OverlayYaml(DefaultFeatures().ToJson(), node["features"], context + ": features"), context + ": features");
   if (node["matching"]) p.matching = MatchParams::FromYaml(OverlayYaml(DefaultMatching().ToJson(), node["matching"], context + ": matching"), context + ": matching");
-  try {
+  WithErrorContext(context, [&] {
     if (node["interaction"]) p.interaction = ParseInteractionMatrixType(ReadField<std::string>(node, "interaction", context));
     if (node["depth_source"]) p.depth_source = ParseDepthSource(ReadField<std::string>(node, "depth_source", context));
-  } catch (const Error& e) {
-    const std::string what = e.what();
-    throw Error(what.rfind(context, 0) == 0 ? what : context + ": " + what);
-  }
+  });
   p.reject_outliers = ReadFieldOr(node, "reject_outliers", context, p.reject_outliers);
   p.outlier_mad_factor = ReadFieldOr(node, "outlier_mad_factor", context, p.outlier_mad_factor);
   p.outlier_floor_px = ReadFieldOr(node, "outlier_floor_px", context, p.outlier_floor_px);
@@ -143,12 +140,7 @@ ServoParams ServoParams::FromYaml(const YAML::Node& node, const std::string& con
   p.divergence_patience = ReadFieldOr(node, "divergence_patience", context, p.divergence_patience);
   p.divergence_growth = ReadFieldOr(node, "divergence_growth", context, p.divergence_growth);
   p.divergence_blowup = ReadFieldOr(node, "divergence_blowup", context, p.divergence_blowup);
-  try {
-    p.Validate();
-  } catch (const Error& e) {
-    const std::string what = e.what();
-    throw Error(what.rfind(context, 0) == 0 ? what : context + ": " + what);
-  }
+  WithErrorContext(context, [&] { p.Validate(); });
   return p;
 }
 

@@ -88,3 +88,25 @@ TEST(OverlayYamlTest, GivenFieldsOverTheCallersDefaults) {
 
 }  // namespace
 }  // namespace vsrrt
+
+namespace vsrrt {
+namespace {
+
+TEST(WithErrorContextTest, PrefixesTheContextOnce) {
+  EXPECT_EQ(WithErrorContext("f.yaml", [] { return 3; }), 3);
+  try {
+    WithErrorContext("f.yaml", [] { Throw("gain = {} must be > 0", -1); });
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "f.yaml: gain = -1 must be > 0");
+  }
+  try {
+    WithErrorContext("f.yaml", [] { Throw("f.yaml: servo: unknown field 'x'"); });
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "f.yaml: servo: unknown field 'x'");
+  }
+}
+
+}  // namespace
+}  // namespace vsrrt
