@@ -28,7 +28,16 @@ struct PcdHeader {
   std::string data;
   std::size_t data_offset = 0;  // first byte of the body
   std::size_t point_step = 0;
+  std::size_t body_bytes = 0;   // points x point_step: what PCL allocates for the points
 };
+
+// PCL keeps WIDTH and HEIGHT (and so POINTS) as 32-bit unsigned numbers.
+constexpr long long kMaxPclDimension = 4294967295LL;
+// COUNT of one field (PCL's largest descriptors have a few hundred values per point).
+constexpr long long kMaxFieldCount = 1 << 20;
+// LZF (binary_compressed) turns at most 3 compressed bytes into 264: a body that claims to unpack to
+// more than this many times its compressed size cannot be a valid one.
+constexpr std::uint64_t kMaxLzfExpansion = 88;
 
 std::vector<std::string> Split(const std::string& line) {
   std::istringstream in(line);
@@ -37,19 +46,22 @@ std::vector<std::string> Split(const std::string& line) {
   return words;
 }
 
-long long ParseInt(const std::string& path, const std::string& key, const std::string& word) {
+// A non-negative integer of at most `max`.
+long long ParseInt(const std::string& path, const std::string& key, const std::string& word, long long max) {
+  long long value = -1;
   try {
     std::size_t used = 0;
-    const long long value = std::stoll(word, &used);
+    value = std::stoll(word, &used);
     if (used != word.size() || value < 0) throw std::invalid_argument(word);
-    return value;
   } catch (const std::exception&) {
     Throw("PCD file '{}': header field {} has an invalid value '{}'", path, key, word);
   }
+  if (value > max) Throw("PCD file '{}': header field {} = {} is larger than {}", path, key, value, max);
+  return value;
 }
 
 // Reads the header up to and including the DATA line; checks every field we rely on.
-PcdHeader ReadHeader(const std::string& path, std::istream& in) {
+PcdHeader ReadHeader(const std::string& path, std::istream& in, std::uintmax_t file_size, const PcdLimits& limits) {
   PcdHeader h;
   std::string line;
   bool have_data = false;
@@ -64,7 +76,7 @@ PcdHeader ReadHeader(const std::string& path, std::istream& in) {
     } else if (key == "FIELDS" || key == "COLUMNS") {
       h.fields = values;
     } else if (key == "SIZE") {
-      for (const auto& v : values) h.sizes.push_back(int(ParseInt(path, key, v)));
+      for (const auto& v : values) h.sizes.push_back(int(ParseInt(path, key, v, 8)));
     } else if (key == "TYPE") {
       for (const auto& v : values) {
         if (v.size() != 1 || (v[0] != 'F' && v[0] != 'I' && v[0] != 'U'))
@@ -72,13 +84,13 @@ PcdHeader ReadHeader(const std::string& path, std::istream& in) {
         h.types.push_back(v[0]);
       }
     } else if (key == "COUNT") {
-      for (const auto& v : values) h.counts.push_back(int(ParseInt(path, key, v)));
+      for (const auto& v : values) h.counts.push_back(int(ParseInt(path, key, v, kMaxFieldCount)));
     } else if (key == "WIDTH" && values.size() == 1) {
-      h.width = ParseInt(path, key, values[0]);
+      h.width = ParseInt(path, key, values[0], kMaxPclDimension);
     } else if (key == "HEIGHT" && values.size() == 1) {
-      h.height = ParseInt(path, key, values[0]);
+      h.height = ParseInt(path, key, values[0], kMaxPclDimension);
     } else if (key == "POINTS" && values.size() == 1) {
-      h.points = ParseInt(path, key, values[0]);
+      h.points = ParseInt(path, key, values[0], kMaxPclDimension);
     } else if (key == "DATA" && values.size() == 1) {
       h.data = values[0];
       have_data = true;
@@ -88,7 +100,8 @@ PcdHeader ReadHeader(const std::string& path, std::istream& in) {
     }
   }
   if (!have_data) Throw("PCD file '{}': no DATA line in the header (not a PCD file?)", path);
-  h.data_offset = static_cast<std::size_t>(in.tellg());
+  const std::streamoff offset = in.tellg();  // -1 when the DATA line ends the file without a newline
+  h.data_offset = offset < 0 ? static_cast<std::size_t>(file_size) : static_cast<std::size_t>(offset);
   if (h.fields.empty()) Throw("PCD file '{}': header has no FIELDS", path);
   if (h.counts.empty()) h.counts.assign(h.fields.size(), 1);
   if (h.sizes.size() != h.fields.size() || h.types.size() != h.fields.size() || h.counts.size() != h.fields.size())
@@ -104,10 +117,24 @@ PcdHeader ReadHeader(const std::string& path, std::istream& in) {
     h.point_step += std::size_t(s) * h.counts[i];
   }
   if (h.width < 0) Throw("PCD file '{}': header has no WIDTH", path);
-  if (h.points < 0) h.points = h.width * h.height;
-  if (h.width * h.height != h.points)
+  // Both are at most 2^32 - 1, so the product fits in 64 bits.
+  const std::uint64_t cells = std::uint64_t(h.width) * std::uint64_t(h.height);
+  if (h.points < 0) {
+    if (cells > std::uint64_t(kMaxPclDimension))
+      Throw("PCD file '{}': WIDTH {} x HEIGHT {} is larger than {} points", path, h.width, h.height, kMaxPclDimension);
+    h.points = static_cast<long long>(cells);
+  }
+  if (cells != std::uint64_t(h.points))
     Throw("PCD file '{}': WIDTH {} x HEIGHT {} != POINTS {}", path, h.width, h.height, h.points);
-  if (h.points > (1LL << 31)) Throw("PCD file '{}': POINTS {} is too large", path, h.points);
+  if (std::uint64_t(h.points) > limits.max_points)
+    Throw("PCD file '{}': header field POINTS = {} is over the limit of {} points", path, h.points, limits.max_points);
+  // point_step <= 8 x 2^20 x (number of fields), and POINTS <= 2^32: checked multiplication all the same.
+  std::uint64_t body = 0;
+  if (__builtin_mul_overflow(std::uint64_t(h.points), std::uint64_t(h.point_step), &body) ||
+      body > limits.max_body_bytes)
+    Throw("PCD file '{}': POINTS {} x {} bytes per point is over the limit of {} bytes", path, h.points,
+          h.point_step, limits.max_body_bytes);
+  h.body_bytes = static_cast<std::size_t>(body);
   for (const char* axis : {"x", "y", "z"})
     if (std::find(h.fields.begin(), h.fields.end(), axis) == h.fields.end())
       Throw("PCD file '{}': no '{}' field (FIELDS are: {})", path, axis, fmt::join(h.fields, " "));
@@ -118,7 +145,7 @@ PcdHeader ReadHeader(const std::string& path, std::istream& in) {
 
 // Checks that the body holds all the points the header announces.
 void CheckBody(const std::string& path, std::istream& in, const PcdHeader& h, std::uintmax_t file_size) {
-  const std::size_t expected = std::size_t(h.points) * h.point_step;
+  const std::size_t expected = h.body_bytes;
   if (h.data == "binary") {
     if (file_size < h.data_offset + expected)
       Throw("PCD file '{}' is truncated: DATA binary needs {} bytes after the header ({} points x {} bytes), "
@@ -134,6 +161,10 @@ void CheckBody(const std::string& path, std::istream& in, const PcdHeader& h, st
     if (file_size < h.data_offset + 8 + sizes[0])
       Throw("PCD file '{}' is truncated: the compressed body has {} bytes, the file holds {}", path, sizes[0],
             file_size - h.data_offset - 8);
+    if (std::uint64_t(sizes[1]) > kMaxLzfExpansion * std::uint64_t(sizes[0]))
+      Throw("PCD file '{}': the binary_compressed body of {} bytes cannot unpack to the {} bytes the header "
+            "declares ({} points x {} bytes; LZF expands at most {} times)",
+            path, sizes[0], sizes[1], h.points, h.point_step, kMaxLzfExpansion);
   } else {
     long long lines = 0;
     std::size_t values_per_point = 0;
@@ -186,13 +217,13 @@ class QuietPcl {
 
 }  // namespace
 
-PointCloud LoadPcd(const std::string& path) {
+PointCloud LoadPcd(const std::string& path, const PcdLimits& limits) {
   if (!fs::exists(path)) Throw("PCD file '{}' does not exist", path);
   if (fs::is_directory(path)) Throw("'{}' is a folder, not a PCD file", path);
   std::ifstream in(path, std::ios::binary);
   if (!in) Throw("cannot read PCD file '{}'", path);
   const std::uintmax_t file_size = fs::file_size(path);
-  const PcdHeader header = ReadHeader(path, in);
+  const PcdHeader header = ReadHeader(path, in, file_size, limits);
   PointCloud out;
   if (header.points == 0) return out;
   CheckBody(path, in, header, file_size);

@@ -1,5 +1,6 @@
 #include "vsrrt/perception/pcd_io.h"
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -123,6 +124,62 @@ TEST(PcdIoTest, ZeroPointsGiveAnEmptyCloud) {
   const std::string path = TempDir() + "/empty.pcd";
   WriteFileAtomic(path, "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 0\nHEIGHT 1\nPOINTS 0\nDATA ascii\n");
   EXPECT_TRUE(LoadPcd(path).empty());
+}
+
+// A header for `points` points of x y z rgb (16 bytes each) in `data` encoding.
+std::string Header(long long width, long long height, long long points, const std::string& data) {
+  return "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH " + std::to_string(width) +
+         "\nHEIGHT " + std::to_string(height) + "\nPOINTS " + std::to_string(points) + "\nDATA " + data + "\n";
+}
+
+// binary_compressed's size record: compressed, then uncompressed bytes (little-endian).
+std::string SizeRecord(std::uint32_t compressed, std::uint32_t uncompressed) {
+  std::string r(8, '\0');
+  std::memcpy(r.data(), &compressed, 4);
+  std::memcpy(r.data() + 4, &uncompressed, 4);
+  return r;
+}
+
+TEST(PcdIoTest, DeclaredSizesAreCheckedBeforeAnythingIsAllocated) {
+  const std::string dir = TempDir();
+  // Issue 11: 268,435,455 points claimed by a file of a few hundred bytes (PCL would allocate 4 GB).
+  WriteFileAtomic(dir + "/claims.pcd", Header(268435455, 1, 268435455, "binary_compressed") +
+                                           SizeRecord(1, 268435455u * 16) + std::string(1, '\0'));
+  ExpectErrorMentions(dir + "/claims.pcd", "POINTS = 268435455 is over the limit of 50000000 points");
+  // Under the point limit, the body still cannot unpack to what the header declares (LZF: at most 88x).
+  WriteFileAtomic(dir + "/lzf.pcd", Header(100000, 1, 100000, "binary_compressed") + SizeRecord(1000, 1600000) +
+                                        std::string(1000, '\0'));
+  ExpectErrorMentions(dir + "/lzf.pcd", "cannot unpack to the 1600000 bytes");
+  // Issue 11: WIDTH x HEIGHT = 2^64 wrapped to 0 = POINTS and loaded as an empty cloud.
+  WriteFileAtomic(dir + "/wrap.pcd", Header(4294967296LL, 4294967296LL, 0, "ascii"));
+  ExpectErrorMentions(dir + "/wrap.pcd", "WIDTH = 4294967296 is larger than 4294967295");
+  WriteFileAtomic(dir + "/wrap2.pcd", Header(65536, 65536, 0, "ascii"));
+  ExpectErrorMentions(dir + "/wrap2.pcd", "WIDTH 65536 x HEIGHT 65536 != POINTS 0");
+  // A SIZE past 2^32 must not wrap to a valid 4.
+  WriteFileAtomic(dir + "/size.pcd", "FIELDS x y z\nSIZE 4294967300 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  ExpectErrorMentions(dir + "/size.pcd", "SIZE = 4294967300 is larger than 8");
+  // A DATA line that ends the file: the body is empty, not somewhere past the end.
+  WriteFileAtomic(dir + "/eof.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nPOINTS 2\nDATA binary");
+  ExpectErrorMentions(dir + "/eof.pcd", "truncated");
+}
+
+TEST(PcdIoTest, TheLimitsAreTheCallers) {
+  const std::string path = TempDir() + "/twelve.pcd";
+  SavePcd(path, MakeCloud(), PcdFormat::kBinary);
+  EXPECT_EQ(LoadPcd(path).size(), 12u);
+  PcdLimits limits;
+  limits.max_points = 11;
+  EXPECT_THROW(LoadPcd(path, limits), Error);
+  limits = PcdLimits{};
+  limits.max_body_bytes = 12 * 20 - 1;  // x y z rgb label: 20 bytes a point
+  try {
+    LoadPcd(path, limits);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("POINTS 12 x 20 bytes per point is over the limit of 239 bytes"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(PcdIoTest, WritingIntoAMissingFolderThrows) {
