@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
+#include <optional>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -18,6 +20,26 @@ void WriteMat(const std::string& path, const cv::Mat& mat) {
   std::vector<uchar> buffer;
   if (!cv::imencode(".png", mat, buffer)) Throw("cannot encode PNG for '{}'", path);
   WriteFileAtomic(path, std::string(buffer.begin(), buffer.end()));
+}
+
+// The file's bytes decoded by OpenCV once its header has been checked against the limits (the decoders
+// allocate what the header declares before they read the pixels); `png_only` refuses JPEG.
+cv::Mat DecodeImageFile(const std::string& path, int flags, bool png_only, const ImageLimits& limits) {
+  if (!std::filesystem::exists(path)) Throw("image file '{}' does not exist", path);
+  const std::string bytes = ReadTextFile(path);
+  if (bytes.size() > std::size_t(std::numeric_limits<int>::max())) Throw("image file '{}' is over 2 GB", path);
+  const std::optional<ImageHeader> header = ReadImageHeader(bytes, path);
+  if (!header || (png_only && header->format != ImageFormat::kPng))
+    Throw("'{}' is not a {} image", path, png_only ? "PNG" : "PNG or JPEG");
+  CheckImageLimits(*header, bytes.size(), limits, path);
+  cv::Mat mat;
+  try {
+    mat = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data())), flags);
+  } catch (const cv::Exception& e) {
+    Throw("'{}' is not a readable {} image: {}", path, to_string(header->format), e.what());
+  }
+  if (mat.empty()) Throw("'{}' is not a readable {} image", path, to_string(header->format));
+  return mat;
 }
 
 }  // namespace
@@ -42,10 +64,9 @@ void WritePng(const std::string& path, const ImageU16& image) {
   WriteMat(path, mat);
 }
 
-ImageU8 ReadImage(const std::string& path, bool grey) {
-  if (!std::filesystem::exists(path)) Throw("image file '{}' does not exist", path);
-  cv::Mat mat = cv::imread(path, grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
-  if (mat.empty()) Throw("'{}' is not a readable image", path);
+
+ImageU8 ReadImage(const std::string& path, bool grey, const ImageLimits& limits) {
+  cv::Mat mat = DecodeImageFile(path, grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR, false, limits);
   if (!grey) cv::cvtColor(mat, mat, cv::COLOR_BGR2RGB);
   ImageU8 image(mat.cols, mat.rows, grey ? 1 : 3);
   for (int v = 0; v < mat.rows; ++v)
@@ -54,10 +75,9 @@ ImageU8 ReadImage(const std::string& path, bool grey) {
   return image;
 }
 
-ImageU16 ReadPng16(const std::string& path) {
-  if (!std::filesystem::exists(path)) Throw("image file '{}' does not exist", path);
-  cv::Mat mat = cv::imread(path, cv::IMREAD_ANYDEPTH);
-  if (mat.empty() || mat.type() != CV_16UC1) Throw("'{}' is not a 16-bit single-channel PNG", path);
+ImageU16 ReadPng16(const std::string& path, const ImageLimits& limits) {
+  const cv::Mat mat = DecodeImageFile(path, cv::IMREAD_ANYDEPTH, true, limits);
+  if (mat.type() != CV_16UC1) Throw("'{}' is not a 16-bit single-channel PNG", path);
   ImageU16 image(mat.cols, mat.rows, 1);
   for (int v = 0; v < mat.rows; ++v)
     std::copy(mat.ptr<std::uint16_t>(v), mat.ptr<std::uint16_t>(v) + mat.cols,

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "vsrrt/common/image_header.h"
+
 namespace vsrrt {
 
 /// A row-major image with interleaved channels; pixel (u, v) is column u, row v.
@@ -33,12 +35,14 @@ void WritePng(const std::string& path, const ImageU8& image);
 /// Writes a 16-bit single-channel PNG (e.g. depth in [mm]); atomic like the 8-bit version.
 void WritePng(const std::string& path, const ImageU16& image);
 
-/// Reads a PNG or JPEG as 8-bit RGB (channels = 3), or grey when `grey` is set.
-/// @throws vsrrt::Error naming the file when it is missing or not an image.
-ImageU8 ReadImage(const std::string& path, bool grey = false);
+/// Reads a PNG or JPEG as 8-bit RGB (channels = 3), or grey when `grey` is set. The size its header
+/// declares is checked against `limits` (and against what the file can hold) before it is decoded.
+/// @throws vsrrt::Error naming the file when it is missing, not a PNG or JPEG, over the limits or broken.
+ImageU8 ReadImage(const std::string& path, bool grey = false, const ImageLimits& limits = {});
 
-/// Reads a 16-bit single-channel PNG. @throws vsrrt::Error naming the file.
-ImageU16 ReadPng16(const std::string& path);
+/// Reads a 16-bit single-channel PNG, its declared size checked as ReadImage's.
+/// @throws vsrrt::Error naming the file.
+ImageU16 ReadPng16(const std::string& path, const ImageLimits& limits = {});
 
 /// Colour-maps a depth image [m] for people (near = warm, far = cool, NaN = black).
 /// Range [min, max] in [m]; when min >= max the finite range of the image is used.
