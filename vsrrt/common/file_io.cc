@@ -56,6 +56,11 @@ YAML::Node LoadYamlFile(const std::string& path) {
   }
 }
 
+void ThrowYamlError(const std::string& file, const YAML::Exception& e) {
+  if (e.mark.is_null()) Throw("'{}': {}", file, e.msg);
+  Throw("'{}' line {}, column {}: {}", file, e.mark.line + 1, e.mark.column + 1, e.msg);
+}
+
 void MakeDirectories(const std::string& path) {
   std::error_code ec;
   fs::create_directories(path, ec);

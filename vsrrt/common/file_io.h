@@ -25,6 +25,17 @@ std::string ReadTextFile(const std::string& path);
 /// Parses a YAML file. @throws vsrrt::Error naming the file (and line) when it is missing or malformed.
 YAML::Node LoadYamlFile(const std::string& path);
 
+/// Runs `read`, a reader of the YAML of `file`; a yaml-cpp exception it lets through (a scalar subscripted,
+/// a map converted to a number, ...) is thrown again as vsrrt::Error naming the file and the line and
+/// column of the node: bad input is never an internal error. Readers name the field themselves where they
+/// can; this is the net under them.
+template <typename F>
+auto WithYamlErrors(const std::string& file, F&& read) -> decltype(read());
+
+/// Throws vsrrt::Error "'FILE' line L, column C: what yaml-cpp said" for a yaml-cpp exception met while
+/// reading `file` (WithYamlErrors, or a reader's own catch).
+[[noreturn]] void ThrowYamlError(const std::string& file, const YAML::Exception& e);
+
 /// Creates a folder (and its parents). @throws vsrrt::Error naming it when that fails.
 void MakeDirectories(const std::string& path);
 
@@ -35,11 +46,20 @@ std::string DataDir();
 std::string ResolveDataPath(const std::string& path);
 
 /// Reads `node[key]` as T; `context` names the file and parent field in the error message.
-/// @throws vsrrt::Error "FILE: field 'a.b' ..." when missing or of the wrong type.
+/// @throws vsrrt::Error "FILE: field 'a.b' ..." when missing or of the wrong type, or when `node` is not a map.
 template <typename T>
 T ReadField(const YAML::Node& node, const std::string& key, const std::string& context);
 
-/// As ReadField, but returns `fallback` when the key is absent.
+/// As ReadField, but returns `fallback` when the key is absent (or `node` is absent or null).
+template <typename F>
+auto WithYamlErrors(const std::string& file, F&& read) -> decltype(read()) {
+  try {
+    return read();
+  } catch (const YAML::Exception& e) {
+    ThrowYamlError(file, e);
+  }
+}
+
 template <typename T>
 T ReadFieldOr(const YAML::Node& node, const std::string& key, const std::string& context, const T& fallback);
 
@@ -66,6 +86,7 @@ nlohmann::json ToJson(const Pose& X);
 // ---- implementation of the templates ----
 template <typename T>
 T ReadField(const YAML::Node& node, const std::string& key, const std::string& context) {
+  if (!node.IsMap()) throw Error(context + ": expected a map with field '" + key + "', got '" + YAML::Dump(node) + "'");
   const YAML::Node child = node[key];
   if (!child) throw Error(context + ": missing field '" + key + "'");
   try {
@@ -77,7 +98,8 @@ T ReadField(const YAML::Node& node, const std::string& key, const std::string& c
 
 template <typename T>
 T ReadFieldOr(const YAML::Node& node, const std::string& key, const std::string& context, const T& fallback) {
-  if (!node || !node[key]) return fallback;
+  if (!node || node.IsNull()) return fallback;
+  if (node.IsMap() && !node[key]) return fallback;
   return ReadField<T>(node, key, context);
 }
 

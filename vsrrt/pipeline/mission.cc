@@ -167,9 +167,11 @@ MissionParams MissionParams::FromYaml(const YAML::Node& node, const std::string&
 }
 
 MissionParams MissionParams::FromFile(const std::string& path) {
-  const YAML::Node node = LoadYamlFile(path);
-  if (node.IsMap() && node["parameters"] && node["status"]) return FromYaml(node["parameters"], path + ": parameters");
-  return FromYaml(node, path);
+  return WithYamlErrors(path, [&] {
+    const YAML::Node node = LoadYamlFile(path);
+    if (node.IsMap() && node["parameters"] && node["status"]) return FromYaml(node["parameters"], path + ": parameters");
+    return FromYaml(node, path);
+  });
 }
 
 nlohmann::json MissionParams::ToJson() const {

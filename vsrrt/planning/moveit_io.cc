@@ -14,8 +14,20 @@ namespace {
 std::string Keys(const YAML::Node& node) {
   if (!node.IsMap()) return node.IsSequence() ? "(a list)" : "(a scalar)";
   std::string keys;
-  for (const auto& kv : node) keys += (keys.empty() ? "" : ", ") + kv.first.as<std::string>();
+  for (const auto& kv : node) keys += (keys.empty() ? "" : ", ") + YAML::Dump(kv.first);
   return keys.empty() ? "(none)" : keys;
+}
+
+// A scalar as text (names, ids, types); a list or a map there is bad input.
+std::string Text(const YAML::Node& node, const std::string& where) {
+  if (!node.IsScalar()) Throw("{}: expected a name (text), got '{}'", where, YAML::Dump(node));
+  return node.Scalar();
+}
+
+// A node that must be a map of fields.
+YAML::Node Map(const YAML::Node& node, const std::string& where) {
+  if (!node.IsMap()) Throw("{}: must be a map of fields, got '{}'", where, YAML::Dump(node));
+  return node;
 }
 
 double Number(const YAML::Node& node, const std::string& where) {
@@ -64,8 +76,8 @@ Pose ReadRosPose(const YAML::Node& node, const std::string& where) {
 }
 
 void CheckFrame(const YAML::Node& object, const std::string& where) {
-  if (!object["header"] || !object["header"]["frame_id"]) return;
-  std::string frame = object["header"]["frame_id"].as<std::string>();
+  if (!object["header"] || !Map(object["header"], where + ".header")["frame_id"]) return;
+  std::string frame = Text(object["header"]["frame_id"], where + ".header.frame_id");
   if (!frame.empty() && frame[0] == '/') frame = frame.substr(1);
   if (!frame.empty() && frame != "world" && frame != "base")
     Throw("{}: frame '{}' is not supported (objects must be in 'world' = 'base')", where, frame);
@@ -74,6 +86,7 @@ void CheckFrame(const YAML::Node& object, const std::string& where) {
 std::map<std::string, double> ReadJointState(const YAML::Node& js, const std::string& where) {
   std::map<std::string, double> out;
   if (!js) return out;
+  Map(js, where + ".joint_state");
   const YAML::Node names = js["name"], positions = js["position"];
   if (!names && !positions) return out;
   if (!names || !names.IsSequence() || !positions || !positions.IsSequence())
@@ -82,7 +95,7 @@ std::map<std::string, double> ReadJointState(const YAML::Node& js, const std::st
   if (names.size() != positions.size())
     Throw("{}: joint_state has {} names but {} positions", where, names.size(), positions.size());
   for (std::size_t i = 0; i < names.size(); ++i)
-    out[names[i].as<std::string>()] = Number(positions[i], fmt::format("{}.position[{}]", where, i));
+    out[Text(names[i], fmt::format("{}.name[{}]", where, i))] = Number(positions[i], fmt::format("{}.position[{}]", where, i));
   return out;
 }
 
@@ -92,9 +105,11 @@ MoveItScene ParseMoveItScene(const YAML::Node& node, const std::string& context,
   if (!node.IsMap() || !node["world"] || !node["world"].IsMap() || !node["world"]["collision_objects"])
     Throw("{}: not a MoveIt PlanningScene: no 'world.collision_objects' (top-level keys: {})", context, Keys(node));
   MoveItScene scene;
-  if (node["name"]) scene.name = node["name"].as<std::string>();
-  if (node["robot_state"]) scene.robot_state = ReadJointState(node["robot_state"]["joint_state"], context + ": robot_state");
-  if (const YAML::Node acm = node["allowed_collision_matrix"]; acm && acm["entry_names"] && acm["entry_values"]) {
+  if (node["name"]) scene.name = Text(node["name"], context + ": name");
+  if (node["robot_state"])
+    scene.robot_state = ReadJointState(Map(node["robot_state"], context + ": robot_state")["joint_state"], context + ": robot_state");
+  if (const YAML::Node acm = node["allowed_collision_matrix"];
+      acm && Map(acm, context + ": allowed_collision_matrix")["entry_names"] && acm["entry_values"]) {
     const YAML::Node names = acm["entry_names"], values = acm["entry_values"];
     if (!names.IsSequence() || !values.IsSequence() || values.size() != names.size())
       Throw("{}: allowed_collision_matrix has {} entry_names but {} rows of entry_values", context,
@@ -109,7 +124,9 @@ MoveItScene ParseMoveItScene(const YAML::Node& node, const std::string& context,
         } catch (const YAML::Exception&) {
           Throw("{}: allowed_collision_matrix[{}][{}] is not a boolean", context, i, j);
         }
-        if (allowed) scene.allowed_collisions.emplace_back(names[i].as<std::string>(), names[j].as<std::string>());
+        if (allowed)
+          scene.allowed_collisions.emplace_back(Text(names[i], context + ": allowed_collision_matrix.entry_names"),
+                                                Text(names[j], context + ": allowed_collision_matrix.entry_names"));
       }
     }
   }
@@ -117,8 +134,9 @@ MoveItScene ParseMoveItScene(const YAML::Node& node, const std::string& context,
   if (!objects.IsSequence()) Throw("{}: 'world.collision_objects' must be a list", context);
   std::set<std::string> names;
   for (std::size_t i = 0; i < objects.size(); ++i) {
-    const YAML::Node o = objects[i];
-    const std::string id = o["id"] ? o["id"].as<std::string>() : fmt::format("object_{}", i);
+    const YAML::Node o = Map(objects[i], fmt::format("{}: collision_objects[{}]", context, i));
+    const std::string id = o["id"] ? Text(o["id"], fmt::format("{}: collision_objects[{}].id", context, i))
+                                   : fmt::format("object_{}", i);
     const std::string where = fmt::format("{}: collision_objects[{}] ('{}')", context, i, id);
     CheckFrame(o, where);
     for (const char* unsupported : {"meshes", "planes"})
@@ -132,9 +150,9 @@ MoveItScene ParseMoveItScene(const YAML::Node& node, const std::string& context,
       Throw("{}: {} primitives but {} primitive_poses", where, prims.size(), poses && poses.IsSequence() ? poses.size() : 0);
     for (std::size_t k = 0; k < prims.size(); ++k) {
       const std::string pw = fmt::format("{}.primitives[{}]", where, k);
-      const YAML::Node p = prims[k];
+      const YAML::Node p = Map(prims[k], pw);
       if (!p["type"]) Throw("{}: missing 'type'", pw);
-      std::string type = p["type"].as<std::string>();
+      std::string type = Text(p["type"], pw + ".type");
       std::transform(type.begin(), type.end(), type.begin(), [](unsigned char c) { return std::tolower(c); });
       // shape_msgs/SolidPrimitive numeric codes: 1 box, 2 sphere, 3 cylinder, 4 cone.
       if (type == "1") type = "box";
@@ -180,7 +198,7 @@ std::vector<std::pair<std::string, std::string>> AllowedLinksIn(const MoveItScen
 }
 
 MoveItScene LoadMoveItScene(const std::string& path, double padding) {
-  return ParseMoveItScene(LoadYamlFile(path), path, padding);
+  return WithYamlErrors(path, [&] { return ParseMoveItScene(LoadYamlFile(path), path, padding); });
 }
 
 MoveItRequest ParseMoveItRequest(const YAML::Node& node, const std::string& context) {
@@ -191,22 +209,25 @@ MoveItRequest ParseMoveItRequest(const YAML::Node& node, const std::string& cont
   if (r.group.empty()) Throw("{}: missing field 'group_name'", context);
   r.planner_id = ReadFieldOr<std::string>(node, "planner_id", context, "");
   r.allowed_planning_time = ReadFieldOr(node, "allowed_planning_time", context, 0.0);
-  if (node["start_state"]) r.start = ReadJointState(node["start_state"]["joint_state"], context + ": start_state");
+  if (node["start_state"])
+    r.start = ReadJointState(Map(node["start_state"], context + ": start_state")["joint_state"], context + ": start_state");
   const YAML::Node goals = node["goal_constraints"];
   if (!goals.IsSequence() || goals.size() == 0) Throw("{}: 'goal_constraints' must be a non-empty list", context);
   r.num_goal_constraints = static_cast<int>(goals.size());
-  const YAML::Node jcs = goals[0]["joint_constraints"];
+  const YAML::Node jcs = Map(goals[0], context + ": goal_constraints[0]")["joint_constraints"];
   if (!jcs || !jcs.IsSequence() || jcs.size() == 0)
     Throw("{}: goal_constraints[0] has no joint_constraints (only joint goals are supported)", context);
   for (std::size_t i = 0; i < jcs.size(); ++i) {
     const std::string where = fmt::format("{}: goal_constraints[0].joint_constraints[{}]", context, i);
-    if (!jcs[i]["joint_name"] || !jcs[i]["position"]) Throw("{}: needs 'joint_name' and 'position'", where);
-    r.goal[jcs[i]["joint_name"].as<std::string>()] = Number(jcs[i]["position"], where + ".position");
+    if (!Map(jcs[i], where)["joint_name"] || !jcs[i]["position"]) Throw("{}: needs 'joint_name' and 'position'", where);
+    r.goal[Text(jcs[i]["joint_name"], where + ".joint_name")] = Number(jcs[i]["position"], where + ".position");
   }
   return r;
 }
 
-MoveItRequest LoadMoveItRequest(const std::string& path) { return ParseMoveItRequest(LoadYamlFile(path), path); }
+MoveItRequest LoadMoveItRequest(const std::string& path) {
+  return WithYamlErrors(path, [&] { return ParseMoveItRequest(LoadYamlFile(path), path); });
+}
 
 PlanRequest ToPlanRequest(const MoveItRequest& request, const RobotModel& model,
                           const std::map<std::string, double>& scene_state, std::vector<std::string>* ignored) {

@@ -197,7 +197,8 @@ Scene DefaultSceneStructs() {
   return scene;
 }
 
-Scene LoadScene(const std::string& path) {
+// The try covers the whole function: a yaml-cpp exception the field checks let through is bad input too.
+Scene LoadScene(const std::string& path) try {
   const std::string resolved = ResolveDataPath(path);
   const YAML::Node root = LoadYamlFile(resolved);
   const std::string file = resolved;
@@ -244,6 +245,8 @@ Scene LoadScene(const std::string& path) {
   ReadDepthCamera(root["depth_camera"], file + ": depth_camera", &scene.depth_camera);
   ReadWristCamera(root["wrist_camera"], file + ": wrist_camera", &scene.wrist_camera);
   return scene;
+} catch (const YAML::Exception& e) {
+  ThrowYamlError(path, e);
 }
 
 Pose TopDownView(const SceneObject& target, double standoff, double yaw) {

@@ -48,6 +48,33 @@ TEST(FileIoTest, FieldErrorsNameTheField) {
   EXPECT_THROW(ReadField<double>(node, "missing", "ctx"), Error);
 }
 
+TEST(FileIoTest, FieldsOfANodeThatIsNotAMapAreBadInput) {
+  const YAML::Node scalar = YAML::Load("42");
+  try {
+    ReadField<double>(scalar, "x", "scene.yaml: table");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "scene.yaml: table: expected a map with field 'x', got '42'");
+  }
+  EXPECT_THROW(ReadFieldOr<double>(YAML::Load("[1, 2]"), "x", "ctx", 0.0), Error);
+  EXPECT_EQ(ReadFieldOr<double>(YAML::Load("~"), "x", "ctx", 3.0), 3.0);  // null: nothing given
+}
+
+TEST(FileIoTest, YamlExceptionsBecomeErrorsNamingFileLineAndColumn) {
+  const YAML::Node node = YAML::Load("a: 1\nb: [2, 3]\n");
+  try {
+    WithYamlErrors("f.yaml", [&] { return node["a"]["c"].as<int>(); });  // a scalar subscripted
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'f.yaml' line 1, column 4: operator[] call on a scalar"), std::string::npos)
+        << e.what();
+  } catch (const YAML::Exception& e) {
+    FAIL() << "yaml-cpp exception leaked: " << e.what();
+  }
+  EXPECT_EQ(WithYamlErrors("f.yaml", [&] { return node["a"].as<int>(); }), 1);
+  EXPECT_THROW(WithYamlErrors("f.yaml", [&] { return node["b"].as<int>(); }), Error);  // a list as a number
+}
+
 TEST(FileIoTest, AtomicWriteLeavesNoTemporaryAndRefusesMissingFolder) {
   const std::string dir = TempDir();
   WriteFileAtomic(dir + "/a.txt", "hello");

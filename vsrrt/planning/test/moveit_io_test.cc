@@ -96,6 +96,44 @@ TEST(MoveItIo, NotAPlanningSceneIsNamed) {
   EXPECT_THROW(LoadMoveItScene("/nonexistent/scene.yaml"), Error);
 }
 
+// Issue 11: nodes of the wrong kind were yaml-cpp exceptions (exit 3, "internal error"); they are bad input
+// naming the field.
+TEST(MoveItIo, NodesOfTheWrongKindNameTheirField) {
+  const auto expect_error = [](const std::string& yaml, const std::string& needle) {
+    try {
+      ParseMoveItScene(YAML::Load(yaml), "kinds.yaml");
+      FAIL() << yaml;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("kinds.yaml: " + needle), std::string::npos) << e.what();
+    }
+  };
+  expect_error("world: {collision_objects: [42]}", "collision_objects[0]: must be a map of fields, got '42'");
+  expect_error("world: {collision_objects: [{id: b, primitives: [box], primitive_poses: [{}]}]}",
+               "collision_objects[0] ('b').primitives[0]: must be a map of fields, got 'box'");
+  expect_error("world: {collision_objects: [{id: b, primitives: [{type: [box], dimensions: [1, 1, 1]}], "
+               "primitive_poses: [{}]}]}",
+               "collision_objects[0] ('b').primitives[0].type: expected a name (text), got '[box]'");
+  expect_error("world: {collision_objects: [{id: [b]}]}", "collision_objects[0].id: expected a name (text)");
+  expect_error("world: {collision_objects: [{id: b, header: 5}]}", "collision_objects[0] ('b').header: must be a map");
+  expect_error("name: {a: 1}\nworld: {collision_objects: []}", "name: expected a name (text)");
+  expect_error("robot_state: 3\nworld: {collision_objects: []}", "robot_state: must be a map");
+  expect_error("robot_state: {joint_state: {name: [[a]], position: [1]}}\nworld: {collision_objects: []}",
+               "robot_state.name[0]: expected a name (text)");
+  const auto expect_request_error = [](const std::string& yaml, const std::string& needle) {
+    try {
+      ParseMoveItRequest(YAML::Load(yaml), "request.yaml");
+      FAIL() << yaml;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("request.yaml: " + needle), std::string::npos) << e.what();
+    }
+  };
+  expect_request_error("group_name: a\ngoal_constraints: [7]", "goal_constraints[0]: must be a map");
+  expect_request_error("group_name: a\ngoal_constraints: [{joint_constraints: [x]}]",
+                       "goal_constraints[0].joint_constraints[0]: must be a map");
+  expect_request_error("group_name: a\nstart_state: []\ngoal_constraints: [{}]", "start_state: must be a map");
+  expect_request_error("group_name: [a]\ngoal_constraints: [{}]", "field 'group_name' has an invalid value");
+}
+
 TEST(MoveItIo, RequestToPlanRequest) {
   const MoveItRequest r = ParseMoveItRequest(YAML::Load(R"(
 group_name: left_arm
