@@ -216,7 +216,9 @@ RunOutcome CollectOutcome(const Worker& w, int wait_status) {
   outcome = {};
   outcome.seed = w.seed;
   outcome.has_record = false;
-  outcome.status = "crashed: " + how;
+  // Exit 3 is `vsrrt run` saying it met a bug (an exception that is not bad input): an internal error,
+  // not the failure of the stage it happened in, nor a crash.
+  outcome.status = code == kExitInternal ? "internal_error: " + how : "crashed: " + how;
   outcome.exit_code = code;
   outcome.signal = signal;
   outcome.detail = unreadable.empty() ? LastLogLine(w.dir + "/log.txt") : unreadable;
@@ -450,7 +452,8 @@ const int kRegistered = RegisterCommand({
           "Runs `vsrrt run --seed N --quiet --out OUT/seed_NNNN [forwarded options]` for every seed, each in\n"
           "its own process (this program again), at most --jobs at a time; each worker's stdout and stderr go\n"
           "to OUT/seed_NNNN/log.txt, and its run.json says how it went. A worker that exits without a run.json\n"
-          "counts as 'crashed: exit code N' or 'crashed: signal S'.\n"
+          "counts as 'internal_error: exit code 3' (the run met a bug), 'crashed: exit code N' or\n"
+          "'crashed: signal S'.\n"
           "Progress on stderr: a bar updated in place on a terminal, else one line per finished run; both say\n"
           "done/total, successes, failures, elapsed time and ETA.\n"
           "At the end: OUT/summary.json and OUT/summary.md (counts, failures by stage, p10/p50/p90/max of the\n"

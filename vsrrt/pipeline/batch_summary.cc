@@ -264,7 +264,7 @@ nlohmann::json SuccessCriteria::ToJson() const {
 RunVerdict JudgeRun(const RunOutcome& run, const SuccessCriteria& c) {
   RunVerdict v;
   if (!run.has_record) {
-    v.failure = "crashed";
+    v.failure = run.stage() == "internal_error" ? "internal_error" : "crashed";
     v.reason = run.detail.empty() ? run.status : run.status + " (" + run.detail + ")";
     return v;
   }
@@ -348,7 +348,7 @@ BatchSummary SummarizeRuns(const std::vector<RunOutcome>& outcomes, const Succes
       ++s.failed_by_stage[verdict.failure];
       s.failures.push_back({run.seed, verdict.failure, verdict.reason});
     }
-    if (!run.has_record) ++s.crashed;
+    if (!run.has_record) ++(verdict.failure == "internal_error" ? s.internal_errors : s.crashed);
     if (!run.collisions) {
       ++s.runs_collisions_unknown;
     } else {
@@ -412,6 +412,7 @@ nlohmann::json BatchSummary::ToJson() const {
   j["succeeded"] = succeeded;
   j["failed"] = failed;
   j["crashed"] = crashed;
+  j["internal_errors"] = internal_errors;
   j["success_rate"] = success_rate();
   j["runs_with_collisions"] = runs_with_collisions;
   j["total_collisions"] = total_collisions;
@@ -498,9 +499,10 @@ std::string BatchSummary::ToMarkdown() const {
   line(fmt::format("| succeeded | {} |", succeeded));
   line(fmt::format("| failed | {} |", failed));
   for (const auto& [stage, count] : failed_by_stage) {
-    const std::string label = stage == "crashed"    ? "crashed (no run.json)"
-                              : stage == "criteria" ? "status success, criteria missed"
-                                                    : "failed in " + stage;
+    const std::string label = stage == "crashed"          ? "crashed (no run.json)"
+                              : stage == "internal_error" ? "internal error (exit 3: a bug)"
+                              : stage == "criteria"       ? "status success, criteria missed"
+                                                          : "failed in " + stage;
     line(fmt::format("| &nbsp;&nbsp;{} | {} |", Cell(label), count));
   }
   line(fmt::format("| with collisions | {} |", runs_with_collisions));

@@ -25,8 +25,9 @@ struct RunOutcome {
   std::uint64_t seed = 0;
   /// False when the worker left no readable run.json (it crashed, was killed, or exited early).
   bool has_record = false;
-  /// run.json's status ("success" or "<stage>: <reason>"); without a record "crashed: exit code N" or
-  /// "crashed: signal S", possibly followed by more detail.
+  /// run.json's status ("success" or "<stage>: <reason>"); without a record "internal_error: exit code 3"
+  /// (the worker met a bug: `vsrrt run`'s exit 3), "crashed: exit code N" or "crashed: signal S",
+  /// possibly followed by more detail.
   std::string status;
   int exit_code = 0;  ///< The worker's exit code (0..255); -1 when it ended by a signal.
   int signal = 0;     ///< The signal that ended the worker, 0 if none.
@@ -80,7 +81,8 @@ struct SuccessCriteria {
 /// Whether one run met the criteria, and if not, why.
 struct RunVerdict {
   bool succeeded = false;
-  /// Key of the failure in BatchSummary::failed_by_stage: the failing stage, "crashed" without a
+  /// Key of the failure in BatchSummary::failed_by_stage: the failing stage, "internal_error" for a
+  /// worker that exited 3 (a bug, whatever stage it was in), "crashed" for another end without a
   /// record, or "criteria" when the status was "success" but an error or the collisions were too large.
   std::string failure;
   std::string reason;  ///< For a failure: the status, or which criterion missed and by how much.
@@ -126,7 +128,8 @@ struct BatchSummary {
   int runs = 0;            ///< Runs summarized (finished, with or without a record).
   int succeeded = 0;       ///< Met the criteria.
   int failed = 0;          ///< runs - succeeded (crashed runs included).
-  int crashed = 0;         ///< Without a readable run.json.
+  int crashed = 0;         ///< Without a readable run.json, internal errors aside.
+  int internal_errors = 0; ///< Workers that exited 3 (an internal error: a bug, not the stage's failure).
   int runs_with_collisions = 0;
   long total_collisions = 0;
   int runs_collisions_unknown = 0;  ///< Runs without a collisions value (null, or no record).

@@ -197,6 +197,26 @@ std::vector<RunOutcome> SevenRuns() {
   };
 }
 
+TEST(BatchSummaryTest, AnInternalErrorIsCountedAsSuchNotAsACrashOrAStage) {
+  RunOutcome bug;  // what `vsrrt batch` makes of a worker that exited 3 without a run.json
+  bug.seed = 7;
+  bug.status = "internal_error: exit code 3";
+  bug.exit_code = 3;
+  bug.detail = "vsrrt run: internal error: vector::_M_range_check";
+  const BatchSummary s = SummarizeRuns({bug, Crashed(8, 6), Record(9, "planning: goal_in_collision: x", std::nullopt,
+                                                                   std::nullopt, std::nullopt, std::nullopt, 0, 1.0,
+                                                                   std::nullopt, std::nullopt, 3)});
+  EXPECT_EQ(s.internal_errors, 1);
+  EXPECT_EQ(s.crashed, 1);
+  EXPECT_EQ(s.failed_by_stage, (std::map<std::string, int>{{"crashed", 1}, {"internal_error", 1}, {"planning", 1}}));
+  ASSERT_EQ(s.failures.size(), 3u);
+  EXPECT_EQ(s.failures[0].failure, "internal_error");
+  EXPECT_EQ(s.failures[0].reason, "internal_error: exit code 3 (vsrrt run: internal error: vector::_M_range_check)");
+  EXPECT_EQ(s.ToJson()["internal_errors"], 1);
+  EXPECT_NE(s.ToMarkdown().find("| &nbsp;&nbsp;internal error (exit 3: a bug) | 1 |"), std::string::npos)
+      << s.ToMarkdown();
+}
+
 void ExpectDistribution(const Distribution& d, int count, double p10, double p50, double p90, double max,
                         const char* name) {
   SCOPED_TRACE(name);
