@@ -19,6 +19,23 @@ if(VSRRT_WERROR)
   add_compile_options(-Werror)
 endif()
 
+# Sanitizers (make sanitize: address,undefined) and libFuzzer instrumentation (make fuzz, with clang); see
+# docs/RELIABILITY.md. Eigen uses its own aligned allocator under ASan while Debian's PCL does not, so a
+# cloud allocated in libpcl and freed here looks like a heap-buffer-overflow: EIGEN_MALLOC_ALREADY_ALIGNED.
+set(VSRRT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined (empty: none)")
+option(VSRRT_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only)" OFF)
+if(VSRRT_SANITIZE)
+  add_compile_options(-fsanitize=${VSRRT_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  add_link_options(-fsanitize=${VSRRT_SANITIZE})
+endif()
+if(VSRRT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "VSRRT_FUZZ needs clang (libFuzzer): configure with CXX=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link -Wno-unknown-warning-option)
+endif()
+
 # Where the program finds models/ and scenes/ at run time (the env var VSRRT_DATA_DIR overrides).
 set(VSRRT_DATA_DIR "${CMAKE_SOURCE_DIR}" CACHE PATH "Folder holding models/ and scenes/")
 # Recorded third-party data for tests (CI has it there; tests skip when it is missing).
@@ -54,5 +71,8 @@ foreach(stage perception planning servo pipeline)
 endforeach()
 if(TARGET vsrrt_sim)
   add_subdirectory(apps/vsrrt)
+endif()
+if(TARGET vsrrt_pipeline)
+  add_subdirectory(fuzz)
 endif()
 add_subdirectory(bench)

@@ -1,12 +1,26 @@
 # Two commands do everything on a fresh Debian 12 machine (as root):
 #   make demo   install missing packages, configure, build, run the demo on the default scene
 #   make test   the same set-up, then the whole test suite through ctest
+# Reliability (docs/RELIABILITY.md):
+#   make fuzz FUZZ_SECONDS=N   the libFuzzer harnesses (fuzz/), built with clang in build-fuzz, N s each
+#   make sanitize              the whole suite built with ASan + UBSan in build-sanitize
 BUILD ?= build
 JOBS ?= $(shell nproc)
 OUT ?= out/demo
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all deps configure build demo test bench clean
+# Extra cmake flags for the fuzz and sanitize builds, e.g. -DCMAKE_CXX_COMPILER_LAUNCHER=ccache.
+EXTRA_CMAKE_FLAGS ?=
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+SANITIZE_BUILD ?= build-sanitize
+# ctest arguments for make sanitize, e.g. -R 'fuzz|common' for a part of the suite.
+SANITIZE_CTEST_ARGS ?=
+SANITIZER_ENV = ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 \
+  LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/reliability/lsan.supp:print_suppressions=0 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+
+.PHONY: all deps configure build demo test bench clean fuzz sanitize
 
 all: build
 
@@ -29,6 +43,17 @@ test: build
 
 bench: build
 	bash scripts/run-benchmarks.sh $(BUILD)
+
+fuzz: deps
+	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DVSRRT_FUZZ=ON -DVSRRT_SANITIZE=address,undefined $(EXTRA_CMAKE_FLAGS)
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target vsrrt_fuzzers
+	bash scripts/reliability/run-fuzzers.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
+
+sanitize: deps
+	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVSRRT_SANITIZE=address,undefined $(EXTRA_CMAKE_FLAGS)
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	$(SANITIZER_ENV) ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS) $(SANITIZE_CTEST_ARGS)
 
 clean:
 	rm -rf $(BUILD)

@@ -21,6 +21,9 @@ packages=(
   jq
   # the run report's test renders report.html in a headless browser (/usr/bin/chromium)
   chromium
+  # reliability (docs/RELIABILITY.md): make fuzz builds the libFuzzer harnesses with clang;
+  # scripts/reliability/*.sh measure time and memory with GNU time
+  clang-14 libfuzzer-14-dev libclang-rt-14-dev time
 )
 
 missing=()

@@ -18,6 +18,10 @@ vsrrt_add_test(common_test
   SOURCES test/camera_test.cc test/geometry_test.cc test/file_io_test.cc test/image_test.cc test/image_header_test.cc
   LIBS vsrrt_common opencv_imgcodecs)
 
-# SVG line charts (svg_plot.h): for the run report and the docs figures.
-target_sources(vsrrt_common PRIVATE svg_plot.cc xml_escape.cc)
+# SVG line charts (svg_plot.h): for the run report and the docs figures. Not in the fuzz build (clang 14
+# cannot compile a lambda capturing a structured binding, which svg_plot.cc has; no reader draws charts).
+target_sources(vsrrt_common PRIVATE xml_escape.cc)
+if(NOT VSRRT_FUZZ)
+  target_sources(vsrrt_common PRIVATE svg_plot.cc)
+endif()
 vsrrt_add_test(common_svg_plot_test SOURCES test/svg_plot_test.cc LIBS vsrrt_common)
