@@ -27,3 +27,18 @@ foreach(case demo stage_failure bad_input)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_test.cmake)
   set_tests_properties(vsrrt.RunCommand.${case} PROPERTIES TIMEOUT 180)
 endforeach()
+
+# Issue 11 through the program (see reliability_test.cmake): bad input over the limits exits 2 within a
+# 200 MB data limit (none in a sanitized build: ASan reserves terabytes), and runs are deterministic.
+if(VSRRT_SANITIZE)
+  set(VSRRT_TEST_DATA_LIMIT_KB 0)
+else()
+  set(VSRRT_TEST_DATA_LIMIT_KB 204800)
+endif()
+foreach(case bad_input_limits determinism)
+  add_test(NAME vsrrt.Reliability.${case}
+           COMMAND ${CMAKE_COMMAND} -DVSRRT=$<TARGET_FILE:vsrrt> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/reliability_test_${case}
+                   -DCASE=${case} -DFINDINGS=${CMAKE_SOURCE_DIR}/fuzz/findings -DDATA_LIMIT_KB=${VSRRT_TEST_DATA_LIMIT_KB}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/reliability_test.cmake)
+  set_tests_properties(vsrrt.Reliability.${case} PROPERTIES TIMEOUT 300)
+endforeach()

@@ -1,0 +1,136 @@
+# CTest driver for issue 11's reliability regressions through the program (cmake -P):
+#   -DVSRRT=<the vsrrt program> -DOUT=<a scratch folder> -DCASE=<case> -DFINDINGS=<fuzz/findings>
+#   -DDATA_LIMIT_KB=<RLIMIT_DATA of each run in KB; 0 = none (a sanitized build reserves terabytes)>
+#   bad_input_limits: issue 11's three inputs and their kin (fuzz/findings/pcd, fuzz/findings/moveit_scene):
+#                     each exits 2 with the field named on stderr, writes nothing, and stays under the data
+#                     limit (200 MB: the points a header claims are refused before they are allocated).
+#   determinism:      seeds 0-2 through `vsrrt batch --jobs 1` and `--jobs 2`, and seed 1 through `vsrrt run`,
+#                     give the same run.json, wall-clock times aside.
+cmake_minimum_required(VERSION 3.19)  # string(JSON)
+
+function(fail)
+  message(FATAL_ERROR "vsrrt reliability test (${CASE}): ${ARGN}")
+endfunction()
+
+# Runs vsrrt with ARGN under the data limit; sets code and err in the caller.
+function(run_limited)
+  set(command "${VSRRT}")
+  foreach(a ${ARGN})
+    string(APPEND command " '${a}'")
+  endforeach()
+  if(DATA_LIMIT_KB GREATER 0)
+    set(command "ulimit -d ${DATA_LIMIT_KB} && exec ${command}")
+  endif()
+  execute_process(COMMAND /bin/sh -c "${command}" RESULT_VARIABLE c OUTPUT_VARIABLE o ERROR_VARIABLE e)
+  set(code "${c}" PARENT_SCOPE)
+  set(err "${e}" PARENT_SCOPE)
+endfunction()
+
+file(REMOVE_RECURSE "${OUT}")
+file(MAKE_DIRECTORY "${OUT}")
+
+if(CASE STREQUAL "bad_input_limits")
+  set(request "${OUT}/request.yaml")
+  file(WRITE "${request}" "group_name: left_arm\ngoal_constraints:\n  - joint_constraints:\n      - {joint_name: left_s0, position: 0.1}\n")
+  # input | subcommand | option | what stderr must say
+  set(cases
+      "pcd/issue11_points_over_limit.pcd|segment|--cloud|header field POINTS = 268435455 is over the limit"
+      "pcd/issue11_compressed_body_too_small.pcd|segment|--cloud|binary_compressed body of 1 bytes cannot unpack to the 16000000 bytes"
+      "pcd/issue11_dimensions_overflow.pcd|segment|--cloud|header field WIDTH = 4294967296 is larger than 4294967295"
+      "pcd/size_wraps_int.pcd|segment|--cloud|header field SIZE = 4294967300 is larger than 8"
+      "moveit_scene/issue11_objects_not_maps.yaml|plan|--moveit-scene|collision_objects[0]: must be a map of fields, got '42'"
+      "moveit_scene/issue11_dimensions_not_numbers.yaml|plan|--moveit-scene|primitives[0].dimensions: '[0.2]' is not a number"
+      "moveit_scene/primitive_not_a_map.yaml|plan|--moveit-scene|primitives[0]: must be a map of fields, got 'box'"
+      "moveit_scene/names_not_text.yaml|plan|--moveit-scene|: name: expected a name (text), got '[a, b]'")
+  set(i 0)
+  foreach(entry IN LISTS cases)
+    string(REPLACE "|" ";" parts "${entry}")
+    list(GET parts 0 input)
+    list(GET parts 1 command)
+    list(GET parts 2 command_flag)
+    list(GET parts 3 expected)
+    math(EXPR i "${i} + 1")
+    set(args ${command} ${command_flag} "${FINDINGS}/${input}")
+    if(command STREQUAL "plan")
+      list(APPEND args --moveit-request "${request}")
+    endif()
+    run_limited(${args} --out "${OUT}/${i}")
+    message(STATUS "${input}: exit ${code}: ${err}")
+    if(NOT code EQUAL 2)
+      fail("${input}: exit ${code}, expected 2 (bad input); stderr: ${err}")
+    endif()
+    string(FIND "${err}" "${expected}" at)
+    string(FIND "${err}" "${FINDINGS}/${input}" named)
+    if(at EQUAL -1 OR named EQUAL -1)
+      fail("${input}: stderr does not name the file and say '${expected}': ${err}")
+    endif()
+    if(EXISTS "${OUT}/${i}")
+      fail("${input}: wrote ${OUT}/${i}")
+    endif()
+  endforeach()
+
+elseif(CASE STREQUAL "determinism")
+  # The run.json of a seed without its wall-clock times (and the planning stage's "in N ms").
+  function(record_without_times path result)
+    file(READ "${path}" json)
+    foreach(key wall_time_s planning_time_s)
+      string(JSON json REMOVE "${json}" ${key})
+    endforeach()
+    string(JSON json REMOVE "${json}" plan planning_time_s)
+    string(JSON json REMOVE "${json}" plan simplify_time_s)
+    string(JSON json REMOVE "${json}" perception time_ms)
+    string(JSON json REMOVE "${json}" perception segmentation time_ms)
+    string(JSON stages LENGTH "${json}" stages)
+    math(EXPR last "${stages} - 1")
+    foreach(k RANGE ${last})
+      string(JSON json REMOVE "${json}" stages ${k} time_s)
+    endforeach()
+    string(REGEX REPLACE "in [0-9.]+ ms" "in (time) ms" json "${json}")
+    set(${result} "${json}" PARENT_SCOPE)
+  endfunction()
+
+  foreach(jobs 1 2)
+    execute_process(COMMAND "${VSRRT}" batch --seeds 0-2 --jobs ${jobs} --no-report --out "${OUT}/jobs${jobs}"
+                    RESULT_VARIABLE code ERROR_VARIABLE err)
+    if(NOT code EQUAL 0 AND NOT code EQUAL 1)
+      fail("batch --jobs ${jobs} exited ${code}: ${err}")
+    endif()
+  endforeach()
+  execute_process(COMMAND "${VSRRT}" run --seed 1 --quiet --no-report --out "${OUT}/run1"
+                  RESULT_VARIABLE code ERROR_VARIABLE err)
+  if(NOT code EQUAL 0 AND NOT code EQUAL 1)
+    fail("run --seed 1 exited ${code}: ${err}")
+  endif()
+  foreach(seed 0 1 2)
+    record_without_times("${OUT}/jobs1/seed_000${seed}/run.json" one)
+    record_without_times("${OUT}/jobs2/seed_000${seed}/run.json" two)
+    if(NOT one STREQUAL two)
+      file(WRITE "${OUT}/seed${seed}_jobs1.json" "${one}")
+      file(WRITE "${OUT}/seed${seed}_jobs2.json" "${two}")
+      execute_process(COMMAND diff "${OUT}/seed${seed}_jobs1.json" "${OUT}/seed${seed}_jobs2.json" OUTPUT_VARIABLE d)
+      fail("seed ${seed}: run.json differs between --jobs 1 and --jobs 2:\n${d}")
+    endif()
+    set(alone_too "")
+    if(seed EQUAL 1)
+      set(alone_too " and from vsrrt run")
+      record_without_times("${OUT}/run1/run.json" alone)
+      if(NOT one STREQUAL alone)
+        file(WRITE "${OUT}/seed1_batch.json" "${one}")
+        file(WRITE "${OUT}/seed1_run.json" "${alone}")
+        execute_process(COMMAND diff "${OUT}/seed1_batch.json" "${OUT}/seed1_run.json" OUTPUT_VARIABLE d)
+        fail("seed 1: run.json differs between vsrrt batch and vsrrt run:\n${d}")
+      endif()
+    endif()
+    # What is compared must tell seeds apart (a comparison of nothing would pass).
+    if(DEFINED previous AND one STREQUAL previous)
+      fail("seed ${seed} has the same record as the seed before it: the comparison compares nothing")
+    endif()
+    set(previous "${one}")
+    string(JSON status GET "${one}" status)
+    string(LENGTH "${one}" length)
+    message(STATUS "seed ${seed}: run.json the same with --jobs 1 and 2${alone_too} (${length} characters, status ${status})")
+  endforeach()
+
+else()
+  fail("unknown CASE '${CASE}'")
+endif()
