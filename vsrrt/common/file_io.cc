@@ -53,6 +53,17 @@ YAML::Node LoadYamlFile(const std::string& path) {
     return node;
   } catch (const YAML::ParserException& e) {
     Throw("'{}' is not valid YAML (line {}, column {}): {}", path, e.mark.line + 1, e.mark.column + 1, e.msg);
+  } catch (const YAML::Exception& e) {
+    ThrowYamlError(path, e);
+  }
+}
+
+nlohmann::json LoadJsonFile(const std::string& path) {
+  const std::string text = ReadTextFile(path);
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for 1e400
+    Throw("'{}' is not valid JSON: {}", path, e.what());
   }
 }
 
@@ -110,7 +121,10 @@ nlohmann::json ToJson(const Pose& X) {
 YAML::Node OverlayYaml(const nlohmann::json& defaults, const YAML::Node& overrides, const std::string& context) {
   if (!overrides.IsMap()) Throw("{} must be a map", context);
   YAML::Node merged = YAML::Load(defaults.dump());  // JSON is YAML
-  for (const auto& entry : overrides) merged[entry.first.as<std::string>()] = entry.second;
+  for (const auto& entry : overrides) {
+    if (!entry.first.IsScalar()) Throw("{}: a field name must be text, got '{}'", context, YAML::Dump(entry.first));
+    merged[entry.first.Scalar()] = entry.second;
+  }
   return merged;
 }
 
@@ -118,8 +132,9 @@ void CheckFields(const YAML::Node& node, const std::set<std::string>& known, con
   if (!node || node.IsNull()) return;
   if (!node.IsMap()) Throw("{}: must be a map of fields, got '{}'", context, YAML::Dump(node));
   for (const auto& entry : node) {
-    const std::string key = entry.first.as<std::string>();
-    if (!known.count(key)) {
+    // A key that is a list or a map ("? [a]: 1") is no field's name.
+    const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : YAML::Dump(entry.first);
+    if (!entry.first.IsScalar() || !known.count(key)) {
       std::string list;
       for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
       Throw("{}: unknown field '{}' (known: {})", context, key, list);

@@ -25,6 +25,10 @@ std::string ReadTextFile(const std::string& path);
 /// Parses a YAML file. @throws vsrrt::Error naming the file (and line) when it is missing or malformed.
 YAML::Node LoadYamlFile(const std::string& path);
 
+/// Parses a JSON file. @throws vsrrt::Error naming the file when it is missing or not valid JSON (a
+/// syntax error, or a number too large for a double).
+nlohmann::json LoadJsonFile(const std::string& path);
+
 /// Runs `read`, a reader of the YAML of `file`; a yaml-cpp exception it lets through (a scalar subscripted,
 /// a map converted to a number, ...) is thrown again as vsrrt::Error naming the file and the line and
 /// column of the node: bad input is never an internal error. Readers name the field themselves where they

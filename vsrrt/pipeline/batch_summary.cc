@@ -205,14 +205,7 @@ RunOutcome RunOutcomeFromJson(std::uint64_t seed, const nlohmann::json& r, const
 }
 
 RunOutcome LoadRunOutcome(std::uint64_t seed, const std::string& path) {
-  const std::string text = ReadTextFile(path);
-  nlohmann::json record;
-  try {
-    record = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    Throw("'{}' is not valid JSON: {}", path, e.what());
-  }
-  return RunOutcomeFromJson(seed, record, path);
+  return RunOutcomeFromJson(seed, LoadJsonFile(path), path);
 }
 
 // ---------------------------------------------------------------------------------------------------

@@ -176,14 +176,7 @@ std::vector<CollisionObject> CollisionObjectsFromJson(const nlohmann::json& json
 }
 
 std::vector<CollisionObject> LoadCollisionObjectsJson(const std::string& path, double default_padding) {
-  const std::string text = ReadTextFile(path);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    Throw("'{}' is not valid JSON: {}", path, e.what());
-  }
-  return CollisionObjectsFromJson(j, path, default_padding);
+  return CollisionObjectsFromJson(LoadJsonFile(path), path, default_padding);
 }
 
 }  // namespace vsrrt

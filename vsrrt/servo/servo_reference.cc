@@ -136,12 +136,7 @@ void SaveServoReference(const ServoReference& r, const std::string& dir) {
 ServoReference LoadServoReference(const std::string& dir) {
   const std::string json_path = dir + "/" + kJsonFile;
   if (!std::filesystem::exists(json_path)) Throw("reference folder '{}' has no {}", dir, kJsonFile);
-  nlohmann::json json;
-  try {
-    json = nlohmann::json::parse(ReadTextFile(json_path));
-  } catch (const nlohmann::json::exception& e) {
-    Throw("{}: not valid JSON: {}", json_path, e.what());
-  }
+  const nlohmann::json json = LoadJsonFile(json_path);
   if (!json.contains("intrinsics") || !json.contains("feature_params"))
     Throw("{}: missing field 'intrinsics' or 'feature_params'", json_path);
   ServoReference r;

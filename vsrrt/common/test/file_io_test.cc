@@ -60,6 +60,25 @@ TEST(FileIoTest, FieldsOfANodeThatIsNotAMapAreBadInput) {
   EXPECT_EQ(ReadFieldOr<double>(YAML::Load("~"), "x", "ctx", 3.0), 3.0);  // null: nothing given
 }
 
+// Found by fuzz/obstacles_fuzzer.cc: nlohmann's out_of_range for 1e400 was not a parse_error, so it
+// left the readers as an internal error.
+TEST(FileIoTest, JsonThatIsNotValidNamesTheFile) {
+  const std::string dir = std::filesystem::temp_directory_path().string();
+  for (const char* text : {"{\"a\": [1e400]}", "{ not json", ""}) {
+    WriteFileAtomic(dir + "/vsrrt_bad.json", text);
+    try {
+      LoadJsonFile(dir + "/vsrrt_bad.json");
+      FAIL() << text;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("'" + dir + "/vsrrt_bad.json' is not valid JSON"), std::string::npos)
+          << e.what();
+    }
+  }
+  WriteFileAtomic(dir + "/vsrrt_good.json", "{\"a\": [1e300]}");
+  EXPECT_EQ(LoadJsonFile(dir + "/vsrrt_good.json")["a"][0].get<double>(), 1e300);
+  EXPECT_THROW(LoadJsonFile(dir + "/vsrrt_no_such.json"), Error);
+}
+
 TEST(FileIoTest, YamlExceptionsBecomeErrorsNamingFileLineAndColumn) {
   const YAML::Node node = YAML::Load("a: 1\nb: [2, 3]\n");
   try {
