@@ -11,6 +11,7 @@
 
 #include "vsrrt/common/error.h"
 #include "vsrrt/common/file_io.h"
+#include "vsrrt/common/xml_escape.h"
 
 namespace vsrrt {
 namespace {
@@ -309,15 +310,16 @@ Pose RobotModel::LinkPose(const VectorX& q, const std::string& link) const {
 }
 
 std::string RobotModel::ToUrdf() const {
-  std::string out = fmt::format("<?xml version=\"1.0\"?>\n<robot name=\"{}\">\n", name_);
+  // Names go through EscapeXml: a name read from "a&amp;b" is "a&b", which must be written back escaped.
+  std::string out = fmt::format("<?xml version=\"1.0\"?>\n<robot name=\"{}\">\n", EscapeXml(name_));
   for (const Link& link : links_) {
-    out += fmt::format("  <link name=\"{}\">\n", link.name);
+    out += fmt::format("  <link name=\"{}\">\n", EscapeXml(link.name));
     for (size_t i = 0; i < link.visual.size(); ++i) {
       const Shape& s = link.visual[i];
       out += fmt::format(
           "    <visual>{}<geometry>{}</geometry><material name=\"{}_{}\"><color rgba=\"{} {} {} {}\"/></material>"
           "</visual>\n",
-          OriginXml(s.X_LS), GeometryXml(s), link.name, i, s.rgba[0], s.rgba[1], s.rgba[2], s.rgba[3]);
+          OriginXml(s.X_LS), GeometryXml(s), EscapeXml(link.name), i, s.rgba[0], s.rgba[1], s.rgba[2], s.rgba[3]);
     }
     for (const Shape& s : link.collision)
       out += fmt::format("    <collision>{}<geometry>{}</geometry></collision>\n", OriginXml(s.X_LS), GeometryXml(s));
@@ -332,8 +334,9 @@ std::string RobotModel::ToUrdf() const {
   for (const Joint& joint : joints_) {
     const bool continuous = joint.type == JointType::kRevolute && !std::isfinite(joint.lower);
     const char* type = joint.type == JointType::kFixed ? "fixed" : continuous ? "continuous" : "revolute";
-    out += fmt::format("  <joint name=\"{}\" type=\"{}\"><parent link=\"{}\"/><child link=\"{}\"/>{}", joint.name, type,
-                       links_[joint.parent_link].name, links_[joint.child_link].name, OriginXml(joint.origin));
+    out += fmt::format("  <joint name=\"{}\" type=\"{}\"><parent link=\"{}\"/><child link=\"{}\"/>{}", EscapeXml(joint.name),
+                       type, EscapeXml(links_[joint.parent_link].name), EscapeXml(links_[joint.child_link].name),
+                       OriginXml(joint.origin));
     if (joint.type == JointType::kRevolute) {
       out += fmt::format("<axis xyz=\"{} {} {}\"/>", joint.axis.x(), joint.axis.y(), joint.axis.z());
       if (continuous)

@@ -225,6 +225,21 @@ TEST(RobotModelTest, ToUrdfLoadsBackToTheSameModel) {
   }
 }
 
+// Found by fuzz/urdf_fuzzer.cc: names with XML's special characters were written back unescaped.
+TEST(RobotModelTest, ToUrdfEscapesNames) {
+  const RobotModel model = RobotModel::FromUrdfString(
+      R"(<robot name="r&quot;1"><link name="a&amp;b"><visual><geometry><sphere radius="1"/></geometry></visual></link>)"
+      R"(<link name="c&lt;"/><joint name="j'" type="fixed"><parent link="a&amp;b"/><child link="c&lt;"/></joint></robot>)",
+      "entities.urdf");
+  const RobotModel copy = RobotModel::FromUrdfString(model.ToUrdf(), "regenerated");
+  EXPECT_EQ(copy.name(), "r\"1");
+  ASSERT_EQ(copy.links().size(), 2u);
+  EXPECT_EQ(copy.links()[0].name, "a&b");
+  EXPECT_EQ(copy.links()[1].name, "c<");
+  ASSERT_EQ(copy.joints().size(), 1u);
+  EXPECT_EQ(copy.joints()[0].name, "j'");
+}
+
 TEST(RobotModelTest, MissingFileNamesTheFile) {
   const std::string message = ThrownMessage([] { RobotModel::FromUrdfFile("/no/such/robot.urdf"); });
   EXPECT_NE(message.find("/no/such/robot.urdf"), std::string::npos) << message;
