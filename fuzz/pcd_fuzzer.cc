@@ -9,7 +9,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   vsrrt::fuzz::ExpectBadInputOnly("pcd", path, [&] {
     const vsrrt::PointCloud cloud = vsrrt::LoadPcd(path);
     if (!cloud.rgb.empty() && cloud.rgb.size() != cloud.size()) vsrrt::fuzz::Finding("pcd", "rgb size != points");
-    if (!cloud.labels.empty() && cloud.labels.size() != cloud.size()) vsrrt::fuzz::Finding("pcd", "labels size != points");
+    if (!cloud.labels.empty() && cloud.labels.size() != cloud.size())
+      vsrrt::fuzz::Finding("pcd", "labels size != points");
     if (!cloud.empty() && std::size_t(cloud.width) * std::size_t(cloud.height) != cloud.size())
       vsrrt::fuzz::Finding("pcd", "width x height != points");
   });

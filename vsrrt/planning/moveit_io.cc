@@ -95,7 +95,8 @@ std::map<std::string, double> ReadJointState(const YAML::Node& js, const std::st
   if (names.size() != positions.size())
     Throw("{}: joint_state has {} names but {} positions", where, names.size(), positions.size());
   for (std::size_t i = 0; i < names.size(); ++i)
-    out[Text(names[i], fmt::format("{}.name[{}]", where, i))] = Number(positions[i], fmt::format("{}.position[{}]", where, i));
+    out[Text(names[i], fmt::format("{}.name[{}]", where, i))] =
+        Number(positions[i], fmt::format("{}.position[{}]", where, i));
   return out;
 }
 
@@ -107,7 +108,8 @@ MoveItScene ParseMoveItScene(const YAML::Node& node, const std::string& context,
   MoveItScene scene;
   if (node["name"]) scene.name = Text(node["name"], context + ": name");
   if (node["robot_state"])
-    scene.robot_state = ReadJointState(Map(node["robot_state"], context + ": robot_state")["joint_state"], context + ": robot_state");
+    scene.robot_state =
+        ReadJointState(Map(node["robot_state"], context + ": robot_state")["joint_state"], context + ": robot_state");
   if (const YAML::Node acm = node["allowed_collision_matrix"];
       acm && Map(acm, context + ": allowed_collision_matrix")["entry_names"] && acm["entry_values"]) {
     const YAML::Node names = acm["entry_names"], values = acm["entry_values"];
@@ -210,7 +212,8 @@ MoveItRequest ParseMoveItRequest(const YAML::Node& node, const std::string& cont
   r.planner_id = ReadFieldOr<std::string>(node, "planner_id", context, "");
   r.allowed_planning_time = ReadFieldOr(node, "allowed_planning_time", context, 0.0);
   if (node["start_state"])
-    r.start = ReadJointState(Map(node["start_state"], context + ": start_state")["joint_state"], context + ": start_state");
+    r.start =
+        ReadJointState(Map(node["start_state"], context + ": start_state")["joint_state"], context + ": start_state");
   const YAML::Node goals = node["goal_constraints"];
   if (!goals.IsSequence() || goals.size() == 0) Throw("{}: 'goal_constraints' must be a non-empty list", context);
   r.num_goal_constraints = static_cast<int>(goals.size());

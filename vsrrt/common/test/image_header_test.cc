@@ -48,28 +48,22 @@ std::size_t JpegHeightOffset(const std::string& jpeg) {
   return sof + 5;
 }
 
-TEST(ImageHeaderTest, ReadsWhatOpenCvWrote) {
-  const std::string png = Encode(".png", cv::Mat(21, 37, CV_8UC3, cv::Scalar(1, 2, 3)));
-  const auto h = ReadImageHeader(png, "a.png");
+void ExpectHeader(const std::string& bytes, ImageFormat format, std::uint32_t width, std::uint32_t height,
+                  int channels, int bit_depth) {
+  const std::optional<ImageHeader> h = ReadImageHeader(bytes, "image");
   ASSERT_TRUE(h);
-  EXPECT_EQ(h->format, ImageFormat::kPng);
-  EXPECT_EQ(h->width, 37u);
-  EXPECT_EQ(h->height, 21u);
-  EXPECT_EQ(h->channels, 3);
-  EXPECT_EQ(h->bit_depth, 8);
+  EXPECT_EQ(h->format, format);
+  EXPECT_EQ(h->width, width);
+  EXPECT_EQ(h->height, height);
+  EXPECT_EQ(h->channels, channels);
+  EXPECT_EQ(h->bit_depth, bit_depth);
+}
 
-  const auto depth = ReadImageHeader(Encode(".png", cv::Mat(5, 9, CV_16UC1, cv::Scalar(1000))), "d.png");
-  ASSERT_TRUE(depth);
-  EXPECT_EQ(depth->channels, 1);
-  EXPECT_EQ(depth->bit_depth, 16);
-
+TEST(ImageHeaderTest, ReadsWhatOpenCvWrote) {
+  ExpectHeader(Encode(".png", cv::Mat(21, 37, CV_8UC3, cv::Scalar(1, 2, 3))), ImageFormat::kPng, 37, 21, 3, 8);
+  ExpectHeader(Encode(".png", cv::Mat(5, 9, CV_16UC1, cv::Scalar(1000))), ImageFormat::kPng, 9, 5, 1, 16);
   const std::string jpeg = Encode(".jpg", cv::Mat(23, 41, CV_8UC3, cv::Scalar(9, 90, 200)));
-  const auto j = ReadImageHeader(jpeg, "a.jpg");
-  ASSERT_TRUE(j);
-  EXPECT_EQ(j->format, ImageFormat::kJpeg);
-  EXPECT_EQ(j->width, 41u);
-  EXPECT_EQ(j->height, 23u);
-  EXPECT_EQ(j->channels, 3);
+  ExpectHeader(jpeg, ImageFormat::kJpeg, 41, 23, 3, 8);
   // ... and the reader decodes it at that size.
   const ImageU8 image = ReadImage(WriteBytes("a.jpg", jpeg));
   EXPECT_EQ(image.width, 41);

@@ -49,14 +49,21 @@ void ExpectSame(const PointCloud& a, const PointCloud& b) {
   EXPECT_EQ(a.labels, b.labels);
 }
 
-void ExpectErrorMentions(const std::string& path, const std::string& word) {
+void ExpectErrorMentions(const std::string& path, const std::string& word, const PcdLimits& limits = {}) {
   try {
-    LoadPcd(path);
+    LoadPcd(path, limits);
     FAIL() << "expected an error for " << path;
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find(word), std::string::npos) << e.what();
   }
+}
+
+// Writes `contents` as TempDir()/`name` and expects loading it to fail with `word` in the message.
+void ExpectFileError(const std::string& name, const std::string& contents, const std::string& word) {
+  const std::string path = TempDir() + "/" + name;
+  WriteFileAtomic(path, contents);
+  ExpectErrorMentions(path, word);
 }
 
 TEST(PcdIoTest, RoundTripsEveryFormatWithColourLabelsAndNaN) {
@@ -103,21 +110,14 @@ TEST(PcdIoTest, TruncatedFilesAreErrorsNotCrashes) {
 
 TEST(PcdIoTest, MissingGarbageAndBadHeadersNameTheProblem) {
   ExpectErrorMentions("/nonexistent/cloud.pcd", "does not exist");
-  const std::string dir = TempDir();
-  WriteFileAtomic(dir + "/garbage.pcd", "garbage\n");
-  ExpectErrorMentions(dir + "/garbage.pcd", "garbage");
-  WriteFileAtomic(dir + "/nodata.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\n");
-  ExpectErrorMentions(dir + "/nodata.pcd", "DATA");
-  WriteFileAtomic(dir + "/noz.pcd", "FIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2\n");
-  ExpectErrorMentions(dir + "/noz.pcd", "'z'");
-  WriteFileAtomic(dir + "/count.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 2\nPOINTS 3\nDATA ascii\n");
-  ExpectErrorMentions(dir + "/count.pcd", "POINTS 3");
-  WriteFileAtomic(dir + "/sizes.pcd", "FIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
-  ExpectErrorMentions(dir + "/sizes.pcd", "SIZE");
-  WriteFileAtomic(dir + "/type.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F Q\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
-  ExpectErrorMentions(dir + "/type.pcd", "TYPE");
-  WriteFileAtomic(dir + "/data.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA zip\n1 2 3\n");
-  ExpectErrorMentions(dir + "/data.pcd", "zip");
+  ExpectFileError("garbage.pcd", "garbage\n", "garbage");
+  ExpectFileError("nodata.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\n", "DATA");
+  ExpectFileError("noz.pcd", "FIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2\n", "'z'");
+  ExpectFileError("count.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 2\nPOINTS 3\nDATA ascii\n",
+                  "POINTS 3");
+  ExpectFileError("sizes.pcd", "FIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n", "SIZE");
+  ExpectFileError("type.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F Q\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n", "TYPE");
+  ExpectFileError("data.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA zip\n1 2 3\n", "zip");
 }
 
 TEST(PcdIoTest, ZeroPointsGiveAnEmptyCloud) {
@@ -141,26 +141,24 @@ std::string SizeRecord(std::uint32_t compressed, std::uint32_t uncompressed) {
 }
 
 TEST(PcdIoTest, DeclaredSizesAreCheckedBeforeAnythingIsAllocated) {
-  const std::string dir = TempDir();
   // Issue 11: 268,435,455 points claimed by a file of a few hundred bytes (PCL would allocate 4 GB).
-  WriteFileAtomic(dir + "/claims.pcd", Header(268435455, 1, 268435455, "binary_compressed") +
-                                           SizeRecord(1, 268435455u * 16) + std::string(1, '\0'));
-  ExpectErrorMentions(dir + "/claims.pcd", "POINTS = 268435455 is over the limit of 50000000 points");
+  ExpectFileError("claims.pcd",
+                  Header(268435455, 1, 268435455, "binary_compressed") + SizeRecord(1, 268435455u * 16) +
+                      std::string(1, '\0'),
+                  "POINTS = 268435455 is over the limit of 50000000 points");
   // Under the point limit, the body still cannot unpack to what the header declares (LZF: at most 88x).
-  WriteFileAtomic(dir + "/lzf.pcd", Header(100000, 1, 100000, "binary_compressed") + SizeRecord(1000, 1600000) +
-                                        std::string(1000, '\0'));
-  ExpectErrorMentions(dir + "/lzf.pcd", "cannot unpack to the 1600000 bytes");
+  ExpectFileError("lzf.pcd",
+                  Header(100000, 1, 100000, "binary_compressed") + SizeRecord(1000, 1600000) + std::string(1000, '\0'),
+                  "cannot unpack to the 1600000 bytes");
   // Issue 11: WIDTH x HEIGHT = 2^64 wrapped to 0 = POINTS and loaded as an empty cloud.
-  WriteFileAtomic(dir + "/wrap.pcd", Header(4294967296LL, 4294967296LL, 0, "ascii"));
-  ExpectErrorMentions(dir + "/wrap.pcd", "WIDTH = 4294967296 is larger than 4294967295");
-  WriteFileAtomic(dir + "/wrap2.pcd", Header(65536, 65536, 0, "ascii"));
-  ExpectErrorMentions(dir + "/wrap2.pcd", "WIDTH 65536 x HEIGHT 65536 != POINTS 0");
+  ExpectFileError("wrap.pcd", Header(4294967296LL, 4294967296LL, 0, "ascii"),
+                  "WIDTH = 4294967296 is larger than 4294967295");
+  ExpectFileError("wrap2.pcd", Header(65536, 65536, 0, "ascii"), "WIDTH 65536 x HEIGHT 65536 != POINTS 0");
   // A SIZE past 2^32 must not wrap to a valid 4.
-  WriteFileAtomic(dir + "/size.pcd", "FIELDS x y z\nSIZE 4294967300 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
-  ExpectErrorMentions(dir + "/size.pcd", "SIZE = 4294967300 is larger than 8");
+  ExpectFileError("size.pcd", "FIELDS x y z\nSIZE 4294967300 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+                  "SIZE = 4294967300 is larger than 8");
   // A DATA line that ends the file: the body is empty, not somewhere past the end.
-  WriteFileAtomic(dir + "/eof.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nPOINTS 2\nDATA binary");
-  ExpectErrorMentions(dir + "/eof.pcd", "truncated");
+  ExpectFileError("eof.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nPOINTS 2\nDATA binary", "truncated");
 }
 
 TEST(PcdIoTest, TheLimitsAreTheCallers) {
@@ -169,17 +167,10 @@ TEST(PcdIoTest, TheLimitsAreTheCallers) {
   EXPECT_EQ(LoadPcd(path).size(), 12u);
   PcdLimits limits;
   limits.max_points = 11;
-  EXPECT_THROW(LoadPcd(path, limits), Error);
+  ExpectErrorMentions(path, "POINTS = 12 is over the limit of 11 points", limits);
   limits = PcdLimits{};
   limits.max_body_bytes = 12 * 20 - 1;  // x y z rgb label: 20 bytes a point
-  try {
-    LoadPcd(path, limits);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("POINTS 12 x 20 bytes per point is over the limit of 239 bytes"),
-              std::string::npos)
-        << e.what();
-  }
+  ExpectErrorMentions(path, "POINTS 12 x 20 bytes per point is over the limit of 239 bytes", limits);
 }
 
 TEST(PcdIoTest, WritingIntoAMissingFolderThrows) {

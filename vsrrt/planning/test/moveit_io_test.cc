@@ -98,14 +98,20 @@ TEST(MoveItIo, NotAPlanningSceneIsNamed) {
 
 // Issue 11: nodes of the wrong kind were yaml-cpp exceptions (exit 3, "internal error"); they are bad input
 // naming the field.
+// Expects `parse` (ParseMoveItScene or ParseMoveItRequest) of `yaml` to throw "kinds.yaml: `needle`...".
+template <typename Parse>
+void ExpectKindError(Parse parse, const std::string& yaml, const std::string& needle) {
+  try {
+    parse(YAML::Load(yaml), "kinds.yaml");
+    FAIL() << yaml;
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("kinds.yaml: " + needle), std::string::npos) << e.what();
+  }
+}
+
 TEST(MoveItIo, NodesOfTheWrongKindNameTheirField) {
   const auto expect_error = [](const std::string& yaml, const std::string& needle) {
-    try {
-      ParseMoveItScene(YAML::Load(yaml), "kinds.yaml");
-      FAIL() << yaml;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find("kinds.yaml: " + needle), std::string::npos) << e.what();
-    }
+    ExpectKindError([](const YAML::Node& n, const std::string& c) { return ParseMoveItScene(n, c); }, yaml, needle);
   };
   expect_error("world: {collision_objects: [42]}", "collision_objects[0]: must be a map of fields, got '42'");
   expect_error("world: {collision_objects: [{id: b, primitives: [box], primitive_poses: [{}]}]}",
@@ -120,12 +126,7 @@ TEST(MoveItIo, NodesOfTheWrongKindNameTheirField) {
   expect_error("robot_state: {joint_state: {name: [[a]], position: [1]}}\nworld: {collision_objects: []}",
                "robot_state.name[0]: expected a name (text)");
   const auto expect_request_error = [](const std::string& yaml, const std::string& needle) {
-    try {
-      ParseMoveItRequest(YAML::Load(yaml), "request.yaml");
-      FAIL() << yaml;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find("request.yaml: " + needle), std::string::npos) << e.what();
-    }
+    ExpectKindError(ParseMoveItRequest, yaml, needle);
   };
   expect_request_error("group_name: a\ngoal_constraints: [7]", "goal_constraints[0]: must be a map");
   expect_request_error("group_name: a\ngoal_constraints: [{joint_constraints: [x]}]",
