@@ -29,6 +29,7 @@ struct MatchOptions {
   double surf_threshold = 100;
   int surf_octaves = 4;
   bool surf_upsample = false;
+  int surf_upsample_below = 640;
   bool surf_upright = false;
   bool surf_extended = false;
   double tolerance_px = 3.0;
@@ -85,6 +86,7 @@ int RunMatch(const MatchOptions& o, const CLI::App& sub) {
   if (given("--surf-threshold")) fp.surf_hessian_threshold = o.surf_threshold;
   if (given("--surf-octaves")) fp.surf_octaves = o.surf_octaves;
   if (given("--surf-upsample")) fp.surf_upsample = o.surf_upsample;
+  if (given("--surf-upsample-below")) fp.surf_upsample_below_px = o.surf_upsample_below;
   if (given("--surf-upright")) fp.surf_upright = o.surf_upright;
   if (given("--surf-extended")) fp.surf_extended = o.surf_extended;
   if (given("--matcher") || o.config.empty()) mp.matcher = o.matcher;
@@ -93,12 +95,10 @@ int RunMatch(const MatchOptions& o, const CLI::App& sub) {
   if (given("--ransac")) mp.ransac_homography = o.ransac;
   if (given("--ransac-px")) mp.ransac_reprojection_px = o.ransac_px;
   if (given("--cross-check")) mp.cross_check = o.cross_check;
-  try {
+  WithErrorContext("invalid parameter", [&] {
     fp.Validate();
     mp.Validate();
-  } catch (const Error& e) {
-    Throw("invalid parameter: {}", e.what());
-  }
+  });
   if (!std::isfinite(o.tolerance_px) || o.tolerance_px <= 0) Throw("--tolerance = {} must be > 0 [px]", o.tolerance_px);
 
   // Inputs, all read before anything is computed or written.
@@ -169,7 +169,11 @@ const int kRegistered = RegisterCommand({
       sub.add_option("--max-features", o->max_features, "Keep the N strongest keypoints per image (0 = all)");
       sub.add_option("--surf-threshold", o->surf_threshold, "SURF Hessian threshold")->capture_default_str();
       sub.add_option("--surf-octaves", o->surf_octaves, "SURF octaves")->capture_default_str();
-      sub.add_flag("--surf-upsample", o->surf_upsample, "SURF on the image upsampled 2x (small images)");
+      sub.add_flag("--surf-upsample", o->surf_upsample, "SURF on the image upsampled 2x, whatever its size");
+      sub.add_option("--surf-upsample-below", o->surf_upsample_below,
+                     "SURF upsamples 2x images whose longer side is below this [px] (0: never; the paper's "
+                     "SURF works on the image as it is)")
+          ->capture_default_str();
       sub.add_flag("--surf-upright", o->surf_upright, "U-SURF: no orientation");
       sub.add_flag("--surf-extended", o->surf_extended, "SURF 128-value descriptor");
       sub.add_option("--tolerance", o->tolerance_px, "A match is correct within this distance under H [px]")

@@ -33,12 +33,11 @@ void RetainStrongest(std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors,
                    [&](int a, int b) { return keypoints[a].response > keypoints[b].response; });
   order.resize(n);
   std::vector<cv::KeyPoint> kept(n);
-  cv::Mat kept_desc(n, descriptors.cols, descriptors.type());
-  for (int i = 0; i < n; ++i) {
-    kept[i] = keypoints[order[i]];
-    descriptors.row(order[i]).copyTo(kept_desc.row(i));
-  }
+  for (int i = 0; i < n; ++i) kept[i] = keypoints[order[i]];
   keypoints = std::move(kept);
+  if (descriptors.empty()) return;
+  cv::Mat kept_desc(n, descriptors.cols, descriptors.type());
+  for (int i = 0; i < n; ++i) descriptors.row(order[i]).copyTo(kept_desc.row(i));
   descriptors = kept_desc;
 }
 
@@ -58,13 +57,14 @@ void FeatureParams::Validate() const {
   if (surf_octaves < 1 || surf_octaves > 12) Throw("surf_octaves = {} must be in [1, 12]", surf_octaves);
   if (surf_octave_layers < 1 || surf_octave_layers > 16)
     Throw("surf_octave_layers = {} must be in [1, 16]", surf_octave_layers);
+  if (surf_upsample_below_px < 0) Throw("surf_upsample_below_px = {} must be >= 0 (0 = never)", surf_upsample_below_px);
 }
 
 FeatureParams FeatureParams::FromYaml(const YAML::Node& node, const std::string& context) {
   FeatureParams p;
   CheckFields(node,
               {"detector", "max_features", "surf_hessian_threshold", "surf_octaves", "surf_octave_layers",
-               "surf_extended", "surf_upright", "surf_upsample"},
+               "surf_extended", "surf_upright", "surf_upsample", "surf_upsample_below_px"},
               context);
   p.detector = ReadFieldOr<std::string>(node, "detector", context, p.detector);
   p.max_features = ReadFieldOr<int>(node, "max_features", context, p.max_features);
@@ -74,11 +74,8 @@ FeatureParams FeatureParams::FromYaml(const YAML::Node& node, const std::string&
   p.surf_extended = ReadFieldOr<bool>(node, "surf_extended", context, p.surf_extended);
   p.surf_upright = ReadFieldOr<bool>(node, "surf_upright", context, p.surf_upright);
   p.surf_upsample = ReadFieldOr<bool>(node, "surf_upsample", context, p.surf_upsample);
-  try {
-    p.Validate();
-  } catch (const Error& e) {
-    throw Error(context + ": " + e.what());
-  }
+  p.surf_upsample_below_px = ReadFieldOr<int>(node, "surf_upsample_below_px", context, p.surf_upsample_below_px);
+  WithErrorContext(context, [&] { p.Validate(); });
   return p;
 }
 
@@ -90,7 +87,8 @@ nlohmann::json FeatureParams::ToJson() const {
           {"surf_octave_layers", surf_octave_layers},
           {"surf_extended", surf_extended},
           {"surf_upright", surf_upright},
-          {"surf_upsample", surf_upsample}};
+          {"surf_upsample", surf_upsample},
+          {"surf_upsample_below_px", surf_upsample_below_px}};
 }
 
 cv::Ptr<cv::Feature2D> CreateFeature2D(const FeatureParams& params) {
@@ -105,6 +103,7 @@ cv::Ptr<cv::Feature2D> CreateFeature2D(const FeatureParams& params) {
     p.upright = params.surf_upright;
     p.max_features = params.max_features;
     p.upsample = params.surf_upsample;
+    p.upsample_below_px = params.surf_upsample_below_px;
     return Surf::create(p);
   }
   if (name == "sift") return cv::SIFT::create(params.max_features);

@@ -24,6 +24,7 @@ struct FeatureParams {
   bool surf_extended = false;           ///< SURF 128-value descriptor.
   bool surf_upright = false;            ///< U-SURF (no orientation).
   bool surf_upsample = false;           ///< SURF on the image upsampled 2x (finer scales for small images).
+  int surf_upsample_below_px = 640;     ///< SURF upsamples images whose longer side is below this [px]; 0 = never (see SurfParams).
 
   /// Checks the values. @throws vsrrt::Error naming the field and value (unknown detector: lists the valid).
   void Validate() const;
@@ -35,7 +36,8 @@ struct FeatureParams {
 };
 
 /// Keeps the n strongest keypoints (by response) and their descriptor rows, stable on ties; n <= 0 or
-/// fewer keypoints keeps all. For detectors without a keypoint budget of their own.
+/// fewer keypoints keeps all. `descriptors` may be empty (keypoints not described yet, as in SURF's
+/// detector); otherwise it has one row per keypoint. For detectors without a keypoint budget of their own.
 void RetainStrongest(std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors, int n);
 
 /// Names accepted by FeatureParams::detector, lower case.

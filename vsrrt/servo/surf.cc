@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "vsrrt/common/error.h"
+#include "vsrrt/servo/features.h"
 
 namespace vsrrt {
 namespace surf_detail {
@@ -236,29 +237,23 @@ void Descriptor(const IntegralImage& integral, float x, float y, float scale, fl
       const float w = kWeights.w[j * 20 + i];
       const float rx = w * (co * dx + si * dy);
       const float ry = w * (-si * dx + co * dy);
+      // Bay et al. 2008, Sec. 4.2: v = (sum dx, sum dy, sum |dx|, sum |dy|) per subregion. SURF-128 splits
+      // the dx sums by the sign of dy and the dy sums by the sign of dx: (v | other < 0, v | other >= 0).
       const int sub = (j / 5) * 4 + (i / 5);
       if (!extended) {
         float* d = out + sub * 4;
         d[0] += rx;
-        d[1] += std::abs(rx);
-        d[2] += ry;
+        d[1] += ry;
+        d[2] += std::abs(rx);
         d[3] += std::abs(ry);
       } else {
         float* d = out + sub * 8;
-        if (ry < 0) {
-          d[0] += rx;
-          d[1] += std::abs(rx);
-        } else {
-          d[2] += rx;
-          d[3] += std::abs(rx);
-        }
-        if (rx < 0) {
-          d[4] += ry;
-          d[5] += std::abs(ry);
-        } else {
-          d[6] += ry;
-          d[7] += std::abs(ry);
-        }
+        float* dx_half = ry < 0 ? d : d + 4;
+        float* dy_half = rx < 0 ? d : d + 4;
+        dx_half[0] += rx;
+        dx_half[2] += std::abs(rx);
+        dy_half[1] += ry;
+        dy_half[3] += std::abs(ry);
       }
     }
   }
@@ -321,14 +316,6 @@ bool IsLocalMax(const ResponseLayer& lo, const ResponseLayer& mid, const Respons
       }
   }
   return true;
-}
-
-// Keeps the `n` strongest keypoints (stable on ties, so deterministic).
-void RetainStrongest(std::vector<cv::KeyPoint>& keypoints, int n) {
-  if (n <= 0 || int(keypoints.size()) <= n) return;
-  std::stable_sort(keypoints.begin(), keypoints.end(),
-                   [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
-  keypoints.resize(n);
 }
 
 // The blobs of the filter pyramid: positions, scales and responses (no orientation yet).
@@ -415,6 +402,7 @@ void Validate(const SurfParams& p) {
   if (p.n_octave_layers < 1 || p.n_octave_layers > 16)
     Throw("SURF n_octave_layers = {} must be in [1, 16]", p.n_octave_layers);
   if (p.max_features < 0) Throw("SURF max_features = {} must be >= 0 (0 = all)", p.max_features);
+  if (p.upsample_below_px < 0) Throw("SURF upsample_below_px = {} must be >= 0 (0 = never)", p.upsample_below_px);
 }
 
 }  // namespace
@@ -438,7 +426,8 @@ Surf::Surf(const SurfParams& params) : params_(params) { Validate(params_); }
 
 std::vector<cv::KeyPoint> Surf::Detect(const IntegralImage& integral, const cv::Mat* mask) const {
   std::vector<cv::KeyPoint> keypoints = FindBlobs(params_, integral, mask);
-  RetainStrongest(keypoints, params_.max_features);
+  cv::Mat no_descriptors;
+  RetainStrongest(keypoints, no_descriptors, params_.max_features);
   Orient(params_, integral, keypoints);
   return keypoints;
 }
@@ -463,10 +452,11 @@ void Surf::detectAndCompute(cv::InputArray image, cv::InputArray mask, std::vect
   else
     Throw("SURF: image type {} is not 8-bit grey, BGR or BGRA", cv::typeToString(input.type()));
   // With upsampling, everything happens in the 2x image: pixel centre u there is (u + 0.5) / 2 - 0.5 here.
+  const bool upsample = params_.upsample || std::max(grey.cols, grey.rows) < params_.upsample_below_px;
   cv::Mat work = grey;
-  if (params_.upsample) cv::resize(grey, work, cv::Size(grey.cols * 2, grey.rows * 2), 0, 0, cv::INTER_LINEAR);
+  if (upsample) cv::resize(grey, work, cv::Size(grey.cols * 2, grey.rows * 2), 0, 0, cv::INTER_LINEAR);
   const IntegralImage integral(work.data, work.cols, work.rows, int(work.step));
-  const float factor = params_.upsample ? 2.0f : 1.0f;
+  const float factor = upsample ? 2.0f : 1.0f;
   auto to_work = [&](cv::KeyPoint& kp) {
     kp.pt = (kp.pt + cv::Point2f(0.5f, 0.5f)) * factor - cv::Point2f(0.5f, 0.5f);
     kp.size *= factor;
@@ -482,17 +472,17 @@ void Surf::detectAndCompute(cv::InputArray image, cv::InputArray mask, std::vect
       Throw("SURF: the mask must be CV_8UC1 of the image size {}x{}, got {} {}x{}", grey.cols, grey.rows,
             cv::typeToString(mask_mat.type()), mask_mat.cols, mask_mat.rows);
     cv::Mat work_mask = mask_mat;
-    if (!mask_mat.empty() && params_.upsample)
-      cv::resize(mask_mat, work_mask, work.size(), 0, 0, cv::INTER_NEAREST);
+    if (!mask_mat.empty() && upsample) cv::resize(mask_mat, work_mask, work.size(), 0, 0, cv::INTER_NEAREST);
     keypoints = FindBlobs(params_, integral, work_mask.empty() ? nullptr : &work_mask);
-    RetainStrongest(keypoints, params_.max_features);
-  } else if (params_.upsample) {
+    cv::Mat no_descriptors;
+    RetainStrongest(keypoints, no_descriptors, params_.max_features);
+  } else if (upsample) {
     for (cv::KeyPoint& kp : keypoints) to_work(kp);
   }
   Orient(params_, integral, keypoints);
   cv::Mat out;
   if (descriptors.needed() && !keypoints.empty()) DescribeOriented(params_, integral, keypoints, out);
-  if (params_.upsample)
+  if (upsample)
     for (cv::KeyPoint& kp : keypoints) to_input(kp);
   if (!descriptors.needed()) return;
   if (keypoints.empty())

@@ -12,8 +12,13 @@ namespace vsrrt {
 
 /// Parameters of the SURF detector and descriptor; the defaults are the paper's.
 struct SurfParams {
-  /// Keep blobs whose scale-normalised box-Hessian determinant exceeds this; intensities are 0..255 and
-  /// each filter response is divided by its area (a Gaussian blob of peak A and any sigma gives ~A^2/32).
+  /// Keep blobs whose box-Hessian determinant Dxx Dyy - (0.9 Dxy)^2 exceeds this. Units: intensities
+  /// 0..255, each box-filter response (Dxx, Dyy, Dxy) divided by the filter's whole area (side^2), as Bay
+  /// et al. 2008 normalise them; so [intensity^2], scale-normalised (a Gaussian blob of peak A and any
+  /// sigma gives ~A^2/32). Other implementations scale differently: OpenSURF works on intensities 0..1
+  /// (its 0.0004 is 0.0004 * 255^2 = 26 here); OpenCV's xfeatures2d SURF divides each lobe by its own
+  /// area, so its Dxx is 9l / (2l - 1) times ours (5.4x at the 9x9 filter, l = 3; 4.5x for large l) and
+  /// its Dxy 9x ours: for blob-like points its hessianThreshold T is about T / 29 (9x9) to T / 20 here.
   double hessian_threshold = 100;
   int n_octaves = 4;        ///< Octaves (filter sizes 9..27, 15..51, 27..99, ...); @pre >= 1.
   int n_octave_layers = 2;  ///< Scales per octave searched for maxima (filters per octave = this + 2); @pre >= 1.
@@ -23,6 +28,11 @@ struct SurfParams {
   /// Work on the image upsampled 2x (bilinear), as Lowe's SIFT does: scales from s = 0.6 input px, which
   /// small images need; keypoints are still reported in input pixels. About 4x the work.
   bool upsample = false;
+  /// Also upsample (as `upsample`) every image whose longer side is below this [px]; 0 = only with
+  /// `upsample`. The default, 640 (VGA width), upsamples small images such as the 400x320 graffiti
+  /// pair (there the 9x9 filter's s = 1.2 px is too coarse: at ratio 0.7 precision 0.93 with 119
+  /// matches, upsampled 0.97 with 325) and leaves the 640x400 wrist camera at its own resolution.
+  int upsample_below_px = 640;
 };
 
 /// SURF as a cv::Feature2D: detect, compute and detectAndCompute; CV_32F descriptors, NORM_L2.
@@ -34,8 +44,9 @@ struct SurfParams {
 /// compute() recomputes the orientation and the sign of the Laplacian of the keypoints it is given.
 class Surf : public cv::Feature2D {
  public:
-  /// Creates a SURF with the paper's filter pyramid. @throws vsrrt::Error on a negative or non-finite
-  /// threshold, n_octaves < 1, n_octave_layers < 1 or max_features < 0.
+  /// Creates a SURF with the paper's filter pyramid (upsample_below_px at its default). @throws
+  /// vsrrt::Error on a negative or non-finite threshold, n_octaves < 1, n_octave_layers < 1 or
+  /// max_features < 0.
   static cv::Ptr<Surf> create(double hessian_threshold = 100, int n_octaves = 4, int n_octave_layers = 2,
                               bool extended = false, bool upright = false, int max_features = 0,
                               bool upsample = false);
@@ -105,7 +116,10 @@ struct ResponseLayer {
 };
 
 /// Largest offset (in samples / layers) the quadratic fit may move a maximum; farther ones are dropped.
-inline constexpr double kMaxRefineOffset = 1.0;
+/// 0.5: beyond it the interpolated extremum lies nearer another sample than the one detected, and the
+/// fit is no longer an interpolation between that sample and its neighbours (Brown and Lowe 2002, whose
+/// fit Bay et al. 2008 use; OpenSURF drops such points too; OpenCV's SURF accepts up to 1).
+inline constexpr double kMaxRefineOffset = 0.5;
 
 /// Fills `layer` (already Reset) with determinants computed from the integral image.
 void ComputeResponseLayer(const IntegralImage& integral, ResponseLayer& layer);
@@ -119,8 +133,10 @@ float Orientation(const IntegralImage& integral, float x, float y, float scale);
 int LaplacianSign(const IntegralImage& integral, float x, float y, float scale);
 
 /// The descriptor (64, or 128 when `extended`) of the square of side 20s [px] at (x, y) rotated by
-/// `angle` [rad]: 4x4 subregions of 5x5 Haar samples (side 2s), Gaussian weighted (sigma 3.3s), sums of
-/// dx, |dx|, dy, |dy| in the rotated frame, normalised to unit length. Haar boxes leaving the image count 0.
+/// `angle` [rad]: 4x4 subregions of 5x5 Haar samples (side 2s), Gaussian weighted (sigma 3.3s); per
+/// subregion (row-major) the sums in the rotated frame in Bay et al.'s order dx, dy, |dx|, |dy| (extended:
+/// those four over samples with dy < 0 for the dx sums and dx < 0 for the dy sums, then the four over the
+/// rest); normalised to unit length. Haar boxes leaving the image count 0.
 void Descriptor(const IntegralImage& integral, float x, float y, float scale, float angle, bool extended,
                 float* out);
 

@@ -41,6 +41,16 @@ cv::Mat Blob(int w, int h, double cx, double cy, double sigma, double background
 
 IntegralImage Integral(const cv::Mat& grey) { return IntegralImage(grey.data, grey.cols, grey.rows, int(grey.step)); }
 
+// SURF on the image as it is, whatever its size (the geometry tests use small images, which the
+// defaults would upsample).
+cv::Ptr<Surf> NativeSurf(double threshold = 100, int octaves = 4) {
+  SurfParams p;
+  p.hessian_threshold = threshold;
+  p.n_octaves = octaves;
+  p.upsample_below_px = 0;
+  return Surf::create(p);
+}
+
 double AngleDifferenceDeg(double a, double b) {
   double d = std::fmod(a - b, 360.0);
   if (d > 180) d -= 360;
@@ -142,7 +152,7 @@ TEST(SurfTest, FindsABlobAtItsPositionAndScale) {
     for (bool bright : {true, false}) {
       const double cx = 70.3, cy = 64.6;
       const cv::Mat image = Blob(144, 136, cx, cy, sigma, bright ? 40 : 220, bright ? 180 : -180);
-      auto surf = Surf::create(100);
+      auto surf = NativeSurf(100);
       std::vector<cv::KeyPoint> kps;
       surf->detect(image, kps);
       ASSERT_FALSE(kps.empty()) << "sigma " << sigma;
@@ -182,7 +192,7 @@ TEST(SurfTest, ExactQuarterTurnRotatesKeypointsAndKeepsDescriptors) {
   const cv::Mat image = Texture(n, n, 4);
   cv::Mat rotated;
   cv::rotate(image, rotated, cv::ROTATE_90_CLOCKWISE);  // (x, y) -> (n - 1 - y, x)
-  auto surf = Surf::create(100, 3);
+  auto surf = NativeSurf(100, 3);
   std::vector<cv::KeyPoint> k1, k2;
   cv::Mat d1, d2;
   surf->detectAndCompute(image, cv::noArray(), k1, d1);
@@ -214,7 +224,7 @@ TEST(SurfTest, ArbitraryRotationChangesOrientationByTheAngleAndDescriptorsMatch)
   const cv::Mat A = cv::getRotationMatrix2D(cv::Point2f(float(n - 1) / 2, float(n - 1) / 2), 30, 1.0);
   cv::Mat rotated;
   cv::warpAffine(image, rotated, A, image.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
-  auto surf = Surf::create(100, 3);
+  auto surf = NativeSurf(100, 3);
   std::vector<cv::KeyPoint> k1, k2;
   cv::Mat d1, d2;
   surf->detectAndCompute(image, cv::noArray(), k1, d1);
@@ -339,6 +349,69 @@ TEST(SurfTest, UpsampleReportsInputPixels) {
   EXPECT_NEAR(best.size / 9 / sigma, kBlobScaleRatio, 0.05);
 }
 
+// Images whose longer side is below upsample_below_px (640 by default) are upsampled as with `upsample`;
+// larger ones are not.
+TEST(SurfTest, SmallImagesAreUpsampledByDefault) {
+  SurfParams forced;
+  forced.upsample = true;
+  SurfParams native;
+  native.upsample_below_px = 0;
+  auto count = [](const SurfParams& p, const cv::Mat& image) {
+    std::vector<cv::KeyPoint> kps;
+    Surf::create(p)->detect(image, kps);
+    return kps;
+  };
+  const cv::Mat small = Texture(320, 240, 5);
+  const std::vector<cv::KeyPoint> by_default = count(SurfParams{}, small), upsampled = count(forced, small);
+  ASSERT_EQ(by_default.size(), upsampled.size());
+  for (std::size_t i = 0; i < by_default.size(); ++i) EXPECT_EQ(by_default[i].pt, upsampled[i].pt);
+  EXPECT_GT(upsampled.size(), count(native, small).size());
+  const cv::Mat wrist_sized = Texture(640, 400, 6);
+  EXPECT_EQ(count(SurfParams{}, wrist_sized).size(), count(native, wrist_sized).size());
+  EXPECT_LT(count(SurfParams{}, wrist_sized).size(), count(forced, wrist_sized).size());
+  SurfParams bad;
+  bad.upsample_below_px = -1;
+  EXPECT_THROW(Surf::create(bad), Error);
+}
+
+// Bay et al. 2008's order per subregion: sum dx, sum dy, sum |dx|, sum |dy|; SURF-128 splits the dx sums
+// by the sign of dy and the dy sums by the sign of dx (first the negative half, then the rest).
+TEST(SurfTest, DescriptorComponentsInThePapersOrder) {
+  cv::Mat ramp_x(120, 120, CV_8U), ramp_y(120, 120, CV_8U);
+  for (int v = 0; v < 120; ++v)
+    for (int u = 0; u < 120; ++u) {
+      ramp_x.at<std::uint8_t>(v, u) = std::uint8_t(u * 2);
+      ramp_y.at<std::uint8_t>(v, u) = std::uint8_t(v * 2);
+    }
+  for (bool extended : {false, true}) {
+    const int size = extended ? 128 : 64;
+    std::vector<float> dx(size), dy(size);
+    surf_detail::Descriptor(Integral(ramp_x), 59.5f, 59.5f, 1.2f, 0.0f, extended, dx.data());
+    surf_detail::Descriptor(Integral(ramp_y), 59.5f, 59.5f, 1.2f, 0.0f, extended, dy.data());
+    for (int sub = 0; sub < 16; ++sub) {
+      const float* a = dx.data() + sub * (size / 16);
+      const float* b = dy.data() + sub * (size / 16);
+      // Intensity grows along x: dx > 0 and dy = 0 everywhere (so dy >= 0: the second half when extended).
+      const int o = extended ? 4 : 0;
+      SCOPED_TRACE(testing::Message() << "extended " << extended << " subregion " << sub);
+      EXPECT_GT(a[o + 0], 0.001f);
+      EXPECT_NEAR(a[o + 1], 0, 1e-6);
+      EXPECT_NEAR(a[o + 2], a[o + 0], 1e-6);
+      EXPECT_NEAR(a[o + 3], 0, 1e-6);
+      // Along y: dy > 0, dx = 0 (dx >= 0: the second half when extended).
+      EXPECT_NEAR(b[o + 0], 0, 1e-6);
+      EXPECT_GT(b[o + 1], 0.001f);
+      EXPECT_NEAR(b[o + 2], 0, 1e-6);
+      EXPECT_NEAR(b[o + 3], b[o + 1], 1e-6);
+      if (extended)
+        for (int k = 0; k < 4; ++k) {
+          EXPECT_NEAR(a[k], 0, 1e-6);
+          EXPECT_NEAR(b[k], 0, 1e-6);
+        }
+    }
+  }
+}
+
 TEST(SurfTest, BadInputThrows) {
   EXPECT_THROW(Surf::create(-1), Error);
   EXPECT_THROW(Surf::create(NAN), Error);
@@ -398,8 +471,23 @@ TEST_F(SurfGrafTest, TunedSurfReachesThePrecisionTargetOnGraf1ToGraf2) {
   EXPECT_GE(at05.matches, 150);
 }
 
-TEST_F(SurfGrafTest, PaperDefaultsStayUseful) {
+// The defaults (FeatureParams{}, the CLI's): the 400x320 images are upsampled (SurfParams::upsample_below_px).
+TEST_F(SurfGrafTest, DefaultsReachThePrecisionTargetOnGraf1ToGraf2) {
   const FeatureExtractor extractor(FeatureParams{});
+  const Features f1 = extractor.Extract(cv::imread(dir_ + "/graf1.png", cv::IMREAD_GRAYSCALE));
+  const Features f2 = extractor.Extract(cv::imread(dir_ + "/graf2.png", cv::IMREAD_GRAYSCALE));
+  const Homography H = ReadHomography(dir_ + "/H_graf1_to_graf2.txt");
+  const RatioOutcome at07 = MatchAt(f1, f2, H, 0.7);
+  RecordProperty("matches_0.7", at07.matches);
+  EXPECT_GE(at07.precision, 0.95) << at07.matches << " matches";
+  EXPECT_GE(at07.matches, 150);
+}
+
+// Without the upsampling (the paper's SURF on the image as it is) fewer, less precise matches survive.
+TEST_F(SurfGrafTest, NativeResolutionStaysUseful) {
+  FeatureParams fp;
+  fp.surf_upsample_below_px = 0;
+  const FeatureExtractor extractor(fp);
   const Features f1 = extractor.Extract(cv::imread(dir_ + "/graf1.png", cv::IMREAD_GRAYSCALE));
   const Features f2 = extractor.Extract(cv::imread(dir_ + "/graf2.png", cv::IMREAD_GRAYSCALE));
   const Homography H = ReadHomography(dir_ + "/H_graf1_to_graf2.txt");
