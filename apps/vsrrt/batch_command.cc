@@ -44,7 +44,7 @@ struct BatchOptions {
   int jobs = 2;
   std::string out;
   // Forwarded verbatim to every `vsrrt run` (empty / unset: not forwarded).
-  std::string scene, planner, detector, ratio, config, planning_time, max_matches;
+  std::string scene, planner, detector, ratio, config, planning_time, max_matches, perception_method;
   bool no_report = false;
 };
 
@@ -152,6 +152,7 @@ std::vector<std::string> WorkerArguments(const BatchOptions& o, std::uint64_t se
   forward("--detector", o.detector);
   forward("--ratio", o.ratio);
   forward("--max-matches", o.max_matches);
+  forward("--perception-method", o.perception_method);
   if (o.no_report) args.push_back("--no-report");
   return args;
 }
@@ -445,6 +446,8 @@ const int kRegistered = RegisterCommand({
       sub.add_option("--detector", o->detector, "Forwarded to each run: servo keypoint detector");
       sub.add_option("--ratio", o->ratio, "Forwarded to each run: Lowe's ratio");
       sub.add_option("--max-matches", o->max_matches, "Forwarded to each run: keep the N best matches");
+      sub.add_option("--perception-method", o->perception_method,
+                     "Forwarded to each run: perception 'fast' (this project's) or 'paper' (PCL)");
       sub.add_flag("--no-report", o->no_report, "Forwarded to each run: do not write report.html");
       sub.footer(
           "Runs `vsrrt run --seed N --quiet --out OUT/seed_NNNN [forwarded options]` for every seed, each in\n"

@@ -60,6 +60,9 @@ void AddMissionRunOptions(CLI::App& sub, MissionRunOptions* o, bool out_required
   sub.add_option("--detector", o->detector, "Servo keypoint detector: surf (default), sift, orb, akaze, brisk");
   sub.add_option("--ratio", o->ratio, "Lowe's ratio test threshold in (0, 1] (default 0.5)");
   sub.add_option("--max-matches", o->max_matches, "Keep the N best matches (0 = all, the default)");
+  sub.add_option("--perception-method", o->perception_method,
+                 "Perception: fast (default: this project's RANSAC and image-space clusters) or paper (PCL's "
+                 "SACSegmentation plane and k-d tree EuclideanClusterExtraction, as the paper)");
   sub.add_flag("--quiet", o->quiet, "No progress display on stderr");
   sub.add_flag("--no-report", o->no_report, "Do not write report.html");
 }
@@ -73,12 +76,10 @@ int RunMissionAndWrite(const MissionRunOptions& o, const std::string& command) {
   if (!o.detector.empty()) params.servo.servo.features.detector = o.detector;
   if (o.ratio != 0) params.servo.servo.matching.ratio = o.ratio;
   if (o.max_matches >= 0) params.servo.servo.matching.max_matches = o.max_matches;
+  if (!o.perception_method.empty())
+    params.segmentation.method = WithErrorContext("--perception-method", [&] { return ParseSegmentationMethod(o.perception_method); });
   if (o.scene.seed) params.planner.seed = static_cast<std::int64_t>(*o.scene.seed % 4294967295ULL);
-  try {
-    params.Validate();
-  } catch (const Error& e) {
-    Throw("invalid parameter: {}", e.what());
-  }
+  WithErrorContext("invalid parameter", [&] { params.Validate(); });
   {
     const auto names = PlannerNames();
     std::string bare = params.planner.planner;

@@ -18,6 +18,7 @@ struct MissionRunOptions {
   std::string detector;  ///< Keypoint detector (default surf).
   double ratio = 0;      ///< Lowe's ratio (0: the config's / 0.5).
   int max_matches = -1;  ///< N best matches (-1: the config's / all).
+  std::string perception_method;  ///< "fast" or "paper" (empty: the config's / fast).
   bool quiet = false;    ///< No progress display.
   bool no_report = false;  ///< Skip report.html.
 };

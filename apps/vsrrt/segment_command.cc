@@ -23,6 +23,7 @@ namespace {
 struct SegmentOptions {
   std::string cloud;
   std::string config;
+  std::string perception_method;  ///< --perception-method: overrides the config's `method`.
   SceneOptions scene;           ///< --scene, --seed and --out (shared by both variants).
   bool arm_over_table = false;  ///< Simulation: the left arm at the nominal IK of the goal, in view.
 };
@@ -53,10 +54,18 @@ void WriteSegmentationOutputs(const std::string& out, const std::string& source,
   }
 }
 
+// The parameters: the config file (or `preset`), then --perception-method.
+SegmentationParams ResolveParams(const SegmentOptions& options, const SegmentationParams& preset) {
+  SegmentationParams params = options.config.empty() ? preset : LoadSegmentationParams(options.config);
+  if (!options.perception_method.empty())
+    params.method =
+        WithErrorContext("--perception-method", [&] { return ParseSegmentationMethod(options.perception_method); });
+  return params;
+}
+
 int RunSegmentCloud(const SegmentOptions& options) {
   // Read everything first: bad input writes nothing.
-  const SegmentationParams params = options.config.empty() ? SegmentationParams::CameraFramePreset()
-                                                           : LoadSegmentationParams(options.config);
+  const SegmentationParams params = ResolveParams(options, SegmentationParams::CameraFramePreset());
   const PointCloud cloud = LoadPcd(options.cloud);
   Segmenter segmenter(params);
   const SegmentationResult result = segmenter.Segment(cloud);
@@ -84,7 +93,7 @@ int RunSegmentCloud(const SegmentOptions& options) {
 
 int RunSegmentSimulation(const SegmentOptions& options) {
   // Everything that can be wrong with the input is checked before anything is written.
-  const SegmentationParams params = options.config.empty() ? SegmentationParams{} : LoadSegmentationParams(options.config);
+  const SegmentationParams params = ResolveParams(options, SegmentationParams{});
   const Scene scene = ResolveScene(options.scene);
   Simulator sim(scene);
   if (options.arm_over_table) {
@@ -135,6 +144,9 @@ const int kRegistered = RegisterCommand({
                      "Segmentation parameters (YAML, see vsrrt/perception/segmentation_params.h and "
                      "vsrrt/perception/config/); default: the camera-frame preset with --cloud, the world "
                      "defaults in simulation");
+      sub.add_option("--perception-method", options->perception_method,
+                     "fast (default: this project's RANSAC and image-space clusters) or paper (PCL's "
+                     "SACSegmentation plane and k-d tree EuclideanClusterExtraction, as the paper)");
       AddSceneOptions(sub, &options->scene, /*out_required=*/true);
       sub.add_flag("--arm-over-table", options->arm_over_table,
                    "Simulation: put the left arm at the nominal IK solution of the scene's goal (over the "

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <fmt/format.h>
+
 namespace vsrrt {
 namespace {
 
@@ -170,6 +172,29 @@ OrientedBox FitTableBox(const std::vector<Eigen::Vector3f>& points, const std::v
                               X_FP.translation().cast<float>(), hull_bin);
   rect.size += Eigen::Vector2d::Constant(2 * params.padding);
   return BoxOnPlane(X_FP, rect, -params.thickness, 0.0);
+}
+
+std::vector<ObjectCluster> FitObjects(const std::vector<Eigen::Vector3f>& points,
+                                      const std::vector<std::vector<int>>& clusters, const Plane& table,
+                                      const BoxParams& params) {
+  std::vector<ObjectCluster> objects;
+  objects.reserve(clusters.size());
+  for (std::size_t k = 0; k < clusters.size(); ++k) {
+    objects.push_back(FitObjectBoxes(points, clusters[k], table, params));
+    objects.back().id = int(k) + 1;
+  }
+  return objects;
+}
+
+std::vector<Obstacle> MakeObstacles(const std::optional<OrientedBox>& table_box,
+                                    const std::vector<ObjectCluster>& objects, ObstacleBoxType type) {
+  std::vector<Obstacle> obstacles;
+  if (table_box) obstacles.push_back({0, ObstacleKind::kTable, "table", table_box->X_FB, table_box->size});
+  for (const ObjectCluster& c : objects) {
+    const OrientedBox box = type == ObstacleBoxType::kOriented ? c.oriented_padded : c.aabb_padded.ToOriented();
+    obstacles.push_back({c.id, ObstacleKind::kObject, fmt::format("object_{}", c.id), box.X_FB, box.size});
+  }
+  return obstacles;
 }
 
 }  // namespace vsrrt

@@ -3,9 +3,12 @@
 // each object cluster (oriented: yawed about the plane normal by the minimum-area footprint rectangle;
 // axis-aligned in the cloud's frame), padded, extended down to the table top.
 
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "vsrrt/perception/obstacle.h"
 
 #include "vsrrt/perception/oriented_box.h"
 #include "vsrrt/perception/plane_fit.h"
@@ -41,5 +44,15 @@ ObjectCluster FitObjectBoxes(const std::vector<Eigen::Vector3f>& points, const s
 /// params.padding), top on the plane, `params.thickness` thick. @pre inliers not empty.
 OrientedBox FitTableBox(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& inliers,
                         const Plane& table, const TableParams& params, double hull_bin);
+
+/// FitObjectBoxes of every cluster, in order; the k-th object gets id k + 1.
+std::vector<ObjectCluster> FitObjects(const std::vector<Eigen::Vector3f>& points,
+                                      const std::vector<std::vector<int>>& clusters, const Plane& table,
+                                      const BoxParams& params);
+
+/// The replace-all obstacle list: the table (id 0, when there is a `table_box`), then one obstacle per
+/// object with its id (`oriented_padded`, or `aabb_padded` for kAxisAligned), named "object_<id>".
+std::vector<Obstacle> MakeObstacles(const std::optional<OrientedBox>& table_box,
+                                    const std::vector<ObjectCluster>& objects, ObstacleBoxType type);
 
 }  // namespace vsrrt

@@ -36,6 +36,8 @@ void ReadEnum(const YAML::Node& node, const std::string& key, const std::string&
   Throw("{}: field '{}' = '{}' is not one of: {}", context, key, text, fmt::join(known, ", "));
 }
 
+const std::vector<std::pair<std::string, SegmentationMethod>> kMethods{{"fast", SegmentationMethod::kFast},
+                                                                       {"paper", SegmentationMethod::kPaper}};
 const std::vector<std::pair<std::string, PlaneMethod>> kPlaneMethods{{"fast", PlaneMethod::kFast},
                                                                      {"pcl", PlaneMethod::kPcl}};
 const std::vector<std::pair<std::string, ClusterMethod>> kClusterMethods{
@@ -59,6 +61,16 @@ void NonNegative(double value, const std::string& field) {
 
 }  // namespace
 
+SegmentationMethod ParseSegmentationMethod(const std::string& name) {
+  std::vector<std::string> known;
+  for (const auto& [n, m] : kMethods) {
+    if (n == name) return m;
+    known.push_back(n);
+  }
+  Throw("segmentation method '{}' is not one of: {}", name, fmt::join(known, ", "));
+}
+
+std::string to_string(SegmentationMethod method) { return NameOf(kMethods, method); }
 std::string to_string(PlaneMethod method) { return NameOf(kPlaneMethods, method); }
 std::string to_string(ClusterMethod method) { return NameOf(kClusterMethods, method); }
 std::string to_string(ObstacleBoxType type) { return NameOf(kBoxTypes, type); }
@@ -75,13 +87,14 @@ SegmentationParams SegmentationParams::CameraFramePreset() {
 }
 
 SegmentationParams SegmentationParams::FromYaml(const YAML::Node& node, const std::string& context) {
-  CheckFields(node, {"preset", "crop", "plane", "table", "self_filter", "cluster", "box"}, context);
+  CheckFields(node, {"preset", "method", "crop", "plane", "table", "self_filter", "cluster", "box"}, context);
   SegmentationParams p;
   const std::string preset = ReadFieldOr<std::string>(node, "preset", context, "world");
   if (preset == "camera")
     p = CameraFramePreset();
   else if (preset != "world")
     Throw("{}: field 'preset' = '{}' is not one of: world, camera", context, preset);
+  ReadEnum(node, "method", context, kMethods, &p.method);
 
   const YAML::Node crop = node["crop"];
   const std::string crop_ctx = context + ": crop";
@@ -161,11 +174,16 @@ SegmentationParams SegmentationParams::FromYaml(const YAML::Node& node, const st
   Read(box, "hull_bin", box_ctx, &p.box.hull_bin);
   Read(box, "trim_fraction", box_ctx, &p.box.trim_fraction);
 
-  try {
-    p.Validate();
-  } catch (const Error& e) {
-    Throw("{}: {}", context, e.what());
+  // The paper's method fixes the plane and cluster algorithms: a file asking for others contradicts itself.
+  if (p.method == SegmentationMethod::kPaper) {
+    if (plane && plane["method"] && p.plane.method != PlaneMethod::kPcl)
+      Throw("{}: plane: field 'method' = '{}' contradicts method 'paper' (PCL's SACSegmentation)", context,
+            to_string(p.plane.method));
+    if (cluster && cluster["method"] && p.cluster.method != ClusterMethod::kKdTree)
+      Throw("{}: cluster: field 'method' = '{}' contradicts method 'paper' (PCL's k-d tree clustering)", context,
+            to_string(p.cluster.method));
   }
+  WithErrorContext(context, [&] { p.Validate(); });
   return p;
 }
 
@@ -216,9 +234,10 @@ nlohmann::json SegmentationParams::ToJson() const {
   for (const auto& a : self_filter.arms) arms.push_back({{"base_link", a.base_link}, {"tip_link", a.tip_link}});
   return {
       {"preset", preset},
+      {"method", to_string(method)},
       {"crop", {{"enabled", crop.enabled}, {"min", ToJson(crop.min)}, {"max", ToJson(crop.max)}}},
       {"plane",
-       {{"method", to_string(plane.method)},
+       {{"method", to_string(method == SegmentationMethod::kPaper ? PlaneMethod::kPcl : plane.method)},
         {"distance_threshold", plane.distance_threshold},
         {"constrain_normal", plane.constrain_normal},
         {"expected_normal", ToJson(plane.expected_normal)},
@@ -241,7 +260,7 @@ nlohmann::json SegmentationParams::ToJson() const {
         {"tip_extension", self_filter.tip_extension},
         {"hand_link_capsules", self_filter.hand_link_capsules}}},
       {"cluster",
-       {{"method", to_string(cluster.method)},
+       {{"method", to_string(method == SegmentationMethod::kPaper ? ClusterMethod::kKdTree : cluster.method)},
         {"tolerance", cluster.tolerance},
         {"min_size", cluster.min_size},
         {"max_size", cluster.max_size},

@@ -114,9 +114,18 @@ struct BoxParams {
   double trim_fraction = 0.002;
 };
 
+/// Which pipeline turns the cloud into obstacles (the Segmenter dispatches on it). Both crop, self-filter
+/// and fit boxes the same way and produce the same Obstacle boxes; they differ in the plane and clusters.
+enum class SegmentationMethod {
+  kFast,   ///< This project's: `plane.method` and `cluster.method` as set (defaults: our RANSAC, image-space scans).
+  kPaper,  ///< The paper's (Sec. III-A): PCL's SACSegmentation RANSAC plane and EuclideanClusterExtraction
+           ///< with a k-d tree, on every point (`plane.method` and `cluster.method` are not used).
+};
+
 /// All parameters of the pipeline.
 struct SegmentationParams {
   std::string preset = "world";  ///< "world" (these defaults) or "camera" (CameraFramePreset()).
+  SegmentationMethod method = SegmentationMethod::kFast;  ///< YAML `method: fast | paper`.
   CropParams crop;
   PlaneParams plane;
   TableParams table;
@@ -135,7 +144,8 @@ struct SegmentationParams {
   /// @throws vsrrt::Error naming the field and its value.
   void Validate() const;
 
-  /// Every field, for run records.
+  /// Every field, for run records; with method kPaper, plane.method and cluster.method are written as
+  /// the ones that run (pcl, kdtree), so the record reads back as the same pipeline.
   nlohmann::json ToJson() const;
 };
 
@@ -143,8 +153,16 @@ struct SegmentationParams {
 /// @throws vsrrt::Error naming the file, field and value.
 SegmentationParams LoadSegmentationParams(const std::string& path);
 
+/// The method named `name` ("fast" or "paper"). @throws vsrrt::Error naming the value and the valid names.
+SegmentationMethod ParseSegmentationMethod(const std::string& name);
+
+/// "fast" or "paper".
+std::string to_string(SegmentationMethod method);
+/// "fast" or "pcl".
 std::string to_string(PlaneMethod method);
+/// "auto", "organized" or "kdtree".
 std::string to_string(ClusterMethod method);
+/// "oriented" or "axis_aligned".
 std::string to_string(ObstacleBoxType type);
 
 }  // namespace vsrrt

@@ -145,11 +145,9 @@ SegmentationResult Segmenter::SegmentDepth(const ImageF& depth, const CameraIntr
 }
 
 SegmentationResult Segmenter::Segment(const PointCloud& cloud, const std::vector<Capsule>& robot_capsules) {
-  const SegmentationParams& P = params_;
   SegmentationResult r;
   const auto t_start = Clock::now();
   const std::size_t n = cloud.size();
-  const auto& pts = cloud.points;
   r.num_points = int(n);
   r.labels.assign(n, PointLabel::kInvalid);
   r.cluster.assign(n, -1);
@@ -158,12 +156,36 @@ SegmentationResult Segmenter::Segment(const PointCloud& cloud, const std::vector
     r.message = "the cloud has no points";
     return r;
   }
-
-  // 1. Finite points inside the crop box.
+  // 1. Finite points inside the crop box; 2. the table plane; 3. table, below-table and the rest.
+  const bool cropped = SelectCandidates(cloud, r);
+  const PlaneFit fit = cropped ? FitTablePlane(cloud, r) : PlaneFit{};
+  if (!cropped || !fit.found) {
+    r.times.total_ms = MsSince(t_start);
+    return r;
+  }
+  r.table_plane = fit.plane;
+  SplitAtPlane(cloud.points, fit.plane, r);
+  // 4. Self-filter (table points too: a hand resting on the table is not table), then the table obstacle.
+  RemoveRobotPoints(cloud.points, robot_capsules, r);
+  r.table_inliers = int(table_.size());
   auto t0 = Clock::now();
+  if (!table_.empty()) r.table_box = FitTableBox(cloud.points, table_, fit.plane, params_.table, params_.box.hull_bin);
+  r.times.table_ms += MsSince(t0);
+  // 5. Euclidean clusters; 6. boxes and obstacles (replace-all: the complete list).
+  const Clusters clusters = ClusterRest(cloud, r);
+  AddObstacles(cloud.points, fit.plane, clusters, r);
+  r.times.total_ms = MsSince(t_start);
+  return r;
+}
+
+bool Segmenter::SelectCandidates(const PointCloud& cloud, SegmentationResult& r) {
+  const auto t0 = Clock::now();
+  const CropParams& crop = params_.crop;
+  const auto& pts = cloud.points;
+  const std::size_t n = pts.size();
   candidates_.clear();
-  const Eigen::Vector3f lo = P.crop.min.cast<float>(), hi = P.crop.max.cast<float>();
-  if (P.crop.enabled) {
+  if (crop.enabled) {
+    const Eigen::Vector3f lo = crop.min.cast<float>(), hi = crop.max.cast<float>();
     for (std::size_t i = 0; i < n; ++i) {
       const Eigen::Vector3f& p = pts[i];
       // Every comparison is false for NaN: inside implies finite.
@@ -187,45 +209,43 @@ SegmentationResult Segmenter::Segment(const PointCloud& cloud, const std::vector
   if (r.num_finite == 0) {
     r.status = SegmentationStatus::kEmptyCloud;
     r.message = fmt::format("all {} points of the cloud are NaN", n);
-    r.times.total_ms = MsSince(t_start);
-    return r;
+    return false;
   }
   if (candidates_.empty()) {
     r.status = SegmentationStatus::kAllCropped;
     r.message = fmt::format("all {} finite points lie outside the crop box {} .. {}", r.num_finite,
-                            ToString(P.crop.min), ToString(P.crop.max));
-    r.times.total_ms = MsSince(t_start);
-    return r;
+                            ToString(crop.min), ToString(crop.max));
+    return false;
   }
+  return true;
+}
 
-  // 2. The table plane.
-  t0 = Clock::now();
-  const PlaneFit fit = P.plane.method == PlaneMethod::kPcl ? FitPlanePcl(pts, candidates_, P.plane, cloud.sensor_origin)
-                                                           : FitPlaneRansac(pts, candidates_, P.plane, cloud.sensor_origin);
+PlaneFit Segmenter::FitTablePlane(const PointCloud& cloud, SegmentationResult& r) const {
+  const PlaneParams& P = params_.plane;
+  const auto t0 = Clock::now();
+  const bool pcl = params_.method == SegmentationMethod::kPaper || P.method == PlaneMethod::kPcl;
+  const PlaneFit fit = pcl ? FitPlanePcl(cloud.points, candidates_, P, cloud.sensor_origin)
+                           : FitPlaneRansac(cloud.points, candidates_, P, cloud.sensor_origin);
   r.times.plane_ms = MsSince(t0);
-  if (!fit.found) {
-    r.status = SegmentationStatus::kNoPlane;
-    r.message = fit.num_inliers > 0 || fit.iterations > 0
-                    ? fmt::format("the best plane has {} inliers (< min_inliers {}) among {} points{}", fit.num_inliers,
-                                  P.plane.min_inliers, candidates_.size(),
-                                  P.plane.constrain_normal
-                                      ? fmt::format(" within {} deg of {}", P.plane.max_normal_angle_deg,
-                                                    ToString(P.plane.expected_normal))
-                                      : "")
-                    : fmt::format("no plane hypothesis within {} deg of {} among {} points",
-                                  P.plane.max_normal_angle_deg, ToString(P.plane.expected_normal), candidates_.size());
-    for (int i : candidates_) r.labels[i] = PointLabel::kNoise;
-    r.times.total_ms = MsSince(t_start);
-    return r;
-  }
-  r.table_plane = fit.plane;
+  if (fit.found) return fit;
+  r.status = SegmentationStatus::kNoPlane;
+  const std::string cone =
+      P.constrain_normal ? fmt::format(" within {} deg of {}", P.max_normal_angle_deg, ToString(P.expected_normal)) : "";
+  r.message = fit.num_inliers > 0 || fit.iterations > 0
+                  ? fmt::format("the best plane has {} inliers (< min_inliers {}) among {} points{}", fit.num_inliers,
+                                P.min_inliers, candidates_.size(), cone)
+                  : fmt::format("no plane hypothesis within {} deg of {} among {} points", P.max_normal_angle_deg,
+                                ToString(P.expected_normal), candidates_.size());
+  for (int i : candidates_) r.labels[i] = PointLabel::kNoise;
+  return fit;
+}
 
-  // 3. Label table inliers and points below the table; the rest goes on.
-  t0 = Clock::now();
-  const Eigen::Vector3f nf = fit.plane.normal.cast<float>();
-  const float df = float(fit.plane.offset);
-  const float thr = float(P.plane.distance_threshold);
-  const float below = -std::max(thr, float(P.plane.below_margin));
+void Segmenter::SplitAtPlane(const std::vector<Eigen::Vector3f>& pts, const Plane& plane, SegmentationResult& r) {
+  const auto t0 = Clock::now();
+  const Eigen::Vector3f nf = plane.normal.cast<float>();
+  const float df = float(plane.offset);
+  const float thr = float(params_.plane.distance_threshold);
+  const float below = -std::max(thr, float(params_.plane.below_margin));
   table_.clear();
   rest_.clear();
   for (int i : candidates_) {
@@ -240,12 +260,14 @@ SegmentationResult Segmenter::Segment(const PointCloud& cloud, const std::vector
     }
   }
   r.times.table_ms = MsSince(t0);
+}
 
-  // 4. Self-filter (table points too: a hand resting on the table is not table).
-  t0 = Clock::now();
-  if (P.self_filter.enabled && !robot_capsules.empty()) {
+void Segmenter::RemoveRobotPoints(const std::vector<Eigen::Vector3f>& pts, const std::vector<Capsule>& robot_capsules,
+                                  SegmentationResult& r) {
+  const auto t0 = Clock::now();
+  if (params_.self_filter.enabled && !robot_capsules.empty()) {
     r.robot_capsules = robot_capsules;
-    const CapsuleSet capsules(robot_capsules, P.self_filter.padding);
+    const CapsuleSet capsules(robot_capsules, params_.self_filter.padding);
     auto filter = [&](std::vector<int>& list) {
       std::size_t kept = 0;
       for (int i : list) {
@@ -262,18 +284,15 @@ SegmentationResult Segmenter::Segment(const PointCloud& cloud, const std::vector
     filter(rest_);
   }
   r.times.self_filter_ms = MsSince(t0);
-  r.table_inliers = int(table_.size());
+}
 
-  // The table obstacle.
-  t0 = Clock::now();
-  if (!table_.empty()) r.table_box = FitTableBox(pts, table_, fit.plane, P.table, P.box.hull_bin);
-  r.times.table_ms += MsSince(t0);
-
-  // 5. Euclidean clusters.
-  t0 = Clock::now();
+Clusters Segmenter::ClusterRest(const PointCloud& cloud, SegmentationResult& r) {
+  const ClusterParams& C = params_.cluster;
+  const auto t0 = Clock::now();
+  const std::size_t n = cloud.size();
   const bool organized = cloud.organized();
-  const bool use_organized = P.cluster.method == ClusterMethod::kOrganized ||
-                             (P.cluster.method == ClusterMethod::kAuto && organized);
+  const bool use_organized = params_.method != SegmentationMethod::kPaper &&
+                             (C.method == ClusterMethod::kOrganized || (C.method == ClusterMethod::kAuto && organized));
   if (use_organized && !organized)
     Throw("segmentation: cluster.method 'organized' needs an organized cloud, got {} x {} for {} points", cloud.width,
           cloud.height, n);
@@ -281,9 +300,9 @@ SegmentationResult Segmenter::Segment(const PointCloud& cloud, const std::vector
   if (use_organized) {
     mask_.assign(n, 0);
     for (int i : rest_) mask_[i] = 1;
-    clusters = clusterer_.Cluster(pts, cloud.width, cloud.height, mask_, P.cluster, &rest_);
+    clusters = clusterer_.Cluster(cloud.points, cloud.width, cloud.height, mask_, C, &rest_);
   } else {
-    clusters = EuclideanClustersPcl(pts, rest_, P.cluster.tolerance, P.cluster.min_size, P.cluster.max_size);
+    clusters = EuclideanClustersPcl(cloud.points, rest_, C.tolerance, C.min_size, C.max_size);
   }
   for (int i : rest_) r.labels[i] = PointLabel::kNoise;
   for (std::size_t k = 0; k < clusters.size(); ++k)
@@ -294,33 +313,16 @@ SegmentationResult Segmenter::Segment(const PointCloud& cloud, const std::vector
   r.num_noise = 0;
   for (int i : rest_) r.num_noise += r.labels[i] == PointLabel::kNoise;
   r.times.cluster_ms = MsSince(t0);
+  return clusters;
+}
 
-  // 6. Boxes and obstacles (replace-all: the complete list).
-  t0 = Clock::now();
-  Obstacle table;
-  table.id = 0;
-  table.kind = ObstacleKind::kTable;
-  table.name = "table";
-  table.X_FB = r.table_box.X_FB;
-  table.size = r.table_box.size;
-  if (!table_.empty()) r.obstacles.push_back(table);
-  for (std::size_t k = 0; k < clusters.size(); ++k) {
-    ObjectCluster c = FitObjectBoxes(pts, clusters[k], fit.plane, P.box);
-    c.id = int(k) + 1;
-    Obstacle o;
-    o.id = c.id;
-    o.kind = ObstacleKind::kObject;
-    o.name = fmt::format("object_{}", c.id);
-    const OrientedBox box =
-        P.box.obstacle == ObstacleBoxType::kOriented ? c.oriented_padded : c.aabb_padded.ToOriented();
-    o.X_FB = box.X_FB;
-    o.size = box.size;
-    r.objects.push_back(c);
-    r.obstacles.push_back(o);
-  }
+void Segmenter::AddObstacles(const std::vector<Eigen::Vector3f>& pts, const Plane& plane, const Clusters& clusters,
+                             SegmentationResult& r) const {
+  const auto t0 = Clock::now();
+  r.objects = FitObjects(pts, clusters, plane, params_.box);
+  r.obstacles = MakeObstacles(table_.empty() ? std::nullopt : std::optional<OrientedBox>(r.table_box), r.objects,
+                              params_.box.obstacle);
   r.times.boxes_ms = MsSince(t0);
-  r.times.total_ms = MsSince(t_start);
-  return r;
 }
 
 }  // namespace vsrrt

@@ -108,6 +108,22 @@ class Segmenter {
   const PointCloud& cloud() const { return cloud_; }
 
  private:
+  // The steps of Segment(), in order; each fills its part of `r` (labels, counts, its time).
+  // Finite points in the crop box -> candidates_; false (status set) when none.
+  bool SelectCandidates(const PointCloud& cloud, SegmentationResult& r);
+  // The table plane among candidates_; when none is found, status kNoPlane with the reason.
+  PlaneFit FitTablePlane(const PointCloud& cloud, SegmentationResult& r) const;
+  // candidates_ -> table_ (inlier band), kBelowTable, or rest_ (everything above).
+  void SplitAtPlane(const std::vector<Eigen::Vector3f>& pts, const Plane& plane, SegmentationResult& r);
+  // Drops points inside the padded capsules from table_ and rest_.
+  void RemoveRobotPoints(const std::vector<Eigen::Vector3f>& pts, const std::vector<Capsule>& robot_capsules,
+                         SegmentationResult& r);
+  // Euclidean clusters of rest_ (image-space scans or PCL's k-d tree); the rest is kNoise.
+  Clusters ClusterRest(const PointCloud& cloud, SegmentationResult& r);
+  // The table obstacle (when table_ is not empty), then one box per cluster.
+  void AddObstacles(const std::vector<Eigen::Vector3f>& pts, const Plane& plane, const Clusters& clusters,
+                    SegmentationResult& r) const;
+
   SegmentationParams params_;
   PointCloud cloud_;
   CameraIntrinsics rays_intrinsics_;

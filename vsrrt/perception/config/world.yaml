@@ -2,6 +2,7 @@
 # table top near z = -0.19 m), e.g. the simulator's pedestal depth camera. These are the defaults of
 # vsrrt/perception/segmentation_params.h, spelled out; every field is optional. Lengths [m], angles [deg].
 preset: world
+method: fast                # fast (this project's plane and clusters) | paper (PCL's SACSegmentation + k-d tree clusters)
 crop:                       # keep points in this box (in front of Baxter, above the floor, below its head)
   enabled: true
   min: [0.25, -1.0, -0.45]

@@ -61,6 +61,32 @@ TEST(SegmentationParamsTest, JsonRecordReadsBackAsTheSameParameters) {
   EXPECT_EQ(q.ToJson(), record);
 }
 
+TEST(SegmentationParamsTest, PaperMethodReadsAndRecordsThePclAlgorithms) {
+  const SegmentationParams p = SegmentationParams::FromYaml(YAML::Load("method: paper"), "test.yaml");
+  EXPECT_EQ(p.method, SegmentationMethod::kPaper);
+  // The record names what runs, and reads back as the same pipeline.
+  const nlohmann::json record = p.ToJson();
+  EXPECT_EQ(record["method"], "paper");
+  EXPECT_EQ(record["plane"]["method"], "pcl");
+  EXPECT_EQ(record["cluster"]["method"], "kdtree");
+  const SegmentationParams q = SegmentationParams::FromYaml(YAML::Load(record.dump()), "record.json");
+  EXPECT_EQ(q.method, SegmentationMethod::kPaper);
+  EXPECT_EQ(q.ToJson(), record);
+  // Naming the paper's own algorithms is allowed; contradicting them is an error naming the field.
+  EXPECT_NO_THROW(SegmentationParams::FromYaml(YAML::Load("{method: paper, plane: {method: pcl}}"), "t.yaml"));
+  EXPECT_NE(ErrorOf("{method: paper, plane: {method: fast}}").find("plane: field 'method' = 'fast'"), std::string::npos);
+  EXPECT_NE(ErrorOf("{method: paper, cluster: {method: organized}}").find("'organized' contradicts"), std::string::npos);
+  EXPECT_NE(ErrorOf("method: quick").find("'quick' is not one of: fast, paper"), std::string::npos);
+  EXPECT_EQ(ParseSegmentationMethod("paper"), SegmentationMethod::kPaper);
+  EXPECT_EQ(to_string(SegmentationMethod::kFast), "fast");
+  try {
+    ParseSegmentationMethod("pcl");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'pcl' is not one of: fast, paper"), std::string::npos);
+  }
+}
+
 TEST(SegmentationParamsTest, BadFieldsAreNamed) {
   EXPECT_NE(ErrorOf("plane: {distance_treshold: 0.01}").find("distance_treshold"), std::string::npos);
   EXPECT_NE(ErrorOf("plane: {method: magic}").find("magic"), std::string::npos);

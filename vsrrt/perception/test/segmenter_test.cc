@@ -139,6 +139,49 @@ TEST(SegmenterTest, PclMethodsGiveTheSameObstacles) {
   }
 }
 
+// method: paper runs PCL's SACSegmentation and k-d tree clustering: the same obstacles as naming those
+// two algorithms one by one, and the accuracy targets on a noisy frame with the arms over the table.
+TEST(SegmenterTest, PaperMethodRunsThePclAlgorithmsAccurately) {
+  const RobotModel& model = test::Baxter();
+  const VectorX q = test::ReachingOverTable(model);
+  SyntheticScene scene = SyntheticScene::DefaultTabletop();
+  scene.AddRobot(model, q);
+  const SyntheticCamera camera = NoisyPedestal();
+  const SyntheticFrame frame = RenderSynthetic(scene, camera);
+  SegmentationParams paper_params;
+  paper_params.method = SegmentationMethod::kPaper;
+  Segmenter paper(paper_params);
+  const SegmentationResult a = paper.SegmentDepth(frame.depth, camera.intrinsics, camera.X_WC, &model, &q);
+  SegmentationParams named;
+  named.plane.method = PlaneMethod::kPcl;
+  named.cluster.method = ClusterMethod::kKdTree;
+  Segmenter pcl(named);
+  const SegmentationResult b = pcl.SegmentDepth(frame.depth, camera.intrinsics, camera.X_WC, &model, &q);
+  ASSERT_TRUE(a.ok()) << a.message;
+  ASSERT_TRUE(b.ok()) << b.message;
+  EXPECT_GT(a.num_robot, 1000);
+  ASSERT_EQ(a.obstacles.size(), b.obstacles.size());
+  for (std::size_t k = 0; k < a.obstacles.size(); ++k) {
+    EXPECT_TRUE(a.obstacles[k].X_FB.isApprox(b.obstacles[k].X_FB)) << k;
+    EXPECT_TRUE(a.obstacles[k].size.isApprox(b.obstacles[k].size)) << k;
+  }
+  // As accurate as the shipped method on the same frame (the hands hide some of the table from both).
+  const SegmentationMetrics m = ScoreSegmentation(paper.cloud(), a, frame.truth);
+  Segmenter fast;
+  const SegmentationResult c = fast.SegmentDepth(frame.depth, camera.intrinsics, camera.X_WC, &model, &q);
+  const SegmentationMetrics f = ScoreSegmentation(fast.cloud(), c, frame.truth);
+  EXPECT_EQ(m.objects_matched, m.objects_total);
+  EXPECT_EQ(m.objects_total, f.objects_total);
+  EXPECT_NEAR(m.mean_iou, f.mean_iou, 0.01);
+  EXPECT_GE(m.mean_iou, 0.75);
+  EXPECT_GE(m.object_points_covered, 0.999);
+  EXPECT_NEAR(m.table_recall, f.table_recall, 0.005);
+  EXPECT_GE(m.table_precision, 0.95);
+  EXPECT_LT(m.table_normal_error_deg, 1.0);
+  EXPECT_LE(m.arm_points_left, 0.005);
+  EXPECT_EQ(m.robot_clusters, 0);
+}
+
 TEST(SegmenterTest, UnorganizedShuffledCloudGivesTheSameObjects) {
   const SyntheticScene scene = SyntheticScene::DefaultTabletop();
   const SyntheticCamera camera = NoisyPedestal();
