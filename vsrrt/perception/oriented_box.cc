@@ -4,13 +4,24 @@
 #include <cmath>
 #include <limits>
 
+#include <opencv2/imgproc.hpp>
+
 namespace vsrrt {
 namespace {
 
 using Vec2 = Eigen::Vector2d;
 
-double Cross(const Vec2& o, const Vec2& a, const Vec2& b) {
-  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+// The points less their centroid (`mean`), as floats for OpenCV's geometry (centring keeps float's
+// relative precision for coordinates far from the origin).
+std::vector<cv::Point2f> CentredFloatPoints(const std::vector<Vec2>& points, Vec2* centroid = nullptr) {
+  Vec2 mean = Vec2::Zero();
+  for (const auto& p : points) mean += p;
+  mean /= double(points.size());
+  if (centroid) *centroid = mean;
+  std::vector<cv::Point2f> out(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    out[i] = cv::Point2f(float(points[i].x() - mean.x()), float(points[i].y() - mean.y()));
+  return out;
 }
 
 // A convex polygon in 3D (vertices in order).
@@ -105,17 +116,13 @@ std::vector<Vec2> ConvexHull2(std::vector<Vec2> p) {
   std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
   p.erase(std::unique(p.begin(), p.end()), p.end());
   if (p.size() < 3) return p;
-  std::vector<Vec2> hull(2 * p.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {  // lower hull
-    while (k >= 2 && Cross(hull[k - 2], hull[k - 1], p[i]) <= 0) --k;
-    hull[k++] = p[i];
-  }
-  for (std::size_t i = p.size() - 1, t = k + 1; i-- > 0;) {  // upper hull
-    while (k >= t && Cross(hull[k - 2], hull[k - 1], p[i]) <= 0) --k;
-    hull[k++] = p[i];
-  }
-  hull.resize(k - 1);
+  // OpenCV's hull (Sklansky) on float coordinates about the centroid; the hull keeps the input's doubles.
+  const std::vector<cv::Point2f> f = CentredFloatPoints(p);
+  std::vector<int> index;
+  cv::convexHull(f, index, /*clockwise=*/false, /*returnPoints=*/false);
+  std::vector<Vec2> hull;
+  hull.reserve(index.size());
+  for (int i : index) hull.push_back(p[std::size_t(i)]);
   return hull;
 }
 
@@ -145,35 +152,21 @@ std::vector<Vec2> HullCandidates(const std::vector<Vec2>& points, double bin) {
   return out;
 }
 
-Rectangle2 MinAreaRectangle(const std::vector<Vec2>& hull) {
+Rectangle2 MinAreaRectangle(const std::vector<Vec2>& points) {
   Rectangle2 best;
-  if (hull.empty()) return best;
-  if (hull.size() == 1) {
-    best.center = hull[0];
+  if (points.empty()) return best;
+  if (points.size() == 1) {
+    best.center = points[0];
     return best;
   }
-  double best_area = std::numeric_limits<double>::infinity();
-  const std::size_t n = hull.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec2 e = hull[(i + 1) % n] - hull[i];
-    if (e.norm() < 1e-12) continue;
-    const Vec2 u = e.normalized(), w(-u.y(), u.x());
-    double umin = std::numeric_limits<double>::infinity(), umax = -umin, wmin = umin, wmax = -umin;
-    for (const auto& p : hull) {
-      const double a = p.dot(u), b = p.dot(w);
-      umin = std::min(umin, a);
-      umax = std::max(umax, a);
-      wmin = std::min(wmin, b);
-      wmax = std::max(wmax, b);
-    }
-    const double area = (umax - umin) * (wmax - wmin);
-    if (area < best_area - 1e-15) {
-      best_area = area;
-      best.axis = u;
-      best.size = Vec2(umax - umin, wmax - wmin);
-      best.center = u * (umin + umax) / 2 + w * (wmin + wmax) / 2;
-    }
-  }
+  // OpenCV's rotating calipers on float coordinates about the centroid (its width runs along
+  // (cos angle, sin angle), RotatedRect's convention).
+  Vec2 mean;
+  const cv::RotatedRect r = cv::minAreaRect(CentredFloatPoints(points, &mean));
+  const double angle = double(r.angle) * M_PI / 180.0;
+  best.axis = Vec2(std::cos(angle), std::sin(angle));
+  best.size = Vec2(r.size.width, r.size.height);
+  best.center = mean + Vec2(r.center.x, r.center.y);
   // Canonical orientation: the axis within 45 degrees of +x (swap sides and turn by 90 degrees as needed).
   Vec2 axis = best.axis;
   Vec2 size = best.size;

@@ -83,10 +83,14 @@ TEST(OrientedBoxTest, HullAndMinimumAreaRectangleRecoverARotatedRectangle) {
   const auto hull = ConvexHull2(pts);
   EXPECT_EQ(hull.size(), 4u);
   const Rectangle2 rect = MinAreaRectangle(hull);
-  EXPECT_NEAR(rect.area(), 0.03, 1e-9);
-  EXPECT_TRUE(rect.center.isApprox(Eigen::Vector2d(1, 2), 1e-9));
+  // OpenCV works in float about the centroid: exact to ~1e-7 m.
+  EXPECT_NEAR(rect.area(), 0.03, 1e-7);
+  EXPECT_LT((rect.center - Eigen::Vector2d(1, 2)).norm(), 1e-6);
   EXPECT_NEAR(std::abs(rect.axis.dot(R * Eigen::Vector2d::UnitX())), 1.0, 1e-9);
-  EXPECT_NEAR(rect.size.x(), 0.3, 1e-9);
+  EXPECT_NEAR(rect.size.x(), 0.3, 1e-6);
+  // The same rectangle from all the points as from their hull.
+  const Rectangle2 direct = MinAreaRectangle(pts);
+  EXPECT_NEAR(direct.area(), rect.area(), 1e-7);
   // The bucketed prefilter's hull stays within one bin of the full hull.
   const auto candidates = HullCandidates(pts, 0.002);
   EXPECT_LT(candidates.size(), pts.size() / 4);
