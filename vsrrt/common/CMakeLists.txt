@@ -1,4 +1,5 @@
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+# OpenCV stays private: image I/O (imgcodecs) and camera undistortion (calib3d); no OpenCV type in a header.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 
 add_library(vsrrt_common
   camera.cc
@@ -10,7 +11,7 @@ target_include_directories(vsrrt_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(vsrrt_common PRIVATE VSRRT_DATA_DIR="${VSRRT_DATA_DIR}")
 target_link_libraries(vsrrt_common
   PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog yaml-cpp nlohmann_json::nlohmann_json
-  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d)
 set_target_properties(vsrrt_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 vsrrt_add_test(common_test

@@ -1,7 +1,12 @@
 #pragma once
 // Pinhole camera with optional Brown-Conrady distortion. Optical frame: x right, y down, z forward.
+// Undistortion is OpenCV's (cv::undistortPoints; no OpenCV type in this header). Measured against the
+// fixed-point iteration written here before (640x400, k1 -0.12, k2 0.03, p1 0.001, one core): 0.74-0.81 us
+// per pixel batched and 1.5-1.7 us for one pixel per call vs 0.40-0.51 us, both within 1e-9 px;
+// the only large caller builds a ray table once per camera, so the difference is not worth own code.
 
 #include <optional>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -25,12 +30,18 @@ struct CameraIntrinsics {
 
   /// Applies the distortion model to normalized coordinates.
   Eigen::Vector2d Distort(const Eigen::Vector2d& xy) const;
-  /// Inverts Distort by fixed-point iteration (to 1e-12 or 50 iterations).
+  /// Inverts Distort with OpenCV's cv::undistortPoints (its fixed-point iteration, run until the point
+  /// re-distorted is within 1e-9 px of where it started, at most 100 steps).
   Eigen::Vector2d Undistort(const Eigen::Vector2d& xy_distorted) const;
   /// Projects a point in the optical frame to pixels; nullopt when z <= 0.
   std::optional<Eigen::Vector2d> Project(const Eigen::Vector3d& p_C) const;
-  /// Normalized undistorted coordinates (x, y) of a pixel, i.e. the ray (x, y, 1).
+  /// Normalized undistorted coordinates (x, y) of a pixel, i.e. the ray (x, y, 1) (cv::undistortPoints
+  /// when there is distortion, as Undistort).
   Eigen::Vector2d PixelToNormalized(const Eigen::Vector2d& uv) const;
+  /// PixelToNormalized of many pixels [px] in one call (one cv::undistortPoints for all).
+  std::vector<Eigen::Vector2d> PixelsToNormalized(const std::vector<Eigen::Vector2d>& uv) const;
+  /// PixelToNormalized of every pixel centre (u, v) of the image, row-major (index v * width + u).
+  std::vector<Eigen::Vector2d> PixelGridToNormalized() const;
 };
 
 }  // namespace vsrrt

@@ -14,12 +14,9 @@ std::size_t CountFinite(const PointCloud& cloud) {
 }
 
 std::vector<Eigen::Vector2f> PixelRays(const CameraIntrinsics& K) {
-  std::vector<Eigen::Vector2f> rays(std::size_t(K.width) * K.height);
-  for (int v = 0; v < K.height; ++v)
-    for (int u = 0; u < K.width; ++u) {
-      const Eigen::Vector2d xy = K.PixelToNormalized({u, v});
-      rays[std::size_t(v) * K.width + u] = xy.cast<float>();
-    }
+  const std::vector<Eigen::Vector2d> xy = K.PixelGridToNormalized();
+  std::vector<Eigen::Vector2f> rays(xy.size());
+  for (std::size_t i = 0; i < xy.size(); ++i) rays[i] = xy[i].cast<float>();
   return rays;
 }
 

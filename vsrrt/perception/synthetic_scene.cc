@@ -188,9 +188,10 @@ SyntheticFrame RenderSynthetic(const SyntheticScene& scene, const SyntheticCamer
   const Vector3 floor_n_C = X_CW.linear() * Vector3::UnitZ();
   const double floor_d = scene.floor_z ? -(floor_n_C.dot(X_CW * Vector3(0, 0, *scene.floor_z))) : 0;
 
+  const std::vector<Eigen::Vector2d> rays = K.PixelGridToNormalized();
   for (int v = 0; v < K.height; ++v)
     for (int u = 0; u < K.width; ++u) {
-      const Eigen::Vector2d xy = K.PixelToNormalized({double(u), double(v)});
+      const Eigen::Vector2d& xy = rays[std::size_t(v) * K.width + u];
       const Vector3 ray(xy.x(), xy.y(), 1.0);
       const Vector3 d = ray.normalized();
       double best = kInf;

@@ -29,5 +29,29 @@ TEST(CameraTest, ProjectThenUnprojectRecoversTheRayWithDistortion) {
   EXPECT_FALSE(k.Project({0, 0, -1}));
 }
 
+// The batch forms agree with the one-pixel form, and every pixel of a distorted image re-distorts onto
+// itself (the undistortion is converged, not OpenCV's default five steps).
+TEST(CameraTest, PixelGridUndistortsEveryPixelOntoItsRay) {
+  CameraIntrinsics k;
+  k.width = 64, k.height = 40, k.fx = 40.4, k.fy = 40.4, k.cx = 32, k.cy = 20;
+  k.k1 = -0.12, k.k2 = 0.03, k.p1 = 0.001, k.p2 = -0.0005, k.k3 = 0.002;
+  const std::vector<Eigen::Vector2d> grid = k.PixelGridToNormalized();
+  ASSERT_EQ(grid.size(), 64u * 40u);
+  for (int v = 0; v < k.height; ++v)
+    for (int u = 0; u < k.width; ++u) {
+      const Eigen::Vector2d& xy = grid[std::size_t(v) * k.width + u];
+      const Eigen::Vector2d uv = *k.Project(Eigen::Vector3d(xy.x(), xy.y(), 1));
+      ASSERT_LT((uv - Eigen::Vector2d(u, v)).norm(), 1e-7) << u << ", " << v;
+      ASSERT_LT((k.PixelToNormalized(Eigen::Vector2d(u, v)) - xy).norm(), 1e-12);
+    }
+  const std::vector<Eigen::Vector2d> some = k.PixelsToNormalized({{0.5, 0.25}, {63, 39}});
+  ASSERT_EQ(some.size(), 2u);
+  EXPECT_LT((some[1] - grid.back()).norm(), 1e-12);
+  // Without distortion the pinhole's inverse, exactly.
+  CameraIntrinsics pinhole;
+  EXPECT_EQ(pinhole.PixelToNormalized({319.5 + 52.5, 239.5}), Eigen::Vector2d(0.1, 0));
+  EXPECT_TRUE(pinhole.PixelsToNormalized({}).empty());
+}
+
 }  // namespace
 }  // namespace vsrrt
