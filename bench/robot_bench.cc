@@ -9,6 +9,7 @@
 #include <benchmark/benchmark.h>
 
 #include "vsrrt/common/file_io.h"
+#include "vsrrt/common/statistics.h"
 #include "vsrrt/robot/inverse_kinematics.h"
 #include "vsrrt/robot/kinematic_chain.h"
 #include "vsrrt/robot/kinematic_error.h"
@@ -110,9 +111,8 @@ void RunIk(benchmark::State& state, bool random_seed) {
     ++calls;
     benchmark::DoNotOptimize(r.q.data());
   }
-  std::sort(micros.begin(), micros.end());
-  state.counters["median_us"] = micros[micros.size() / 2];
-  state.counters["p90_us"] = micros[micros.size() * 9 / 10];
+  state.counters["median_us"] = Median(micros);
+  state.counters["p90_us"] = Quantile(micros, 0.9);
   state.counters["success_rate"] = static_cast<double>(successes) / static_cast<double>(calls);
   state.counters["iterations"] = static_cast<double>(iterations) / static_cast<double>(calls);
 }
@@ -184,18 +184,14 @@ void BM_KinematicErrorSpread(benchmark::State& state) {
       }
     }
   }
-  const auto quantile = [](std::vector<double> v, double f) {
-    std::sort(v.begin(), v.end());
-    return v[static_cast<size_t>(f * static_cast<double>(v.size() - 1))];
-  };
   const auto fraction_in = [](const std::vector<double>& v, double lo, double hi) {
     return static_cast<double>(std::count_if(v.begin(), v.end(), [&](double x) { return x >= lo && x <= hi; })) /
            static_cast<double>(v.size());
   };
   state.counters["configs"] = static_cast<double>(qs.size());
   for (auto [name, f] : {std::pair{"p10", 0.1}, {"p25", 0.25}, {"p50", 0.5}, {"p75", 0.75}, {"p90", 0.9}}) {
-    state.counters[std::string("cm_") + name] = quantile(cm, f);
-    state.counters[std::string("deg_") + name] = quantile(deg, f);
+    state.counters[std::string("cm_") + name] = Quantile(cm, f);
+    state.counters[std::string("deg_") + name] = Quantile(deg, f);
   }
   state.counters["cm_in_1_3"] = fraction_in(cm, 1, 3);
   state.counters["deg_in_1_3"] = fraction_in(deg, 1, 3);

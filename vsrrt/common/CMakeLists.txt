@@ -6,6 +6,8 @@ add_library(vsrrt_common
   geometry.cc
   file_io.cc
   image.cc
+  seed_list.cc
+  statistics.cc
 )
 target_include_directories(vsrrt_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(vsrrt_common PRIVATE VSRRT_DATA_DIR="${VSRRT_DATA_DIR}")
@@ -15,7 +17,8 @@ target_link_libraries(vsrrt_common
 set_target_properties(vsrrt_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 vsrrt_add_test(common_test
-  SOURCES test/camera_test.cc test/geometry_test.cc test/file_io_test.cc test/image_test.cc
+  SOURCES test/camera_test.cc test/geometry_test.cc test/file_io_test.cc test/image_test.cc test/seed_list_test.cc
+          test/statistics_test.cc
   LIBS vsrrt_common)
 
 # SVG line charts (svg_plot.h): for the run report and the docs figures.

@@ -14,6 +14,7 @@
 
 #include "vsrrt/common/error.h"
 #include "vsrrt/common/file_io.h"
+#include "vsrrt/common/statistics.h"
 
 namespace vsrrt {
 namespace {
@@ -25,17 +26,6 @@ std::string Trim(const std::string& s) {
   while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
   while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
   return s.substr(b, e - b);
-}
-
-// A non-negative decimal integer, the whole of `text`.
-std::uint64_t ParseSeed(const std::string& text, const std::string& list, const std::string& item) {
-  const std::string t = Trim(text);
-  if (t.empty() || !std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; }))
-    Throw("seed list '{}': '{}' is not a non-negative integer or a range A-B", list, item);
-  errno = 0;
-  const unsigned long long value = std::strtoull(t.c_str(), nullptr, 10);
-  if (errno == ERANGE) Throw("seed list '{}': '{}' is too large for a seed", list, item);
-  return static_cast<std::uint64_t>(value);
 }
 
 // ---- run.json fields ----
@@ -134,38 +124,6 @@ const Quantity kQuantities[] = {
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------------
-std::vector<std::uint64_t> ParseSeedList(const std::string& text, std::size_t max_seeds) {
-  if (Trim(text).empty()) Throw("seed list is empty: give seeds like '0-99' or '0,3,7-9'");
-  std::vector<std::uint64_t> seeds;
-  std::set<std::uint64_t> seen;
-  std::stringstream ss(text);
-  std::string raw;
-  // getline drops a trailing empty item; catch "0,1," explicitly.
-  if (Trim(text).back() == ',') Throw("seed list '{}': empty item after the last ','", text);
-  while (std::getline(ss, raw, ',')) {
-    const std::string item = Trim(raw);
-    if (item.empty()) Throw("seed list '{}': empty item between commas", text);
-    std::uint64_t first, last;
-    const std::size_t dash = item.find('-');
-    if (dash == std::string::npos) {
-      first = last = ParseSeed(item, text, item);
-    } else {
-      if (dash == 0) Throw("seed list '{}': '{}' is not a non-negative integer or a range A-B", text, item);
-      first = ParseSeed(item.substr(0, dash), text, item);
-      last = ParseSeed(item.substr(dash + 1), text, item);
-      if (last < first) Throw("seed list '{}': range '{}' ends below its start", text, item);
-    }
-    if (last - first >= max_seeds || seeds.size() + (last - first + 1) > max_seeds)
-      Throw("seed list '{}' has more than {} seeds", text, max_seeds);
-    for (std::uint64_t s = first;; ++s) {
-      if (!seen.insert(s).second) Throw("seed list '{}': seed {} is given twice", text, s);
-      seeds.push_back(s);
-      if (s == last) break;
-    }
-  }
-  return seeds;
-}
-
 std::string RunOutcome::stage() const {
   const std::size_t colon = status.find(':');
   return Trim(colon == std::string::npos ? status : status.substr(0, colon));
@@ -244,11 +202,7 @@ SuccessCriteria SuccessCriteria::FromYaml(const YAML::Node& node, const std::str
   c.max_total_collisions = ReadFieldOr(node, "max_total_collisions", context, c.max_total_collisions);
   c.max_median_final_position_error_mm =
       ReadFieldOr(node, "max_median_final_position_error_mm", context, c.max_median_final_position_error_mm);
-  try {
-    c.Validate();
-  } catch (const Error& e) {
-    Throw("{}: {}", context, e.what());
-  }
+  WithErrorContext(context, [&] { c.Validate(); });
   return c;
 }
 
@@ -299,16 +253,6 @@ RunVerdict JudgeRun(const RunOutcome& run, const SuccessCriteria& c) {
 }
 
 // ---------------------------------------------------------------------------------------------------
-double Quantile(std::vector<double> values, double q) {
-  if (values.empty()) Throw("Quantile of an empty set");
-  if (!(q >= 0 && q <= 1)) Throw("Quantile: q = {} is outside [0, 1]", q);
-  std::sort(values.begin(), values.end());
-  const double position = q * static_cast<double>(values.size() - 1);
-  const std::size_t lo = static_cast<std::size_t>(std::floor(position));
-  const std::size_t hi = std::min(lo + 1, values.size() - 1);
-  return values[lo] + (position - static_cast<double>(lo)) * (values[hi] - values[lo]);
-}
-
 Distribution Distribution::Of(std::vector<double> values) {
   values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return std::isnan(v); }), values.end());
   Distribution d;

@@ -12,13 +12,10 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
-namespace vsrrt {
+#include "vsrrt/common/seed_list.h"   // ParseSeedList, for the batch's --seeds
+#include "vsrrt/common/statistics.h"  // Quantile, the percentiles of Distribution
 
-/// Parses a seed list: comma-separated seeds and inclusive ranges, e.g. "0-99" or "0,3,7-9" (spaces
-/// around items are allowed). Seeds keep the order given.
-/// @throws vsrrt::Error naming the list and the offending item: empty list or item, not a non-negative
-///   integer, a range whose end is below its start, a seed given twice, more than `max_seeds` seeds.
-std::vector<std::uint64_t> ParseSeedList(const std::string& text, std::size_t max_seeds = 100000);
+namespace vsrrt {
 
 /// What one run left behind: its run.json (when there is one) or how its process ended.
 struct RunOutcome {
@@ -89,8 +86,8 @@ struct RunVerdict {
 /// Judges one run. @pre criteria are valid.
 RunVerdict JudgeRun(const RunOutcome& run, const SuccessCriteria& criteria);
 
-/// Percentiles of a quantity over the runs that report it (linear interpolation between order
-/// statistics, as numpy's default: the q-quantile of sorted x_0..x_{n-1} is at index q (n - 1)).
+/// Percentiles of a quantity over the runs that report it (Quantile of vsrrt/common/statistics.h: linear
+/// interpolation between order statistics, as numpy's default).
 struct Distribution {
   int count = 0;      ///< Runs that reported the quantity; the percentiles are NaN when 0.
   double p10 = 0, p50 = 0, p90 = 0, max = 0;
@@ -100,10 +97,6 @@ struct Distribution {
   /// {"count", "p10", "p50", "p90", "max"}; NaN as null.
   nlohmann::json ToJson() const;
 };
-
-/// The q-quantile of `values` in [0, 1] by linear interpolation (see Distribution).
-/// @throws vsrrt::Error when `values` is empty or q is outside [0, 1].
-double Quantile(std::vector<double> values, double q);
 
 /// One batch target and whether it was met.
 struct BatchTarget {

@@ -22,38 +22,6 @@ namespace {
     }                                                                                       \
   } while (0)
 
-// ---- seed lists ----
-TEST(ParseSeedListTest, RangesAndSingleSeedsInTheOrderGiven) {
-  const auto all = ParseSeedList("0-99");
-  ASSERT_EQ(all.size(), 100u);
-  for (std::uint64_t i = 0; i < 100; ++i) EXPECT_EQ(all[i], i);
-  EXPECT_EQ(ParseSeedList("0,3,7-9"), (std::vector<std::uint64_t>{0, 3, 7, 8, 9}));
-  EXPECT_EQ(ParseSeedList(" 12 , 4-4, 2 "), (std::vector<std::uint64_t>{12, 4, 2}));
-  EXPECT_EQ(ParseSeedList("18446744073709551615"), (std::vector<std::uint64_t>{18446744073709551615ull}));
-}
-
-TEST(ParseSeedListTest, BadListsAreNamedWithTheOffendingItem) {
-  EXPECT_THROW_WITH(ParseSeedList(""), "empty");
-  EXPECT_THROW_WITH(ParseSeedList("  "), "empty");
-  EXPECT_THROW_WITH(ParseSeedList("a"), "'a' is not a non-negative integer");
-  EXPECT_THROW_WITH(ParseSeedList("0,x-3"), "'x-3'");
-  EXPECT_THROW_WITH(ParseSeedList("-3"), "'-3'");
-  EXPECT_THROW_WITH(ParseSeedList("1-"), "'1-'");
-  EXPECT_THROW_WITH(ParseSeedList("1-2-3"), "'1-2-3'");
-  EXPECT_THROW_WITH(ParseSeedList("1.5"), "'1.5'");
-  EXPECT_THROW_WITH(ParseSeedList("9-7"), "range '9-7' ends below its start");
-  EXPECT_THROW_WITH(ParseSeedList("1,1"), "seed 1 is given twice");
-  EXPECT_THROW_WITH(ParseSeedList("0-5,3"), "seed 3 is given twice");
-  EXPECT_THROW_WITH(ParseSeedList("1,"), "empty item");
-  EXPECT_THROW_WITH(ParseSeedList(",1"), "empty item");
-  EXPECT_THROW_WITH(ParseSeedList("1,,2"), "empty item");
-  EXPECT_THROW_WITH(ParseSeedList("99999999999999999999999"), "too large");
-  EXPECT_THROW_WITH(ParseSeedList("0-10", 10), "more than 10 seeds");
-  EXPECT_THROW_WITH(ParseSeedList("0-5,6-11", 10), "more than 10 seeds");
-  EXPECT_THROW_WITH(ParseSeedList("0-18446744073709551615"), "more than 100000 seeds");
-  EXPECT_EQ(ParseSeedList("0-9", 10).size(), 10u);
-}
-
 // ---- run records ----
 TEST(RunOutcomeTest, ReadsEveryFieldAndNullsAsAbsent) {
   const nlohmann::json record = {
@@ -127,16 +95,7 @@ TEST(RunOutcomeTest, LoadsAFileAndNamesItWhenBroken) {
 
 // ---- percentiles ----
 TEST(DistributionTest, LinearInterpolationBetweenOrderStatistics) {
-  // Sorted 1 2 3 4 5 10: q (n - 1) = 0.5, 2.5, 4.5.
-  EXPECT_DOUBLE_EQ(Quantile({10, 1, 4, 2, 5, 3}, 0.1), 1.5);
-  EXPECT_DOUBLE_EQ(Quantile({10, 1, 4, 2, 5, 3}, 0.5), 3.5);
-  EXPECT_DOUBLE_EQ(Quantile({10, 1, 4, 2, 5, 3}, 0.9), 7.5);
-  EXPECT_DOUBLE_EQ(Quantile({10, 1, 4, 2, 5, 3}, 0.0), 1);
-  EXPECT_DOUBLE_EQ(Quantile({10, 1, 4, 2, 5, 3}, 1.0), 10);
-  EXPECT_DOUBLE_EQ(Quantile({7}, 0.9), 7);
-  EXPECT_THROW(Quantile({}, 0.5), Error);
-  EXPECT_THROW(Quantile({1}, 1.5), Error);
-
+  // Quantile itself: vsrrt/common/test/statistics_test.cc. NaN runs are skipped here.
   const Distribution d = Distribution::Of({3, NAN, 1, 2});
   EXPECT_EQ(d.count, 3);
   EXPECT_DOUBLE_EQ(d.p10, 1.2);
