@@ -43,6 +43,8 @@
 #include "vsrrt/common/error.h"
 #include "vsrrt/common/file_io.h"
 #include "vsrrt/common/image.h"
+#include "vsrrt/common/seed_list.h"
+#include "vsrrt/common/statistics.h"
 #include "vsrrt/pipeline/robot_pixels.h"
 #include "vsrrt/pipeline/servo_figures.h"
 #include "vsrrt/pipeline/servo_simulation.h"
@@ -125,23 +127,13 @@ std::vector<std::string> Split(const std::string& s, char sep) {
   return out;
 }
 
-// "0-9" or "0,3,5" or "7".
-std::vector<std::uint64_t> ParseSeeds(const std::string& s) {
-  std::vector<std::uint64_t> seeds;
-  for (const std::string& part : Split(s, ',')) {
-    const auto dash = part.find('-');
-    if (dash == std::string::npos) {
-      const int seed = ParseInt("--seeds", part);
-      if (seed < 0) throw BadArgument(fmt::format("--seeds: {} is negative", seed));
-      seeds.push_back(std::uint64_t(seed));
-      continue;
-    }
-    const int a = ParseInt("--seeds", part.substr(0, dash)), b = ParseInt("--seeds", part.substr(dash + 1));
-    if (a < 0 || b < a) throw BadArgument(fmt::format("--seeds: bad range '{}'", part));
-    for (int i = a; i <= b; ++i) seeds.push_back(std::uint64_t(i));
+// "0-9" or "0,3,5" or "7" (ParseSeedList: duplicates and bad items are rejected, the flag named).
+std::vector<std::uint64_t> ParseSeeds(const std::string& flag, const std::string& s) {
+  try {
+    return ParseSeedList(s);
+  } catch (const Error& e) {
+    throw BadArgument(fmt::format("{}: {}", flag, e.what()));
   }
-  if (seeds.empty()) throw BadArgument(fmt::format("--seeds: no seed in '{}'", s));
-  return seeds;
 }
 
 // ---- settings ------------------------------------------------------------------------------------
@@ -213,13 +205,8 @@ Scene MakeScene(std::uint64_t seed, double kinematic_scale) {
 
 // ---- statistics ----------------------------------------------------------------------------------
 
-double Median(std::vector<double> v) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+// Medians skip what did not run (NaN, inf): FiniteMedian, one definition with the batch summary.
+double Median(std::vector<double> v) { return FiniteMedian(std::move(v)); }
 
 double Max(const std::vector<double>& v) {
   double m = NAN;
@@ -358,10 +345,125 @@ bool Passing(const RunRow& r) {
   return r.status == "converged" && r.final_mm <= 2.0 && r.final_deg <= 0.5;
 }
 
+// Runs one setting over the seeds, printing progress; writes DIR/summary.csv and DIR/history.csv and
+// appends a row per seed to `per_seed`.
+std::vector<RunRow> RunSettingOverSeeds(const Setting& setting, const std::vector<std::uint64_t>& seeds,
+                                        const std::string& dir, std::vector<std::string>& per_seed) {
+  MakeDirectories(dir);
+  std::vector<RunRow> rows;
+  std::string csv = "seed,status,iterations,start_mm,start_deg,final_mm,final_deg,first_matches,first_inliers,"
+                    "first_normalized_error_px2,min_inliers\n";
+  std::string hist = "seed,iteration,status,matches,inliers,mean_error_px,normalized_error_px2,sum_sq_error_px2,"
+                     "position_error_mm,orientation_error_deg\n";
+  for (std::uint64_t seed : seeds) {
+    const auto t0 = std::chrono::steady_clock::now();
+    RunRow row = RunOne(setting, seed);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::fprintf(stderr, "%s seed %llu: %s, %d iterations, %.2f mm -> %.3f mm (%.1f s)\n", setting.label.c_str(),
+                 static_cast<unsigned long long>(seed), row.status.c_str(), row.iterations, row.start_mm,
+                 row.final_mm, s);
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", seed, row.ran ? row.status : "error", row.iterations,
+                       row.start_mm, row.start_deg, row.final_mm, row.final_deg, row.first_matches,
+                       row.first_inliers, row.first_normalized, row.min_inliers);
+    for (const auto& h : row.history)
+      hist += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", seed, h.iteration, to_string(h.status), h.matches,
+                          h.inliers, h.mean_error_px, h.normalized_error, h.normalized_error * h.inliers,
+                          h.position_error_mm, h.orientation_error_deg);
+    per_seed.push_back(fmt::format("| {} | {} | {} | {} | {} / {} | {} / {} | {} / {} |", setting.label, seed,
+                                   row.status, row.iterations, Num(row.start_mm), Num(row.start_deg),
+                                   Num(row.final_mm, 3), Num(row.final_deg, 3), row.first_matches,
+                                   row.first_inliers));
+    rows.push_back(std::move(row));
+  }
+  WriteFileAtomic(dir + "/summary.csv", csv);
+  WriteFileAtomic(dir + "/history.csv", hist);
+  return rows;
+}
+
+// The setting's row of the markdown table and its summary.json entry.
+std::pair<std::string, nlohmann::json> SummarizeSetting(const Setting& setting, const std::vector<RunRow>& rows) {
+  int converged = 0, passing = 0;
+  std::vector<double> iters, start_mm, start_deg, final_mm, final_deg, m0, i0, min_inl;
+  std::map<std::string, int> others;
+  for (const RunRow& r : rows) {
+    if (r.status == "converged") {
+      ++converged;
+      iters.push_back(r.iterations);
+    } else {
+      ++others[r.ran ? r.status : "error"];
+    }
+    passing += Passing(r);
+    start_mm.push_back(r.start_mm);
+    start_deg.push_back(r.start_deg);
+    final_mm.push_back(r.final_mm);
+    final_deg.push_back(r.final_deg);
+    if (r.ran) {
+      m0.push_back(r.first_matches);
+      i0.push_back(r.first_inliers);
+      min_inl.push_back(r.min_inliers);
+    }
+  }
+  std::string not_converged;
+  for (const auto& [status, n] : others) not_converged += fmt::format("{}{} {}", not_converged.empty() ? "" : ", ", n, status);
+  const int n = int(rows.size());
+  const std::string iteration_cell =
+      iters.empty() ? std::string("-")
+                    : fmt::format("{} ({}-{})", Num(Median(iters), 1), Num(Min(iters), 0), Num(Max(iters), 0));
+  std::string row = fmt::format("| {} | {} / {} | {} / {} | {} | {} / {} | {} / {} | {} / {} | {} / {} | {} | {} |",
+                                setting.label, converged, n, passing, n, iteration_cell, Num(Median(start_mm), 1),
+                                Num(Median(start_deg), 2), Num(Median(final_mm), 2), Num(Max(final_mm), 2),
+                                Num(Median(final_deg), 3), Num(Max(final_deg), 3), Num(Median(m0), 0),
+                                Num(Median(i0), 0), Num(Median(min_inl), 0), not_converged.empty() ? "-" : not_converged);
+  nlohmann::json js = {{"spec", setting.spec},
+                       {"kinematic_scale", setting.kinematic_scale},
+                       {"params", setting.params.ToJson()},
+                       {"runs", n},
+                       {"converged", converged},
+                       {"passing", passing},
+                       {"median_iterations_converged", Median(iters)},
+                       {"median_start_mm", Median(start_mm)},
+                       {"median_final_mm", Median(final_mm)},
+                       {"max_final_mm", Max(final_mm)},
+                       {"median_final_deg", Median(final_deg)},
+                       {"max_final_deg", Max(final_deg)},
+                       {"not_converged", others}};
+  return {std::move(row), std::move(js)};
+}
+
+// DIR/normalized_error.svg: one curve per seed.
+void WriteSeedCurves(const std::string& dir, const std::string& label, const std::vector<RunRow>& rows) {
+  std::vector<Curve> curves;
+  for (const RunRow& r : rows) {
+    Curve c;
+    c.label = fmt::format("seed {}", r.seed);
+    for (const auto& h : r.history)
+      if (h.inliers > 0) {
+        c.x.push_back(h.iteration);
+        c.y.push_back(h.normalized_error);
+      }
+    if (!c.x.empty()) curves.push_back(std::move(c));
+  }
+  WritePlot(dir + "/normalized_error.svg", curves, fmt::format("{}: normalized error per seed", label), "iteration",
+            "sum of squared errors / inliers [px^2]", true);
+}
+
+// The median curves into OUT/PREFIXnormalized_error.svg and OUT/PREFIXmean_error_px.svg (with the
+// convergence threshold); returns whether the first was written.
+bool WriteMedianPlots(const std::string& out, const std::string& prefix, const std::vector<Curve>& norm,
+                      const std::vector<Curve>& mean, std::size_t num_seeds, double threshold_px) {
+  const bool plotted = WritePlot(out + "/" + prefix + "normalized_error.svg", norm,
+                                 fmt::format("Normalized error, median over {} seeds", num_seeds), "iteration",
+                                 "sum of squared errors / inliers [px^2]", true);
+  WritePlot(out + "/" + prefix + "mean_error_px.svg", mean,
+            fmt::format("Mean image error, median over {} seeds", num_seeds), "iteration", "mean error [px]", true,
+            {{threshold_px, "convergence threshold"}});
+  return plotted;
+}
+
 int RunServoExperiment(const Args& args) {
   const std::string out = args.Get("out", "");
   if (out.empty()) throw BadArgument("servo: --out=DIR is required");
-  const auto seeds = ParseSeeds(args.Get("seeds", "0-9"));
+  const auto seeds = ParseSeeds("--seeds", args.Get("seeds", "0-9"));
   std::vector<Setting> settings;
   for (const std::string& spec : args.All("setting")) settings.push_back(ParseSetting(spec));
   if (settings.empty()) throw BadArgument("servo: give at least one --setting=LABEL:key=value,...");
@@ -380,98 +482,12 @@ int RunServoExperiment(const Args& args) {
   int failures = 0;
   for (const Setting& setting : settings) {
     const std::string dir = out + "/" + setting.label;
-    MakeDirectories(dir);
-    std::vector<RunRow> rows;
-    std::string csv = "seed,status,iterations,start_mm,start_deg,final_mm,final_deg,first_matches,first_inliers,"
-                      "first_normalized_error_px2,min_inliers\n";
-    std::string hist = "seed,iteration,status,matches,inliers,mean_error_px,normalized_error_px2,sum_sq_error_px2,"
-                       "position_error_mm,orientation_error_deg\n";
-    for (std::uint64_t seed : seeds) {
-      const auto t0 = std::chrono::steady_clock::now();
-      RunRow row = RunOne(setting, seed);
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::fprintf(stderr, "%s seed %llu: %s, %d iterations, %.2f mm -> %.3f mm (%.1f s)\n", setting.label.c_str(),
-                   static_cast<unsigned long long>(seed), row.status.c_str(), row.iterations, row.start_mm,
-                   row.final_mm, s);
-      if (!row.ran) ++failures;
-      csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", seed, row.ran ? row.status : "error", row.iterations,
-                         row.start_mm, row.start_deg, row.final_mm, row.final_deg, row.first_matches,
-                         row.first_inliers, row.first_normalized, row.min_inliers);
-      for (const auto& h : row.history)
-        hist += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", seed, h.iteration, to_string(h.status), h.matches,
-                            h.inliers, h.mean_error_px, h.normalized_error, h.normalized_error * h.inliers,
-                            h.position_error_mm, h.orientation_error_deg);
-      per_seed.push_back(fmt::format("| {} | {} | {} | {} | {} / {} | {} / {} | {} / {} |", setting.label, seed,
-                                     row.status, row.iterations, Num(row.start_mm), Num(row.start_deg),
-                                     Num(row.final_mm, 3), Num(row.final_deg, 3), row.first_matches,
-                                     row.first_inliers));
-      rows.push_back(std::move(row));
-    }
-    WriteFileAtomic(dir + "/summary.csv", csv);
-    WriteFileAtomic(dir + "/history.csv", hist);
-
-    // The row of the table.
-    int converged = 0, passing = 0;
-    std::vector<double> iters, start_mm, start_deg, final_mm, final_deg, m0, i0, min_inl;
-    std::map<std::string, int> others;
-    for (const RunRow& r : rows) {
-      if (r.status == "converged") {
-        ++converged;
-        iters.push_back(r.iterations);
-      } else {
-        ++others[r.ran ? r.status : "error"];
-      }
-      passing += Passing(r);
-      start_mm.push_back(r.start_mm);
-      start_deg.push_back(r.start_deg);
-      final_mm.push_back(r.final_mm);
-      final_deg.push_back(r.final_deg);
-      if (r.ran) {
-        m0.push_back(r.first_matches);
-        i0.push_back(r.first_inliers);
-        min_inl.push_back(r.min_inliers);
-      }
-    }
-    std::string not_converged;
-    for (const auto& [status, n] : others) not_converged += fmt::format("{}{} {}", not_converged.empty() ? "" : ", ", n, status);
-    const int n = int(rows.size());
-    const std::string iteration_cell =
-        iters.empty() ? std::string("-")
-                      : fmt::format("{} ({}-{})", Num(Median(iters), 1), Num(Min(iters), 0), Num(Max(iters), 0));
-    table.push_back(fmt::format("| {} | {} / {} | {} / {} | {} | {} / {} | {} / {} | {} / {} | {} / {} | {} | {} |",
-                                setting.label, converged, n, passing, n, iteration_cell, Num(Median(start_mm), 1), Num(Median(start_deg), 2),
-                                Num(Median(final_mm), 2), Num(Max(final_mm), 2), Num(Median(final_deg), 3),
-                                Num(Max(final_deg), 3), Num(Median(m0), 0), Num(Median(i0), 0), Num(Median(min_inl), 0),
-                                not_converged.empty() ? "-" : not_converged));
-    nlohmann::json js = {{"spec", setting.spec},
-                         {"kinematic_scale", setting.kinematic_scale},
-                         {"params", setting.params.ToJson()},
-                         {"runs", n},
-                         {"converged", converged},
-                         {"passing", passing},
-                         {"median_iterations_converged", Median(iters)},
-                         {"median_start_mm", Median(start_mm)},
-                         {"median_final_mm", Median(final_mm)},
-                         {"max_final_mm", Max(final_mm)},
-                         {"median_final_deg", Median(final_deg)},
-                         {"max_final_deg", Max(final_deg)},
-                         {"not_converged", others}};
-    summary[setting.label] = js;
-
-    // One curve per seed.
-    std::vector<Curve> curves;
-    for (const RunRow& r : rows) {
-      Curve c;
-      c.label = fmt::format("seed {}", r.seed);
-      for (const auto& h : r.history)
-        if (h.inliers > 0) {
-          c.x.push_back(h.iteration);
-          c.y.push_back(h.normalized_error);
-        }
-      if (!c.x.empty()) curves.push_back(std::move(c));
-    }
-    WritePlot(dir + "/normalized_error.svg", curves, fmt::format("{}: normalized error per seed", setting.label),
-              "iteration", "sum of squared errors / inliers [px^2]", true);
+    std::vector<RunRow> rows = RunSettingOverSeeds(setting, seeds, dir, per_seed);
+    failures += int(std::count_if(rows.begin(), rows.end(), [](const RunRow& r) { return !r.ran; }));
+    auto [row, js] = SummarizeSetting(setting, rows);
+    table.push_back(std::move(row));
+    summary[setting.label] = std::move(js);
+    WriteSeedCurves(dir, setting.label, rows);
     all.push_back(std::move(rows));
   }
   WriteJson(out + "/summary.json", summary);
@@ -481,11 +497,8 @@ int RunServoExperiment(const Args& args) {
     norm.push_back(MedianCurve(settings[i].label, all[i], true));
     mean.push_back(MedianCurve(settings[i].label, all[i], false));
   }
-  const bool plotted = WritePlot(out + "/median_normalized_error.svg", norm,
-                                 fmt::format("Normalized error, median over {} seeds", seeds.size()), "iteration",
-                                 "sum of squared errors / inliers [px^2]", true);
-  WritePlot(out + "/median_mean_error_px.svg", mean, fmt::format("Mean image error, median over {} seeds", seeds.size()),
-            "iteration", "mean error [px]", true, {{settings.front().params.servo.convergence_threshold_px, "convergence threshold"}});
+  const double threshold_px = settings.front().params.servo.convergence_threshold_px;
+  const bool plotted = WriteMedianPlots(out, "median_", norm, mean, seeds.size(), threshold_px);
   // --plot=NAME:LABEL,LABEL,...: the median curves of a subset of the settings, DIR/NAME_normalized_error.svg
   // and DIR/NAME_mean_error_px.svg.
   for (const std::string& spec : args.All("plot")) {
@@ -501,12 +514,7 @@ int RunServoExperiment(const Args& args) {
       n2.push_back(norm[i]);
       m2.push_back(mean[i]);
     }
-    WritePlot(out + "/" + name + "_normalized_error.svg", n2,
-              fmt::format("Normalized error, median over {} seeds", seeds.size()), "iteration",
-              "sum of squared errors / inliers [px^2]", true);
-    WritePlot(out + "/" + name + "_mean_error_px.svg", m2,
-              fmt::format("Mean image error, median over {} seeds", seeds.size()), "iteration", "mean error [px]", true,
-              {{settings.front().params.servo.convergence_threshold_px, "convergence threshold"}});
+    WriteMedianPlots(out, name + "_", n2, m2, seeds.size(), threshold_px);
   }
   if (!plotted) std::fprintf(stderr, "no vsrrt/common/svg_plot.h yet: wrote the CSV data, no SVG plots\n");
 
@@ -551,7 +559,7 @@ double MatchError(const Keypoint& live, const Keypoint& ref, const CameraIntrins
 int RunFig8(const Args& args) {
   const std::string out = args.Get("out", "");
   if (out.empty()) throw BadArgument("fig8: --out=DIR is required");
-  const auto seeds = ParseSeeds(args.Get("seeds", "0-9"));
+  const auto seeds = ParseSeeds("--seeds", args.Get("seeds", "0-9"));
   std::vector<double> ratios;
   for (const std::string& r : Split(args.Get("ratios", "1,0.9,0.8,0.7,0.6,0.5,0.4,0.3"), ',')) {
     ratios.push_back(ParseDouble("--ratios", r));
@@ -718,7 +726,7 @@ ImageU8 Downscale(const ImageU8& in, int f) {
 int RunFrames(const Args& args) {
   const std::string out = args.Get("out", "");
   if (out.empty()) throw BadArgument("frames: --out=DIR is required");
-  const auto seeds = ParseSeeds(args.Get("seed", "0"));
+  const auto seeds = ParseSeeds("--seed", args.Get("seed", "0"));
   const Setting setting = ParseSetting(args.Get("setting", "default"));
   const int scale = ParseInt("--scale", args.Get("scale", "2"));
   if (scale < 1 || scale > 8) throw BadArgument("frames: --scale must be in 1..8");

@@ -45,11 +45,9 @@ int RunServo(const ServoOptions& o, const CLI::App& sub) {
   if (given("--gain")) servo.gain = o.gain;
   if (given("--interaction")) servo.interaction = ParseInteractionMatrixType(o.interaction);
   if (given("--no-mask")) params.mask_robot = !o.no_mask;
-  try {
+  WithErrorContext("invalid parameter", [&] {
     params.Validate();
-  } catch (const Error& e) {
-    Throw("invalid parameter: {}", e.what());
-  }
+  });
   const Scene scene = ResolveScene(o.scene);
 
   // The run, then every output in memory, then the files.

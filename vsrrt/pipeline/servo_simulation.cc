@@ -302,12 +302,7 @@ void ServoClosedLoop(Simulator& sim, const ServoSimulationParams& params, ServoS
 
 ServoSimulationResult RunServoInSimulation(Simulator& sim, const ServoSimulationParams& params) {
   params.Validate();
-  GoalSolutions goal;
-  try {
-    goal = SolveGoalInBothModels(sim);
-  } catch (const Error& e) {
-    Throw("servo: {}", e.what());
-  }
+  const GoalSolutions goal = WithErrorContext("servo", [&] { return SolveGoalInBothModels(sim); });
   ServoSimulationResult result;
   TakeReferenceAtGoal(sim, goal.q_true, params, &result);
   // Open loop: the nominal solution on the true robot (placed there: no path planning in this run).

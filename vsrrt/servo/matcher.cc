@@ -141,11 +141,7 @@ MatchParams MatchParams::FromYaml(const YAML::Node& node, const std::string& con
   p.ransac_reprojection_px = ReadFieldOr<double>(node, "ransac_reprojection_px", context, p.ransac_reprojection_px);
   p.use_laplacian_sign = ReadFieldOr<bool>(node, "use_laplacian_sign", context, p.use_laplacian_sign);
   p.min_matches = ReadFieldOr<int>(node, "min_matches", context, p.min_matches);
-  try {
-    p.Validate();
-  } catch (const Error& e) {
-    throw Error(context + ": " + e.what());
-  }
+  WithErrorContext(context, [&] { p.Validate(); });
   return p;
 }
 
