@@ -1,15 +1,21 @@
-// Perception speed: this stage as shipped vs. the straightforward PCL pipeline (crop, VoxelGrid 5 mm,
-// SACSegmentation, EuclideanClusterExtraction with a k-d tree), on the same 640x480 organized frames
-// in the same run:
-//   - "mug": PCL's table_scene_mug_stereo_textured.pcd (real stereo, camera frame),
-//   - "tabletop": a synthetic depth frame of the default scene (scenes/tabletop.yaml: table, five
-//     objects, Baxter at its neutral pose, pedestal camera, Kinect-like noise), segmented from the
-//     depth image with the self-filter; "TabletopArmsOverTable": the same with both arms over the table.
-//   - "SimulatedFrame": the simulator's own render of the default scene (MuJoCo, pedestal camera of
-//     scenes/tabletop.yaml), arms neutral, and "SimulatedFrameArmOverTable" with the left arm at the
-//     nominal IK of the goal (in view, over the table), scored against the simulator's truth.
-// Accuracy of both on the tabletop frame is reported as counters (objects matched at IoU >= 0.5,
-// mean IoU, object points covered), so "faster" is checked at "same accuracy".
+// Perception speed: this stage as shipped vs. PCL's pipelines as a PCL user would build them, with
+// matched parameters (crop, plane threshold and constraint, cluster tolerance, minimum / maximum size,
+// box fitting), on the same 640x480 organized frames in the same run:
+//   PclVoxel:      CropBox, VoxelGrid 5 mm, SACSegmentation, EuclideanClusterExtraction (k-d tree);
+//   PclMultiPlane: CropBox (organized), IntegralImageNormalEstimation, OrganizedMultiPlaneSegmentation,
+//                  OrganizedConnectedComponentSegmentation + EuclideanClusterComparator;
+//   PclSacSample:  the same with the plane from SACSegmentation on a RandomSample (no normals).
+// Frames:
+//   - "Tabletop": a synthetic depth frame of the default scene (scenes/tabletop.yaml: table, five objects,
+//     Baxter at its neutral pose, pedestal camera, Kinect-like noise); ours from the depth image with the
+//     self-filter; "TabletopArmsOverTable" (ours only: the baselines have no self-filter).
+//   - "SimulatedFrame": the simulator's own render of the default scene (MuJoCo, pedestal camera), arms
+//     neutral ("SimulatedFrameArmOverTable": ours only), scored against the simulator's truth.
+//   - "Mosd/N": the five labelled mOSD Kinect scenes (camera preset), scored against their labels.
+//   - "Mug": PCL's table_scene_mug_stereo_textured.pcd (real stereo, camera frame; no labels).
+// Every benchmark reports the same accuracy counters (ScoreSegmentation against the frame's truth), so
+// "faster" is read at "same accuracy". The baselines get the cloud converted once, outside the timing
+// (the organized ones in the camera frame, as a depth camera gives it, with the camera pose).
 // Run pinned to one core: scripts/run-benchmarks.sh, or taskset -c 0 build/bench/perception_bench.
 #include <cstdlib>
 #include <filesystem>
@@ -22,6 +28,7 @@
 #include "vsrrt/common/error.h"
 #include "vsrrt/common/file_io.h"
 #include "vsrrt/perception/pcd_io.h"
+#include "vsrrt/perception/pcl_organized_pipeline.h"
 #include "vsrrt/perception/pcl_reference.h"
 #include "vsrrt/perception/segmentation_metrics.h"
 #include "vsrrt/perception/segmenter.h"
@@ -40,6 +47,7 @@ std::string SharedDataDir() {
   return DataDir() + "/../shared/data";
 }
 const std::string kMugPath = SharedDataDir() + "/pcl/table_scene_mug_stereo_textured.pcd";
+const int kMosdScenes[] = {0, 17, 25, 33, 40};
 
 // The synthetic tabletop frame, built once.
 struct Tabletop {
@@ -90,19 +98,39 @@ const Tabletop& GetReaching() {
   return t;
 }
 
-const PointCloud* GetMug() {
-  static const std::optional<PointCloud> mug =
-      std::filesystem::exists(kMugPath) ? std::optional<PointCloud>(LoadPcd(kMugPath)) : std::nullopt;
-  return mug ? &*mug : nullptr;
+// A recorded cloud, loaded once; nullptr when the shared data is missing.
+const PointCloud* GetRecorded(const std::string& path) {
+  static std::map<std::string, std::optional<PointCloud>> clouds;
+  auto it = clouds.find(path);
+  if (it == clouds.end())
+    it = clouds.emplace(path, std::filesystem::exists(path) ? std::optional<PointCloud>(LoadPcd(path)) : std::nullopt).first;
+  return it->second ? &*it->second : nullptr;
 }
 
-PclBaselineParams BaselineFor(const SegmentationParams& p) {
-  PclBaselineParams b;
-  b.crop = p.crop;
-  b.plane = p.plane;
-  b.tolerance = p.cluster.tolerance;
-  b.box = p.box;
-  return b;
+std::string MosdPath(int scene) { return fmt::format("{}/mosd/learn{}.pcd", SharedDataDir(), scene); }
+
+
+// ---- the counters: the same for every pipeline ----
+
+void AddAccuracy(benchmark::State& state, const PointCloud& cloud, const SegmentationResult& r,
+                 const SegmentationGroundTruth* truth) {
+  state.counters["clusters"] = double(r.objects.size());
+  state.counters["table_points"] = r.table_inliers;
+  if (!truth) return;
+  const SegmentationMetrics m = ScoreSegmentation(cloud, r, *truth);
+  state.counters["objects_matched"] = m.objects_matched;
+  state.counters["objects_visible"] = m.objects_total;
+  state.counters["mean_iou"] = m.mean_iou;
+  state.counters["covered"] = m.object_points_covered;
+  state.counters["table_precision"] = m.table_precision;
+  state.counters["table_recall"] = m.table_recall;
+  double recall = 0;
+  int n = 0;
+  for (const ObjectScore& o : m.per_object)
+    if (o.visible && std::isfinite(o.recall)) recall += o.recall, ++n;
+  state.counters["object_recall"] = n ? recall / n : 0;
+  state.counters["arm_points_left"] = m.arm_points_left;
+  state.counters["robot_clusters"] = m.robot_clusters;
 }
 
 void AddStepCounters(benchmark::State& state, const StepTimes& sum, int frames) {
@@ -126,53 +154,70 @@ void Accumulate(StepTimes* sum, const StepTimes& t) {
   sum->boxes_ms += t.boxes_ms;
 }
 
-// Accuracy on the tabletop frame's ground truth of fitted boxes (IoU, visible objects only: at least
-// 50 points in view) and of published boxes (coverage of the true object points).
-void AddAccuracyCounters(benchmark::State& state, const std::vector<ObjectCluster>& objects,
-                         const std::vector<OrientedBox>& published) {
-  const Tabletop& t = GetTabletop();
-  std::vector<int> visible(t.frame.truth.objects.size(), 0);
-  std::vector<int> object_points;
-  for (std::size_t i = 0; i < t.cloud_W.size(); ++i) {
-    const int k = t.frame.truth.point_truth[i];
-    if (k >= 0 && IsFinitePoint(t.cloud_W.points[i])) {
-      object_points.push_back(int(i));
-      ++visible[k];
-    }
-  }
-  int total = 0, matched = 0;
-  double sum_iou = 0;
-  for (std::size_t k = 0; k < t.frame.truth.objects.size(); ++k) {
-    if (visible[k] < 50) continue;
-    double best = 0;
-    for (const auto& o : objects) best = std::max(best, ObjectIoU(t.frame.truth.objects[k], o.oriented));
-    ++total;
-    matched += best >= 0.5;
-    sum_iou += best;
-  }
-  state.counters["objects_matched"] = matched;
-  state.counters["objects_visible"] = total;
-  state.counters["mean_iou"] = total > 0 ? sum_iou / total : 0;
-  state.counters["covered"] = FractionInsideBoxes(t.cloud_W.points, object_points, published);
-}
-
-void BM_Shipped_Tabletop(benchmark::State& state) {
-  const Tabletop& t = GetTabletop();
-  Segmenter segmenter;  // world-frame defaults
+// Runs `segment` (returning a SegmentationResult) per iteration, then the step and accuracy counters.
+template <typename F>
+void RunShipped(benchmark::State& state, const PointCloud& scored_cloud, const SegmentationGroundTruth* truth,
+                F&& segment) {
   SegmentationResult r;
   StepTimes sum;
   int frames = 0;
   for (auto _ : state) {
-    r = segmenter.SegmentDepth(t.frame.depth, t.camera.intrinsics, t.camera.X_WC, &t.model, &t.q);
+    r = segment();
     benchmark::DoNotOptimize(r.obstacles.data());
     Accumulate(&sum, r.times);
     ++frames;
   }
   AddStepCounters(state, sum, frames);
-  std::vector<OrientedBox> boxes;
-  for (const auto& o : r.obstacles) boxes.push_back({o.X_FB, o.size});
-  AddAccuracyCounters(state, r.objects, boxes);
-  state.counters["clusters"] = double(r.objects.size());
+  AddAccuracy(state, scored_cloud, r, truth);
+  state.counters["robot_points"] = r.num_robot;
+}
+
+// Runs a baseline (PclVoxelPipeline or PclOrganizedPipeline, input set) per iteration, then its counters.
+template <typename Pipeline>
+void RunBaseline(benchmark::State& state, const Pipeline& pipeline, const PointCloud& scored_cloud,
+                 const SegmentationGroundTruth* truth) {
+  PclBaselineResult r;
+  for (auto _ : state) {
+    r = pipeline.Run();
+    benchmark::DoNotOptimize(r.segmentation.obstacles.data());
+  }
+  if (!r.segmentation.ok()) state.SkipWithError(r.segmentation.message.c_str());
+  state.counters["crop_ms"] = r.crop_ms;
+  state.counters["voxel_ms"] = r.voxel_ms;
+  state.counters["normals_ms"] = r.normals_ms;
+  state.counters["plane_ms"] = r.plane_ms;
+  state.counters["extract_ms"] = r.extract_ms;
+  state.counters["cluster_ms"] = r.cluster_ms;
+  state.counters["boxes_ms"] = r.boxes_ms;
+  AddAccuracy(state, scored_cloud, r.segmentation, truth);
+}
+
+// The three baselines on one frame: `cloud` in the parameters' frame (voxel pipeline), `cloud_C` in the
+// camera frame with the camera at X_WC (organized pipelines).
+enum class Baseline { kVoxel, kMultiPlane, kSacSample };
+
+void RunBaselineOn(benchmark::State& state, Baseline which, const SegmentationParams& params, const PointCloud& cloud,
+                   const PointCloud& cloud_C, const Pose& X_WC, const PointCloud& scored_cloud,
+                   const SegmentationGroundTruth* truth) {
+  if (which == Baseline::kVoxel) {
+    PclVoxelPipeline pipeline(PclVoxelParams::MatchedTo(params));
+    pipeline.SetInput(cloud);
+    RunBaseline(state, pipeline, scored_cloud, truth);
+    return;
+  }
+  PclOrganizedPipeline pipeline(PclOrganizedParams::MatchedTo(
+      params, which == Baseline::kMultiPlane ? OrganizedPlaneMethod::kMultiPlane : OrganizedPlaneMethod::kSacRandomSample));
+  pipeline.SetInput(cloud_C, X_WC);
+  RunBaseline(state, pipeline, scored_cloud, truth);
+}
+
+// ---- synthetic tabletop ----
+
+void BM_Shipped_Tabletop(benchmark::State& state) {
+  const Tabletop& t = GetTabletop();
+  Segmenter segmenter;  // world-frame defaults
+  RunShipped(state, t.cloud_W, &t.frame.truth,
+             [&] { return segmenter.SegmentDepth(t.frame.depth, t.camera.intrinsics, t.camera.X_WC, &t.model, &t.q); });
 }
 BENCHMARK(BM_Shipped_Tabletop)->Unit(benchmark::kMillisecond);
 
@@ -180,44 +225,22 @@ BENCHMARK(BM_Shipped_Tabletop)->Unit(benchmark::kMillisecond);
 void BM_Shipped_TabletopArmsOverTable(benchmark::State& state) {
   const Tabletop& t = GetReaching();
   Segmenter segmenter;
-  SegmentationResult r;
-  StepTimes sum;
-  int frames = 0;
-  for (auto _ : state) {
-    r = segmenter.SegmentDepth(t.frame.depth, t.camera.intrinsics, t.camera.X_WC, &t.model, &t.q);
-    benchmark::DoNotOptimize(r.obstacles.data());
-    Accumulate(&sum, r.times);
-    ++frames;
-  }
-  AddStepCounters(state, sum, frames);
-  const SegmentationMetrics m = ScoreSegmentation(segmenter.cloud(), r, t.frame.truth);
-  state.counters["objects_matched"] = m.objects_matched;
-  state.counters["objects_visible"] = m.objects_total;
-  state.counters["mean_iou"] = m.mean_iou;
-  state.counters["covered"] = m.object_points_covered;
-  state.counters["arm_points_left"] = m.arm_points_left;
-  state.counters["robot_points"] = r.num_robot;
+  RunShipped(state, t.cloud_W, &t.frame.truth,
+             [&] { return segmenter.SegmentDepth(t.frame.depth, t.camera.intrinsics, t.camera.X_WC, &t.model, &t.q); });
 }
 BENCHMARK(BM_Shipped_TabletopArmsOverTable)->Unit(benchmark::kMillisecond);
 
-void BM_PclBaseline_Tabletop(benchmark::State& state) {
+void RunBaselineTabletop(benchmark::State& state, Baseline which) {
   const Tabletop& t = GetTabletop();
-  PclBaselinePipeline baseline(BaselineFor(SegmentationParams{}));
-  baseline.SetInput(t.cloud_W);
-  PclBaselineResult r;
-  for (auto _ : state) {
-    r = baseline.Run();
-    benchmark::DoNotOptimize(r.objects.data());
-  }
-  std::vector<OrientedBox> boxes{};
-  for (const auto& o : r.objects) boxes.push_back(o.oriented_padded);
-  AddAccuracyCounters(state, r.objects, boxes);
-  state.counters["clusters"] = double(r.objects.size());
-  state.counters["voxel_ms"] = r.voxel_ms;
-  state.counters["plane_ms"] = r.plane_ms;
-  state.counters["cluster_ms"] = r.cluster_ms;
+  static const PointCloud cloud_C = PointCloudFromDepth(t.frame.depth, t.camera.intrinsics, Pose::Identity());
+  RunBaselineOn(state, which, SegmentationParams{}, t.cloud_W, cloud_C, t.camera.X_WC, t.cloud_W, &t.frame.truth);
 }
-BENCHMARK(BM_PclBaseline_Tabletop)->Unit(benchmark::kMillisecond);
+void BM_PclVoxel_Tabletop(benchmark::State& state) { RunBaselineTabletop(state, Baseline::kVoxel); }
+void BM_PclMultiPlane_Tabletop(benchmark::State& state) { RunBaselineTabletop(state, Baseline::kMultiPlane); }
+void BM_PclSacSample_Tabletop(benchmark::State& state) { RunBaselineTabletop(state, Baseline::kSacSample); }
+BENCHMARK(BM_PclVoxel_Tabletop)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PclMultiPlane_Tabletop)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PclSacSample_Tabletop)->Unit(benchmark::kMillisecond);
 
 // A frame rendered by the simulator (default scene), its truth labelled by the nearest true surface
 // (the table slab, the objects, the TRUE robot's shapes), as vsrrt/pipeline/perception_simulation
@@ -267,30 +290,11 @@ const SimulatedFrame& GetSimulatedFrame(bool arm_over_table) {
   return arm_over_table ? over : neutral;
 }
 
-void AddMetricCounters(benchmark::State& state, const SegmentationMetrics& m) {
-  state.counters["objects_matched"] = m.objects_matched;
-  state.counters["objects_visible"] = m.objects_total;
-  state.counters["mean_iou"] = m.mean_iou;
-  state.counters["covered"] = m.object_points_covered;
-  state.counters["arm_points_left"] = m.arm_points_left;
-}
 
 void RunShippedSimulated(benchmark::State& state, bool arm_over_table) {
   const SimulatedFrame& f = GetSimulatedFrame(arm_over_table);
   Segmenter segmenter;
-  SegmentationResult r;
-  StepTimes sum;
-  int frames = 0;
-  for (auto _ : state) {
-    r = segmenter.SegmentDepth(f.depth, f.intrinsics, f.X_WC, &f.nominal, &f.q);
-    benchmark::DoNotOptimize(r.obstacles.data());
-    Accumulate(&sum, r.times);
-    ++frames;
-  }
-  AddStepCounters(state, sum, frames);
-  AddMetricCounters(state, ScoreSegmentation(f.cloud_W, r, f.truth));
-  state.counters["clusters"] = double(r.objects.size());
-  state.counters["robot_points"] = r.num_robot;
+  RunShipped(state, f.cloud_W, &f.truth, [&] { return segmenter.SegmentDepth(f.depth, f.intrinsics, f.X_WC, &f.nominal, &f.q); });
 }
 
 void BM_Shipped_SimulatedFrame(benchmark::State& state) { RunShippedSimulated(state, false); }
@@ -299,88 +303,74 @@ BENCHMARK(BM_Shipped_SimulatedFrame)->Unit(benchmark::kMillisecond);
 void BM_Shipped_SimulatedFrameArmOverTable(benchmark::State& state) { RunShippedSimulated(state, true); }
 BENCHMARK(BM_Shipped_SimulatedFrameArmOverTable)->Unit(benchmark::kMillisecond);
 
-// The baseline has no self-filter: the neutral frame (arms out of view) only.
-void BM_PclBaseline_SimulatedFrame(benchmark::State& state) {
+// The baselines have no self-filter: the neutral frame (arms out of view) only. They segment the view
+// with the reported camera pose, as ours does; scoring uses the true one.
+void RunBaselineSimulated(benchmark::State& state, Baseline which) {
   const SimulatedFrame& f = GetSimulatedFrame(false);
-  PclBaselinePipeline baseline(BaselineFor(SegmentationParams{}));
-  baseline.SetInput(PointCloudFromDepth(f.depth, f.intrinsics, f.X_WC));
-  PclBaselineResult r;
-  for (auto _ : state) {
-    r = baseline.Run();
-    benchmark::DoNotOptimize(r.objects.data());
-  }
-  // IoU of its fitted boxes against the true objects visible in the frame (>= 50 points).
-  std::vector<int> visible(f.truth.objects.size(), 0);
-  std::vector<int> object_points;
-  for (std::size_t i = 0; i < f.cloud_W.size(); ++i)
-    if (const int k = f.truth.point_truth[i]; k >= 0 && IsFinitePoint(f.cloud_W.points[i])) {
-      ++visible[k];
-      object_points.push_back(int(i));
-    }
-  int total = 0, matched = 0;
-  double sum_iou = 0;
-  for (std::size_t k = 0; k < f.truth.objects.size(); ++k) {
-    if (visible[k] < 50) continue;
-    double best = 0;
-    for (const auto& o : r.objects) best = std::max(best, ObjectIoU(f.truth.objects[k], o.oriented));
-    ++total;
-    matched += best >= 0.5;
-    sum_iou += best;
-  }
-  std::vector<OrientedBox> boxes;
-  for (const auto& o : r.objects) boxes.push_back(o.oriented_padded);
-  state.counters["objects_matched"] = matched;
-  state.counters["objects_visible"] = total;
-  state.counters["mean_iou"] = total > 0 ? sum_iou / total : 0;
-  state.counters["covered"] = FractionInsideBoxes(f.cloud_W.points, object_points, boxes);
-  state.counters["clusters"] = double(r.objects.size());
-  state.counters["voxel_ms"] = r.voxel_ms;
-  state.counters["plane_ms"] = r.plane_ms;
-  state.counters["cluster_ms"] = r.cluster_ms;
+  static const PointCloud cloud_W = PointCloudFromDepth(f.depth, f.intrinsics, f.X_WC);
+  static const PointCloud cloud_C = PointCloudFromDepth(f.depth, f.intrinsics, Pose::Identity());
+  RunBaselineOn(state, which, SegmentationParams{}, cloud_W, cloud_C, f.X_WC, f.cloud_W, &f.truth);
 }
-BENCHMARK(BM_PclBaseline_SimulatedFrame)->Unit(benchmark::kMillisecond);
+void BM_PclVoxel_SimulatedFrame(benchmark::State& state) { RunBaselineSimulated(state, Baseline::kVoxel); }
+void BM_PclMultiPlane_SimulatedFrame(benchmark::State& state) { RunBaselineSimulated(state, Baseline::kMultiPlane); }
+void BM_PclSacSample_SimulatedFrame(benchmark::State& state) { RunBaselineSimulated(state, Baseline::kSacSample); }
+BENCHMARK(BM_PclVoxel_SimulatedFrame)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PclMultiPlane_SimulatedFrame)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PclSacSample_SimulatedFrame)->Unit(benchmark::kMillisecond);
 
-void BM_Shipped_Mug(benchmark::State& state) {
-  const PointCloud* mug = GetMug();
-  if (!mug) {
-    state.SkipWithError(("missing " + kMugPath).c_str());
-    return;
+// ---- recorded clouds (camera preset): the five mOSD scenes (labelled) and the mug (no labels) ----
+
+// The recorded cloud of a benchmark (the mOSD scene of its argument, or the mug) and its truth.
+struct Recorded {
+  const PointCloud* cloud = nullptr;
+  std::optional<SegmentationGroundTruth> truth;
+};
+Recorded GetRecordedFor(benchmark::State& state, bool mosd) {
+  const std::string path = mosd ? MosdPath(int(state.range(0))) : kMugPath;
+  Recorded r{GetRecorded(path), std::nullopt};
+  if (!r.cloud) {
+    state.SkipWithError(("missing " + path).c_str());
+    return r;
   }
+  if (r.cloud->has_labels()) r.truth = GroundTruthFromMosdLabels(r.cloud->labels);
+  return r;
+}
+
+void RunShippedRecorded(benchmark::State& state, bool mosd) {
+  const Recorded rec = GetRecordedFor(state, mosd);
+  if (!rec.cloud) return;
   Segmenter segmenter(SegmentationParams::CameraFramePreset());
-  SegmentationResult r;
-  StepTimes sum;
-  int frames = 0;
-  for (auto _ : state) {
-    r = segmenter.Segment(*mug);
-    benchmark::DoNotOptimize(r.obstacles.data());
-    Accumulate(&sum, r.times);
-    ++frames;
-  }
-  AddStepCounters(state, sum, frames);
-  state.counters["clusters"] = double(r.objects.size());
-  state.counters["table_points"] = r.table_inliers;
+  RunShipped(state, *rec.cloud, rec.truth ? &*rec.truth : nullptr, [&] { return segmenter.Segment(*rec.cloud); });
 }
-BENCHMARK(BM_Shipped_Mug)->Unit(benchmark::kMillisecond);
 
-void BM_PclBaseline_Mug(benchmark::State& state) {
-  const PointCloud* mug = GetMug();
-  if (!mug) {
-    state.SkipWithError(("missing " + kMugPath).c_str());
-    return;
-  }
-  PclBaselinePipeline baseline(BaselineFor(SegmentationParams::CameraFramePreset()));
-  baseline.SetInput(*mug);
-  PclBaselineResult r;
-  for (auto _ : state) {
-    r = baseline.Run();
-    benchmark::DoNotOptimize(r.objects.data());
-  }
-  state.counters["clusters"] = double(r.objects.size());
-  state.counters["voxel_ms"] = r.voxel_ms;
-  state.counters["plane_ms"] = r.plane_ms;
-  state.counters["cluster_ms"] = r.cluster_ms;
+void RunBaselineRecorded(benchmark::State& state, bool mosd, Baseline which) {
+  const Recorded rec = GetRecordedFor(state, mosd);
+  if (!rec.cloud) return;
+  RunBaselineOn(state, which, SegmentationParams::CameraFramePreset(), *rec.cloud, *rec.cloud, Pose::Identity(),
+                *rec.cloud, rec.truth ? &*rec.truth : nullptr);
 }
-BENCHMARK(BM_PclBaseline_Mug)->Unit(benchmark::kMillisecond);
+
+void BM_Shipped_Mosd(benchmark::State& state) { RunShippedRecorded(state, true); }
+void BM_PclVoxel_Mosd(benchmark::State& state) { RunBaselineRecorded(state, true, Baseline::kVoxel); }
+void BM_PclMultiPlane_Mosd(benchmark::State& state) { RunBaselineRecorded(state, true, Baseline::kMultiPlane); }
+void BM_PclSacSample_Mosd(benchmark::State& state) { RunBaselineRecorded(state, true, Baseline::kSacSample); }
+void MosdScenes(benchmark::internal::Benchmark* b) {
+  for (int scene : kMosdScenes) b->Arg(scene);
+  b->Unit(benchmark::kMillisecond);
+}
+BENCHMARK(BM_Shipped_Mosd)->Apply(MosdScenes);
+BENCHMARK(BM_PclVoxel_Mosd)->Apply(MosdScenes);
+BENCHMARK(BM_PclMultiPlane_Mosd)->Apply(MosdScenes);
+BENCHMARK(BM_PclSacSample_Mosd)->Apply(MosdScenes);
+
+void BM_Shipped_Mug(benchmark::State& state) { RunShippedRecorded(state, false); }
+void BM_PclVoxel_Mug(benchmark::State& state) { RunBaselineRecorded(state, false, Baseline::kVoxel); }
+void BM_PclMultiPlane_Mug(benchmark::State& state) { RunBaselineRecorded(state, false, Baseline::kMultiPlane); }
+void BM_PclSacSample_Mug(benchmark::State& state) { RunBaselineRecorded(state, false, Baseline::kSacSample); }
+BENCHMARK(BM_Shipped_Mug)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PclVoxel_Mug)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PclMultiPlane_Mug)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PclSacSample_Mug)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace vsrrt

@@ -1,7 +1,8 @@
 # vsrrt_perception: depth image / PCD -> table plane, self-filter, clusters -> box obstacles.
-# PCL stays inside this folder: only pcd_io.cc and pcl_reference.cc include it (they compile slowly).
+# PCL stays inside this folder: only pcd_io.cc, pcl_reference.cc and pcl_organized_pipeline.cc include it
+# (they compile slowly).
 set(CMAKE_DISABLE_FIND_PACKAGE_VTK TRUE)
-find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search filters sample_consensus segmentation)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search filters features sample_consensus segmentation)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 
 add_library(vsrrt_perception
@@ -15,6 +16,7 @@ add_library(vsrrt_perception
   self_filter.cc
   organized_clustering.cc
   pcl_reference.cc
+  pcl_organized_pipeline.cc
   segmenter.cc
   segmentation_metrics.cc
   segmentation_drawing.cc
@@ -45,4 +47,6 @@ vsrrt_add_test(perception_test
     test/segmentation_metrics_test.cc
     test/segmentation_drawing_test.cc
     test/real_data_test.cc
+    test/pcl_reference_test.cc
+    test/pcl_organized_pipeline_test.cc
   LIBS vsrrt_perception)

@@ -3,6 +3,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
+#include <unordered_map>
 
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PointIndices.h>
@@ -10,6 +12,7 @@
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <pcl/common/point_tests.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
@@ -56,6 +59,29 @@ Plane Orient(const Plane& plane, const PlaneParams& params, const Vector3& senso
   return params.constrain_normal ? OrientPlane(plane, params.expected_normal)
                                  : OrientPlane(plane, sensor_origin - plane.Project(on_plane));
 }
+
+// The voxel of a point, by the integer cell VoxelGrid puts it in (floor(p / leaf), in float as PCL
+// computes it): each output centroid lies inside its own cell, so the cells of the centroids index them.
+class VoxelIndex {
+ public:
+  VoxelIndex(const std::vector<Eigen::Vector3f>& centroids, float leaf) : inverse_leaf_(1.0f / leaf) {
+    cells_.reserve(centroids.size());
+    for (std::size_t i = 0; i < centroids.size(); ++i) cells_.emplace(Key(centroids[i]), int(i));
+  }
+  // The voxel index of a point, or -1 when no voxel has its cell.
+  int Find(const Eigen::Vector3f& p) const {
+    const auto it = cells_.find(Key(p));
+    return it == cells_.end() ? -1 : it->second;
+  }
+
+ private:
+  std::uint64_t Key(const Eigen::Vector3f& p) const {
+    auto cell = [&](float v) { return std::uint64_t(std::int64_t(std::floor(v * inverse_leaf_)) & 0x1FFFFF); };
+    return cell(p.x()) | (cell(p.y()) << 21) | (cell(p.z()) << 42);
+  }
+  float inverse_leaf_;
+  std::unordered_map<std::uint64_t, int> cells_;
+};
 
 Cloud::Ptr ToPcl(const std::vector<Eigen::Vector3f>& points, int width, int height) {
   Cloud::Ptr cloud(new Cloud);
@@ -122,103 +148,166 @@ Clusters EuclideanClustersPcl(const std::vector<Eigen::Vector3f>& points, const 
   return CanonicalClusters(std::move(clusters), min_size, max_size);
 }
 
-struct PclBaselinePipeline::Impl {
-  PclBaselineParams params;
+PclVoxelParams PclVoxelParams::MatchedTo(const SegmentationParams& p) {
+  PclVoxelParams b;
+  b.crop = p.crop;
+  b.plane = p.plane;
+  b.table = p.table;
+  b.tolerance = p.cluster.tolerance;
+  b.min_size = p.cluster.min_size;
+  b.max_size = p.cluster.max_size;
+  b.box = p.box;
+  return b;
+}
+
+struct PclVoxelPipeline::Impl {
+  PclVoxelParams params;
   Cloud::Ptr cloud;
+  std::size_t num_points = 0;
   Vector3 sensor_origin = Vector3::Zero();
 };
 
-PclBaselinePipeline::PclBaselinePipeline(PclBaselineParams params) : impl_(std::make_unique<Impl>()) {
+PclVoxelPipeline::PclVoxelPipeline(PclVoxelParams params) : impl_(std::make_unique<Impl>()) {
   impl_->params = std::move(params);
   impl_->cloud.reset(new Cloud);
 }
-PclBaselinePipeline::~PclBaselinePipeline() = default;
-PclBaselinePipeline::PclBaselinePipeline(PclBaselinePipeline&&) noexcept = default;
-PclBaselinePipeline& PclBaselinePipeline::operator=(PclBaselinePipeline&&) noexcept = default;
+PclVoxelPipeline::~PclVoxelPipeline() = default;
+PclVoxelPipeline::PclVoxelPipeline(PclVoxelPipeline&&) noexcept = default;
+PclVoxelPipeline& PclVoxelPipeline::operator=(PclVoxelPipeline&&) noexcept = default;
 
-void PclBaselinePipeline::SetInput(const PointCloud& cloud) {
+void PclVoxelPipeline::SetInput(const PointCloud& cloud) {
   impl_->cloud = ToPcl(cloud.points, cloud.organized() ? cloud.width : int(cloud.size()), cloud.organized() ? cloud.height : 1);
+  impl_->num_points = cloud.size();
   impl_->sensor_origin = cloud.sensor_origin;
 }
 
-PclBaselineResult PclBaselinePipeline::Run() const {
-  const PclBaselineParams& p = impl_->params;
+PclBaselineResult PclVoxelPipeline::Run() const {
+  const PclVoxelParams& p = impl_->params;
+  const Cloud::ConstPtr& cloud = impl_->cloud;
   PclBaselineResult result;
+  SegmentationResult& seg = result.segmentation;
   const auto t_start = std::chrono::steady_clock::now();
 
-  // Crop (also drops NaNs).
+  // Crop to indices (CropBox drops NaNs too).
   auto t0 = std::chrono::steady_clock::now();
-  Cloud::Ptr cropped(new Cloud);
+  pcl::IndicesPtr kept(new pcl::Indices);
   if (p.crop.enabled) {
     pcl::CropBox<pcl::PointXYZ> crop;
     crop.setMin(Eigen::Vector4f(float(p.crop.min.x()), float(p.crop.min.y()), float(p.crop.min.z()), 1.f));
     crop.setMax(Eigen::Vector4f(float(p.crop.max.x()), float(p.crop.max.y()), float(p.crop.max.z()), 1.f));
-    crop.setInputCloud(impl_->cloud);
-    crop.filter(*cropped);
+    crop.setInputCloud(cloud);
+    crop.filter(*kept);
   } else {
-    cropped = impl_->cloud;
+    for (std::size_t i = 0; i < cloud->size(); ++i)
+      if (pcl::isFinite((*cloud)[i])) kept->push_back(int(i));
   }
   result.crop_ms = MsSince(t0);
 
-  // Voxel grid.
+  // Voxel grid over the kept points.
   t0 = std::chrono::steady_clock::now();
   Cloud::Ptr voxels(new Cloud);
   pcl::VoxelGrid<pcl::PointXYZ> grid;
   grid.setLeafSize(float(p.leaf_size), float(p.leaf_size), float(p.leaf_size));
-  grid.setInputCloud(cropped);
+  grid.setInputCloud(cloud);
+  grid.setIndices(kept);
   grid.filter(*voxels);
   result.voxel_ms = MsSince(t0);
-  result.points.resize(voxels->size());
-  for (std::size_t i = 0; i < voxels->size(); ++i) result.points[i] = voxels->points[i].getVector3fMap();
+  result.num_voxels = int(voxels->size());
+  std::vector<Eigen::Vector3f> points(voxels->size());
+  for (std::size_t i = 0; i < voxels->size(); ++i) points[i] = (*voxels)[i].getVector3fMap();
 
   // Plane.
   t0 = std::chrono::steady_clock::now();
   pcl::PointIndices inliers;
   Plane plane;
-  const bool found = voxels->size() >= 3 && SegmentPlane(voxels, nullptr, p.plane, &plane, &inliers);
+  const bool found = voxels->size() >= 3 && SegmentPlane(voxels, nullptr, p.plane, &plane, &inliers) &&
+                     int(inliers.indices.size()) >= 3;
   result.plane_ms = MsSince(t0);
-  if (!found || int(inliers.indices.size()) < 3) {
-    result.total_ms = MsSince(t_start);
-    return result;
-  }
-  result.plane = Orient(plane, p.plane, impl_->sensor_origin, voxels->points[inliers.indices[0]].getVector3fMap().cast<double>());
-  result.plane_inliers = int(inliers.indices.size());
-  result.found = true;
 
-  // Everything off the plane and not below it.
+  // Everything off the plane and not below it, labelled per voxel.
   t0 = std::chrono::steady_clock::now();
-  std::vector<bool> is_inlier(voxels->size(), false);
-  for (int i : inliers.indices) is_inlier[i] = true;
+  std::vector<PointLabel> voxel_label(voxels->size(), PointLabel::kNoise);
+  std::vector<int> table;
   pcl::IndicesPtr rest(new pcl::Indices);
-  const double below = std::max(p.plane.below_margin, p.plane.distance_threshold);
-  for (std::size_t i = 0; i < voxels->size(); ++i)
-    if (!is_inlier[i] && result.plane.SignedDistance(result.points[i].cast<double>()) >= -below) rest->push_back(int(i));
+  if (found) {
+    plane = Orient(plane, p.plane, impl_->sensor_origin, points[inliers.indices[0]].cast<double>());
+    for (int i : inliers.indices) voxel_label[i] = PointLabel::kTable;
+    const double below = std::max(p.plane.below_margin, p.plane.distance_threshold);
+    for (std::size_t i = 0; i < voxels->size(); ++i) {
+      if (voxel_label[i] == PointLabel::kTable) continue;
+      if (plane.SignedDistance(points[i].cast<double>()) < -below)
+        voxel_label[i] = PointLabel::kBelowTable;
+      else
+        rest->push_back(int(i));
+    }
+    table = inliers.indices;
+  }
   result.extract_ms = MsSince(t0);
 
   // Euclidean clusters with a k-d tree.
   t0 = std::chrono::steady_clock::now();
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
-  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ece;
-  ece.setClusterTolerance(p.tolerance);
-  ece.setMinClusterSize(p.min_size);
-  ece.setMaxClusterSize(p.max_size);
-  ece.setSearchMethod(tree);
-  ece.setInputCloud(voxels);
-  ece.setIndices(rest);
-  std::vector<pcl::PointIndices> found_clusters;
-  ece.extract(found_clusters);
-  for (const auto& c : found_clusters) result.clusters.emplace_back(c.indices.begin(), c.indices.end());
+  Clusters clusters;
+  if (found && !rest->empty()) {
+    pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+    pcl::EuclideanClusterExtraction<pcl::PointXYZ> ece;
+    ece.setClusterTolerance(p.tolerance);
+    ece.setMinClusterSize(p.min_size);
+    ece.setMaxClusterSize(p.max_size);
+    ece.setSearchMethod(tree);
+    ece.setInputCloud(voxels);
+    ece.setIndices(rest);
+    std::vector<pcl::PointIndices> found_clusters;
+    ece.extract(found_clusters);
+    for (const auto& c : found_clusters) clusters.emplace_back(c.indices.begin(), c.indices.end());
+  }
   result.cluster_ms = MsSince(t0);
 
-  // Boxes.
+  // Boxes: the table and one per cluster, as the shipped stage fits them.
   t0 = std::chrono::steady_clock::now();
-  for (std::size_t k = 0; k < result.clusters.size(); ++k) {
-    ObjectCluster c = FitObjectBoxes(result.points, result.clusters[k], result.plane, p.box);
-    c.id = int(k) + 1;
-    result.objects.push_back(c);
+  std::optional<OrientedBox> table_box;
+  if (found) {
+    table_box = FitTableBox(points, table, plane, p.table, p.box.hull_bin);
+    seg.objects = FitObjects(points, clusters, plane, p.box);
+    seg.obstacles = MakeObstacles(table_box, seg.objects, p.box.obstacle);
   }
   result.boxes_ms = MsSince(t0);
   result.total_ms = MsSince(t_start);
+
+  // Not timed: every input point takes its voxel's label, for scoring.
+  const std::size_t n = impl_->num_points;
+  seg.num_points = int(n);
+  seg.labels.assign(n, PointLabel::kInvalid);
+  seg.cluster.assign(n, -1);
+  std::vector<int> voxel_cluster(voxels->size(), -1);
+  for (std::size_t k = 0; k < clusters.size(); ++k)
+    for (int i : clusters[k]) {
+      voxel_cluster[i] = int(k);
+      voxel_label[i] = PointLabel::kObject;
+    }
+  for (std::size_t i = 0; i < n; ++i)
+    if (pcl::isFinite((*cloud)[i])) {
+      seg.labels[i] = PointLabel::kCropped;
+      ++seg.num_finite;
+    }
+  const VoxelIndex voxel_of(points, float(p.leaf_size));
+  for (int i : *kept) {
+    const int v = voxel_of.Find((*cloud)[i].getVector3fMap());
+    if (v < 0) {
+      seg.labels[i] = PointLabel::kNoise;
+      continue;
+    }
+    seg.labels[i] = voxel_label[v];
+    seg.cluster[i] = voxel_cluster[v];
+    seg.table_inliers += voxel_label[v] == PointLabel::kTable;
+  }
+  seg.num_in_crop = int(kept->size());
+  if (!found) {
+    seg.status = kept->empty() ? SegmentationStatus::kEmptyCloud : SegmentationStatus::kNoPlane;
+    seg.message = "the PCL voxel pipeline found no plane";
+    return result;
+  }
+  seg.table_plane = plane;
+  seg.table_box = *table_box;
   return result;
 }
 

@@ -1,8 +1,9 @@
 #pragma once
 // PCL's own algorithms behind plain-data functions (no PCL type in this header): SACSegmentation for
-// the plane (the kPcl method and the oracle for our fast RANSAC), EuclideanClusterExtraction with a
-// k-d tree (the kKdTree method and the oracle for organized clustering), and the straightforward PCL
-// pipeline (crop, VoxelGrid, SACSegmentation, EuclideanClusterExtraction) as the benchmark baseline.
+// the plane (the kPcl method, the paper's method and the oracle for our fast RANSAC),
+// EuclideanClusterExtraction with a k-d tree (kKdTree, the paper's method and the oracle for organized
+// clustering), and the straightforward PCL pipeline (crop, VoxelGrid, SACSegmentation,
+// EuclideanClusterExtraction) as one benchmark baseline; pcl_organized_pipeline.h holds the other.
 
 #include <memory>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "vsrrt/perception/plane_fit.h"
 #include "vsrrt/perception/point_cloud.h"
 #include "vsrrt/perception/segmentation_params.h"
+#include "vsrrt/perception/segmenter.h"
 
 namespace vsrrt {
 
@@ -30,39 +32,44 @@ PlaneFit FitPlanePcl(const std::vector<Eigen::Vector3f>& points, const std::vect
 Clusters EuclideanClustersPcl(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& indices,
                               double tolerance, int min_size, int max_size);
 
-/// Parameters of the baseline pipeline.
-struct PclBaselineParams {
+/// What a PCL baseline pipeline found and how long each step took. `segmentation` has the Segmenter's
+/// shape (labels and cluster per INPUT point, table plane and box, objects, obstacles, in the parameters'
+/// frame), so ScoreSegmentation scores a baseline as it scores the shipped stage; its status is kNoPlane
+/// (or kEmptyCloud) when the pipeline found no table. Times [ms, wall]: steps a pipeline lacks stay 0.
+struct PclBaselineResult {
+  SegmentationResult segmentation;
+  int num_voxels = 0;  ///< Voxel pipeline: points after the VoxelGrid.
+  double crop_ms = 0, voxel_ms = 0, normals_ms = 0, plane_ms = 0, extract_ms = 0, cluster_ms = 0, boxes_ms = 0,
+         total_ms = 0;
+};
+
+/// Parameters of the voxel pipeline, matched to the shipped stage's by PclVoxelParams::MatchedTo.
+struct PclVoxelParams {
   CropParams crop;            ///< Applied with pcl::CropBox when enabled.
   double leaf_size = 0.005;   ///< VoxelGrid leaf [m].
-  PlaneParams plane;          ///< distance_threshold, constraint, max_iterations, probability, below_margin.
+  PlaneParams plane;          ///< distance_threshold, constraint, max_iterations, probability, min_inliers, below_margin.
+  TableParams table;          ///< The table box, as the shipped stage.
   double tolerance = 0.02;    ///< EuclideanClusterExtraction tolerance [m].
-  int min_size = 15;          ///< [voxels]
+  int min_size = 50;          ///< [voxels] (the shipped stage's 50 points, counted in voxels here).
   int max_size = 1000000;     ///< [voxels]
   BoxParams box;              ///< The same box fitting as the shipped stage.
+
+  /// The crop, plane, table, tolerance, minimum / maximum cluster size and box parameters of `p`.
+  static PclVoxelParams MatchedTo(const SegmentationParams& p);
 };
 
-/// What the baseline found (indices refer to `points`, the voxel-grid cloud).
-struct PclBaselineResult {
-  bool found = false;
-  Plane plane;
-  int plane_inliers = 0;
-  std::vector<Eigen::Vector3f> points;
-  Clusters clusters;
-  std::vector<ObjectCluster> objects;
-  double crop_ms = 0, voxel_ms = 0, plane_ms = 0, extract_ms = 0, cluster_ms = 0, boxes_ms = 0, total_ms = 0;
-};
-
-/// The straightforward PCL pipeline on a prepared cloud (SetInput converts once, outside the timing).
-class PclBaselinePipeline {
+/// The straightforward PCL pipeline on an unorganized view: CropBox -> VoxelGrid -> SACSegmentation ->
+/// below-plane removal -> EuclideanClusterExtraction (k-d tree) -> FitObjectBoxes; each input point
+/// takes the label of its voxel. SetInput converts the cloud once, outside the timing.
+class PclVoxelPipeline {
  public:
-  explicit PclBaselinePipeline(PclBaselineParams params = {});
-  ~PclBaselinePipeline();
-  PclBaselinePipeline(PclBaselinePipeline&&) noexcept;
-  PclBaselinePipeline& operator=(PclBaselinePipeline&&) noexcept;
-  /// Copies the cloud into PCL's representation (kept for Run()).
+  explicit PclVoxelPipeline(PclVoxelParams params = {});
+  ~PclVoxelPipeline();
+  PclVoxelPipeline(PclVoxelPipeline&&) noexcept;
+  PclVoxelPipeline& operator=(PclVoxelPipeline&&) noexcept;
+  /// Copies the cloud (any frame; the parameters are in it) into PCL's representation, for Run().
   void SetInput(const PointCloud& cloud);
-  /// crop -> VoxelGrid -> SACSegmentation -> ExtractIndices (+ below-plane removal) ->
-  /// EuclideanClusterExtraction -> FitObjectBoxes.
+  /// Runs the pipeline on the cloud of the last SetInput (an empty cloud before any).
   PclBaselineResult Run() const;
 
  private:

@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 
-#include "vsrrt/perception/pcl_reference.h"
 #include "vsrrt/perception/synthetic_scene.h"
 
 namespace vsrrt {
@@ -90,17 +89,24 @@ TEST(BoxFittingTest, TableBoxSpansTheInliersBelowThePlane) {
   EXPECT_NEAR(table.X_FB.translation().x(), 0.8, 1e-4);
 }
 
-TEST(BoxFittingTest, PclBaselinePipelineFindsTheTabletop) {
-  const SyntheticCamera camera = SyntheticCamera::DefaultPedestal();
-  const SyntheticFrame frame = RenderSynthetic(SyntheticScene::DefaultTabletop(), camera);
-  PclBaselinePipeline baseline;
-  baseline.SetInput(PointCloudFromDepth(frame.depth, camera.intrinsics, camera.X_WC));
-  const PclBaselineResult r = baseline.Run();
-  ASSERT_TRUE(r.found);
-  EXPECT_LT(AngleBetweenDeg(r.plane.normal, Vector3::UnitZ()), 0.5);
-  EXPECT_NEAR(r.plane.SignedDistance(Vector3(0.8, 0, -0.19)), 0, 0.003);
-  EXPECT_EQ(r.objects.size(), 4u);  // the can is hidden
-  EXPECT_GT(r.voxel_ms, 0);
+TEST(BoxFittingTest, MakeObstaclesListsTheTableThenTheObjects) {
+  ObjectCluster c;
+  c.id = 3;
+  c.oriented_padded.size = Vector3(0.1, 0.2, 0.3);
+  c.aabb_padded.min = Vector3(0, 0, 0);
+  c.aabb_padded.max = Vector3(1, 2, 3);
+  OrientedBox table;
+  table.size = Vector3(1, 1, 0.04);
+  const std::vector<Obstacle> oriented = MakeObstacles(table, {c}, ObstacleBoxType::kOriented);
+  ASSERT_EQ(oriented.size(), 2u);
+  EXPECT_EQ(oriented[0].kind, ObstacleKind::kTable);
+  EXPECT_EQ(oriented[0].id, 0);
+  EXPECT_EQ(oriented[1].name, "object_3");
+  EXPECT_TRUE(oriented[1].size.isApprox(Vector3(0.1, 0.2, 0.3)));
+  const std::vector<Obstacle> aligned = MakeObstacles(std::nullopt, {c}, ObstacleBoxType::kAxisAligned);
+  ASSERT_EQ(aligned.size(), 1u);
+  EXPECT_TRUE(aligned[0].size.isApprox(Vector3(1, 2, 3)));
+  EXPECT_TRUE(aligned[0].X_FB.translation().isApprox(Vector3(0.5, 1, 1.5)));
 }
 
 }  // namespace

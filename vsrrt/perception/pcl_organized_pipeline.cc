@@ -1,0 +1,337 @@
+// PCL's organized pipeline (one of the translation units that include PCL's algorithms).
+#include "vsrrt/perception/pcl_organized_pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <set>
+
+#include <pcl/ModelCoefficients.h>
+#include <pcl/PointIndices.h>
+#include <pcl/common/point_tests.h>
+#include <pcl/features/integral_image_normal.h>
+#include <pcl/filters/crop_box.h>
+#include <pcl/filters/random_sample.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/segmentation/euclidean_cluster_comparator.h>
+#include <pcl/segmentation/organized_connected_component_segmentation.h>
+#include <pcl/segmentation/organized_multi_plane_segmentation.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+#include "vsrrt/common/error.h"
+
+namespace vsrrt {
+namespace {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+using Clock = std::chrono::steady_clock;
+
+double MsSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+// The label the comparator joins: EuclideanClusterComparator (PCL 1.13) links two points only when
+// both labels are in its "exclude" set, so the set holds the label of the points to cluster.
+constexpr std::uint32_t kClusterLabel = 1;
+
+// A plane n.p + d = 0 in the camera frame C, as coefficients (unit n).
+struct PlaneC {
+  Eigen::Vector3f n = Eigen::Vector3f::UnitZ();
+  float d = 0;
+  int inliers = 0;
+};
+
+// The table among OrganizedMultiPlaneSegmentation's regions: the largest one whose normal (in W) lies
+// within the cone around the expected normal when constrained, else the largest.
+std::optional<PlaneC> PickRegion(const std::vector<pcl::ModelCoefficients>& models,
+                                 const std::vector<pcl::PointIndices>& inliers, const PlaneParams& params,
+                                 const Eigen::Matrix3f& R_WC) {
+  std::optional<PlaneC> best;
+  const Eigen::Vector3f up = params.expected_normal.normalized().cast<float>();
+  const float cos_max = float(std::cos(params.max_normal_angle_deg * M_PI / 180.0));
+  for (std::size_t k = 0; k < models.size(); ++k) {
+    if (models[k].values.size() != 4) continue;
+    const Eigen::Vector3f n(models[k].values[0], models[k].values[1], models[k].values[2]);
+    if (params.constrain_normal && std::abs(up.dot(R_WC * n.normalized())) < cos_max) continue;
+    const int count = int(inliers[k].indices.size());
+    if (best && best->inliers >= count) continue;
+    best = PlaneC{n.normalized(), models[k].values[3] / n.norm(), count};
+  }
+  return best;
+}
+
+}  // namespace
+
+std::string to_string(OrganizedPlaneMethod method) {
+  return method == OrganizedPlaneMethod::kMultiPlane ? "multi_plane" : "sac_random_sample";
+}
+
+PclOrganizedParams PclOrganizedParams::MatchedTo(const SegmentationParams& p, OrganizedPlaneMethod method) {
+  PclOrganizedParams b;
+  b.crop = p.crop;
+  b.plane = p.plane;
+  b.table = p.table;
+  b.plane_method = method;
+  b.sample_size = p.plane.sample_size;
+  b.tolerance = p.cluster.tolerance;
+  b.min_size = p.cluster.min_size;
+  b.max_size = p.cluster.max_size;
+  b.box = p.box;
+  return b;
+}
+
+struct PclOrganizedPipeline::Impl {
+  PclOrganizedParams params;
+  Cloud::Ptr cloud_C{new Cloud};
+  Pose X_WC = Pose::Identity();
+
+  // The steps of Run(), each timed by the caller.
+  Cloud::Ptr Crop() const;
+  std::optional<PlaneC> MultiPlane(const Cloud::ConstPtr& cropped, double* normals_ms) const;
+  std::optional<PlaneC> SacOnSample(const Cloud::ConstPtr& cropped) const;
+  std::vector<pcl::PointIndices> Components(const Cloud::ConstPtr& cropped,
+                                            const pcl::PointCloud<pcl::Label>::Ptr& labels) const;
+};
+
+PclOrganizedPipeline::PclOrganizedPipeline(PclOrganizedParams params) : impl_(std::make_unique<Impl>()) {
+  impl_->params = std::move(params);
+}
+PclOrganizedPipeline::~PclOrganizedPipeline() = default;
+PclOrganizedPipeline::PclOrganizedPipeline(PclOrganizedPipeline&&) noexcept = default;
+PclOrganizedPipeline& PclOrganizedPipeline::operator=(PclOrganizedPipeline&&) noexcept = default;
+
+void PclOrganizedPipeline::SetInput(const PointCloud& cloud_C, const Pose& X_WC) {
+  if (!cloud_C.organized())
+    Throw("PclOrganizedPipeline: the cloud must be organized, got {} x {} for {} points", cloud_C.width,
+          cloud_C.height, cloud_C.size());
+  if (!IsValidPose(X_WC)) Throw("PclOrganizedPipeline: X_WC is not a valid pose: {}", ToString(X_WC));
+  Cloud::Ptr cloud(new Cloud);
+  cloud->resize(cloud_C.size());
+  for (std::size_t i = 0; i < cloud_C.size(); ++i) (*cloud)[i].getVector3fMap() = cloud_C.points[i];
+  cloud->width = std::uint32_t(cloud_C.width);
+  cloud->height = std::uint32_t(cloud_C.height);
+  cloud->is_dense = false;
+  impl_->cloud_C = cloud;
+  impl_->X_WC = X_WC;
+}
+
+Cloud::Ptr PclOrganizedPipeline::Impl::Crop() const {
+  if (!params.crop.enabled) return cloud_C;
+  Cloud::Ptr cropped(new Cloud);
+  pcl::CropBox<pcl::PointXYZ> crop(/*extract_removed_indices=*/true);  // as keeping it organized needs
+  crop.setMin(params.crop.min.cast<float>().homogeneous());
+  crop.setMax(params.crop.max.cast<float>().homogeneous());
+  crop.setTransform(Eigen::Affine3f(X_WC.cast<float>().matrix()));  // points go to W before the box test
+  crop.setKeepOrganized(true);
+  crop.setInputCloud(cloud_C);
+  crop.filter(*cropped);
+  return cropped;
+}
+
+std::optional<PlaneC> PclOrganizedPipeline::Impl::MultiPlane(const Cloud::ConstPtr& cropped, double* normals_ms) const {
+  const auto t0 = Clock::now();
+  pcl::PointCloud<pcl::Normal>::Ptr normals(new pcl::PointCloud<pcl::Normal>);
+  pcl::IntegralImageNormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
+  ne.setNormalEstimationMethod(params.normal_method == IntegralNormalMethod::kCovarianceMatrix
+                                   ? ne.COVARIANCE_MATRIX
+                                   : ne.AVERAGE_3D_GRADIENT);
+  ne.setMaxDepthChangeFactor(float(params.max_depth_change_factor));
+  ne.setNormalSmoothingSize(float(params.normal_smoothing_size));
+  ne.setInputCloud(cropped);
+  ne.compute(*normals);
+  *normals_ms = MsSince(t0);
+
+  pcl::OrganizedMultiPlaneSegmentation<pcl::PointXYZ, pcl::Normal, pcl::Label> mps;
+  mps.setMinInliers(unsigned(params.plane.min_inliers));
+  mps.setAngularThreshold(params.angular_threshold_deg * M_PI / 180.0);
+  mps.setDistanceThreshold(params.plane.distance_threshold);
+  mps.setInputNormals(normals);
+  mps.setInputCloud(cropped);
+  std::vector<pcl::ModelCoefficients> models;
+  std::vector<pcl::PointIndices> inliers;
+  mps.segment(models, inliers);
+  return PickRegion(models, inliers, params.plane, X_WC.linear().cast<float>());
+}
+
+std::optional<PlaneC> PclOrganizedPipeline::Impl::SacOnSample(const Cloud::ConstPtr& cropped) const {
+  const PlaneParams& P = params.plane;
+  pcl::IndicesPtr finite(new pcl::Indices);
+  for (std::size_t i = 0; i < cropped->size(); ++i)
+    if (pcl::isFinite((*cropped)[i])) finite->push_back(int(i));
+  if (finite->size() < 3) return std::nullopt;
+  pcl::RandomSample<pcl::PointXYZ> sample;
+  sample.setInputCloud(cropped);
+  sample.setIndices(finite);
+  sample.setSample(unsigned(params.sample_size));
+  sample.setSeed(unsigned(P.seed));
+  pcl::IndicesPtr sampled(new pcl::Indices);
+  sample.filter(*sampled);
+
+  pcl::SACSegmentation<pcl::PointXYZ> seg;
+  seg.setOptimizeCoefficients(true);
+  seg.setMethodType(pcl::SAC_RANSAC);
+  seg.setDistanceThreshold(P.distance_threshold);
+  seg.setMaxIterations(P.max_iterations);
+  seg.setProbability(P.probability);
+  if (P.constrain_normal) {
+    seg.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
+    seg.setAxis(X_WC.linear().transpose().cast<float>() * P.expected_normal.normalized().cast<float>());
+    seg.setEpsAngle(P.max_normal_angle_deg * M_PI / 180.0);
+  } else {
+    seg.setModelType(pcl::SACMODEL_PLANE);
+  }
+  seg.setInputCloud(cropped);
+  seg.setIndices(sampled);
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients coefficients;
+  seg.segment(inliers, coefficients);
+  if (coefficients.values.size() != 4 || inliers.indices.empty()) return std::nullopt;
+  const Eigen::Vector3f n(coefficients.values[0], coefficients.values[1], coefficients.values[2]);
+  if (!(n.norm() > 0)) return std::nullopt;
+  return PlaneC{n.normalized(), coefficients.values[3] / n.norm(), int(inliers.indices.size())};
+}
+
+std::vector<pcl::PointIndices> PclOrganizedPipeline::Impl::Components(
+    const Cloud::ConstPtr& cropped, const pcl::PointCloud<pcl::Label>::Ptr& labels) const {
+  pcl::EuclideanClusterComparator<pcl::PointXYZ, pcl::Label>::Ptr comparator(
+      new pcl::EuclideanClusterComparator<pcl::PointXYZ, pcl::Label>);
+  comparator->setInputCloud(cropped);
+  comparator->setLabels(labels);
+  comparator->setExcludeLabels(std::make_shared<std::set<std::uint32_t>>(std::set<std::uint32_t>{kClusterLabel}));
+  comparator->setDistanceThreshold(float(params.tolerance), /*depth_dependent=*/false);
+  pcl::OrganizedConnectedComponentSegmentation<pcl::PointXYZ, pcl::Label> segmentation(comparator);
+  segmentation.setInputCloud(cropped);
+  pcl::PointCloud<pcl::Label> components;
+  std::vector<pcl::PointIndices> indices;
+  segmentation.segment(components, indices);
+  return indices;
+}
+
+PclBaselineResult PclOrganizedPipeline::Run() const {
+  const Impl& I = *impl_;
+  const PclOrganizedParams& p = I.params;
+  PclBaselineResult result;
+  SegmentationResult& seg = result.segmentation;
+  const std::size_t n = I.cloud_C->size();
+  seg.num_points = int(n);
+  seg.labels.assign(n, PointLabel::kInvalid);
+  seg.cluster.assign(n, -1);
+  const auto t_start = Clock::now();
+
+  // Crop, kept organized; nothing to segment without a finite point.
+  auto t0 = Clock::now();
+  const Cloud::Ptr cropped = I.Crop();
+  const bool any = std::any_of(cropped->begin(), cropped->end(), [](const pcl::PointXYZ& q) { return pcl::isFinite(q); });
+  result.crop_ms = MsSince(t0);
+  if (!any) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (pcl::isFinite((*I.cloud_C)[i])) {
+        seg.labels[i] = PointLabel::kCropped;
+        ++seg.num_finite;
+      }
+    seg.status = seg.num_finite == 0 ? SegmentationStatus::kEmptyCloud : SegmentationStatus::kAllCropped;
+    seg.message = "the PCL organized pipeline has no finite point to segment";
+    result.total_ms = MsSince(t_start);
+    return result;
+  }
+
+  // The table plane, in C.
+  t0 = Clock::now();
+  const std::optional<PlaneC> plane_C = p.plane_method == OrganizedPlaneMethod::kMultiPlane
+                                            ? I.MultiPlane(cropped, &result.normals_ms)
+                                            : I.SacOnSample(cropped);
+  result.plane_ms = MsSince(t0) - result.normals_ms;
+
+  // Every point against the plane (in W, as the shipped stage): table band, below, or to cluster.
+  t0 = Clock::now();
+  std::optional<Plane> plane;
+  if (plane_C) {
+    const Eigen::Matrix3d R = I.X_WC.linear();
+    const Vector3 n_W = R * plane_C->n.cast<double>();
+    Plane p_W{n_W, double(plane_C->d) - n_W.dot(I.X_WC.translation())};
+    const Vector3 on_plane = I.X_WC * Vector3(-plane_C->d * plane_C->n.cast<double>());
+    plane = p.plane.constrain_normal ? OrientPlane(p_W, p.plane.expected_normal)
+                                     : OrientPlane(p_W, I.X_WC.translation() - on_plane);
+  }
+  pcl::PointCloud<pcl::Label>::Ptr labels(new pcl::PointCloud<pcl::Label>);
+  labels->resize(n);
+  labels->width = I.cloud_C->width;
+  labels->height = I.cloud_C->height;
+  std::vector<int> table;
+  const Eigen::Matrix3f R_WC = I.X_WC.linear().cast<float>();
+  const Eigen::Vector3f t_WC = I.X_WC.translation().cast<float>();
+  const float thr = float(p.plane.distance_threshold);
+  const float below = -std::max(thr, float(p.plane.below_margin));
+  for (std::size_t i = 0; i < n; ++i) {
+    (*labels)[i].label = 0;
+    if (!pcl::isFinite((*I.cloud_C)[i])) continue;
+    ++seg.num_finite;
+    if (!pcl::isFinite((*cropped)[i])) {
+      seg.labels[i] = PointLabel::kCropped;
+      continue;
+    }
+    ++seg.num_in_crop;
+    if (!plane) {
+      seg.labels[i] = PointLabel::kNoise;
+      continue;
+    }
+    const float d = float(plane->normal.cast<float>().dot(R_WC * (*cropped)[i].getVector3fMap() + t_WC) + plane->offset);
+    if (std::abs(d) < thr) {
+      seg.labels[i] = PointLabel::kTable;
+      table.push_back(int(i));
+    } else if (d < below) {
+      seg.labels[i] = PointLabel::kBelowTable;
+    } else {
+      seg.labels[i] = PointLabel::kNoise;  // until a kept cluster takes it
+      (*labels)[i].label = kClusterLabel;
+    }
+  }
+  seg.table_inliers = int(table.size());
+  result.extract_ms = MsSince(t0);
+  if (!plane || seg.table_inliers < p.plane.min_inliers) {
+    seg.status = seg.num_finite == 0 ? SegmentationStatus::kEmptyCloud : SegmentationStatus::kNoPlane;
+    seg.message = fmt::format("the PCL organized pipeline ({}) found no plane with {} inliers",
+                              to_string(p.plane_method), p.plane.min_inliers);
+    result.total_ms = MsSince(t_start);
+    return result;
+  }
+
+  // Connected components of the points above the table, in image space.
+  t0 = Clock::now();
+  Clusters clusters;
+  for (const pcl::PointIndices& c : I.Components(cropped, labels)) {
+    const int size = int(c.indices.size());
+    if (size < p.min_size || size > p.max_size || (*labels)[c.indices[0]].label != kClusterLabel) continue;
+    clusters.emplace_back(c.indices.begin(), c.indices.end());
+  }
+  clusters = CanonicalClusters(std::move(clusters), p.min_size, p.max_size);
+  result.cluster_ms = MsSince(t0);
+
+  // Boxes in W: the table's and the clusters' points mapped there first (compact: [table | clusters]).
+  t0 = Clock::now();
+  std::vector<Eigen::Vector3f> points_W;
+  std::vector<int> table_W;
+  Clusters clusters_W(clusters.size());
+  auto to_world = [&](int i) {
+    points_W.push_back(R_WC * (*cropped)[i].getVector3fMap() + t_WC);
+    return int(points_W.size()) - 1;
+  };
+  for (int i : table) table_W.push_back(to_world(i));
+  for (std::size_t k = 0; k < clusters.size(); ++k)
+    for (int i : clusters[k]) clusters_W[k].push_back(to_world(i));
+  seg.table_plane = *plane;
+  seg.table_box = FitTableBox(points_W, table_W, *plane, p.table, p.box.hull_bin);
+  seg.objects = FitObjects(points_W, clusters_W, *plane, p.box);
+  seg.obstacles = MakeObstacles(seg.table_box, seg.objects, p.box.obstacle);
+  result.boxes_ms = MsSince(t0);
+  result.total_ms = MsSince(t_start);
+
+  for (std::size_t k = 0; k < clusters.size(); ++k)
+    for (int i : clusters[k]) {
+      seg.labels[i] = PointLabel::kObject;
+      seg.cluster[i] = int(k);
+    }
+  return result;
+}
+
+}  // namespace vsrrt
