@@ -211,6 +211,17 @@ void RunBaselineOn(benchmark::State& state, Baseline which, const SegmentationPa
   RunBaseline(state, pipeline, scored_cloud, truth);
 }
 
+// Registers BM_PclVoxel_<frame>, BM_PclMultiPlane_<frame> and BM_PclSacSample_<frame>, each calling
+// run(state, baseline); true, for a static initializer (in file order, like BENCHMARK).
+bool RegisterBaselines(const std::string& frame, void (*run)(benchmark::State&, Baseline)) {
+  for (const auto& [name, which] : {std::pair{"PclVoxel", Baseline::kVoxel}, std::pair{"PclMultiPlane", Baseline::kMultiPlane},
+                                    std::pair{"PclSacSample", Baseline::kSacSample}})
+    benchmark::RegisterBenchmark(fmt::format("BM_{}_{}", name, frame).c_str(),
+                                 [run, which = which](benchmark::State& state) { run(state, which); })
+        ->Unit(benchmark::kMillisecond);
+  return true;
+}
+
 // ---- synthetic tabletop ----
 
 void BM_Shipped_Tabletop(benchmark::State& state) {
@@ -235,12 +246,7 @@ void RunBaselineTabletop(benchmark::State& state, Baseline which) {
   static const PointCloud cloud_C = PointCloudFromDepth(t.frame.depth, t.camera.intrinsics, Pose::Identity());
   RunBaselineOn(state, which, SegmentationParams{}, t.cloud_W, cloud_C, t.camera.X_WC, t.cloud_W, &t.frame.truth);
 }
-void BM_PclVoxel_Tabletop(benchmark::State& state) { RunBaselineTabletop(state, Baseline::kVoxel); }
-void BM_PclMultiPlane_Tabletop(benchmark::State& state) { RunBaselineTabletop(state, Baseline::kMultiPlane); }
-void BM_PclSacSample_Tabletop(benchmark::State& state) { RunBaselineTabletop(state, Baseline::kSacSample); }
-BENCHMARK(BM_PclVoxel_Tabletop)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PclMultiPlane_Tabletop)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PclSacSample_Tabletop)->Unit(benchmark::kMillisecond);
+[[maybe_unused]] const bool kTabletopBaselines = RegisterBaselines("Tabletop", RunBaselineTabletop);
 
 // A frame rendered by the simulator (default scene), its truth labelled by the nearest true surface
 // (the table slab, the objects, the TRUE robot's shapes), as vsrrt/pipeline/perception_simulation
@@ -311,12 +317,7 @@ void RunBaselineSimulated(benchmark::State& state, Baseline which) {
   static const PointCloud cloud_C = PointCloudFromDepth(f.depth, f.intrinsics, Pose::Identity());
   RunBaselineOn(state, which, SegmentationParams{}, cloud_W, cloud_C, f.X_WC, f.cloud_W, &f.truth);
 }
-void BM_PclVoxel_SimulatedFrame(benchmark::State& state) { RunBaselineSimulated(state, Baseline::kVoxel); }
-void BM_PclMultiPlane_SimulatedFrame(benchmark::State& state) { RunBaselineSimulated(state, Baseline::kMultiPlane); }
-void BM_PclSacSample_SimulatedFrame(benchmark::State& state) { RunBaselineSimulated(state, Baseline::kSacSample); }
-BENCHMARK(BM_PclVoxel_SimulatedFrame)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PclMultiPlane_SimulatedFrame)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PclSacSample_SimulatedFrame)->Unit(benchmark::kMillisecond);
+[[maybe_unused]] const bool kSimulatedBaselines = RegisterBaselines("SimulatedFrame", RunBaselineSimulated);
 
 // ---- recorded clouds (camera preset): the five mOSD scenes (labelled) and the mug (no labels) ----
 
@@ -364,13 +365,9 @@ BENCHMARK(BM_PclMultiPlane_Mosd)->Apply(MosdScenes);
 BENCHMARK(BM_PclSacSample_Mosd)->Apply(MosdScenes);
 
 void BM_Shipped_Mug(benchmark::State& state) { RunShippedRecorded(state, false); }
-void BM_PclVoxel_Mug(benchmark::State& state) { RunBaselineRecorded(state, false, Baseline::kVoxel); }
-void BM_PclMultiPlane_Mug(benchmark::State& state) { RunBaselineRecorded(state, false, Baseline::kMultiPlane); }
-void BM_PclSacSample_Mug(benchmark::State& state) { RunBaselineRecorded(state, false, Baseline::kSacSample); }
 BENCHMARK(BM_Shipped_Mug)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PclVoxel_Mug)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PclMultiPlane_Mug)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PclSacSample_Mug)->Unit(benchmark::kMillisecond);
+[[maybe_unused]] const bool kMugBaselines =
+    RegisterBaselines("Mug", [](benchmark::State& state, Baseline which) { RunBaselineRecorded(state, false, which); });
 
 }  // namespace
 }  // namespace vsrrt

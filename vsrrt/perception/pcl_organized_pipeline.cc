@@ -21,6 +21,7 @@
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include "vsrrt/common/error.h"
+#include "vsrrt/perception/internal/pcl_sac_plane.h"
 
 namespace vsrrt {
 namespace {
@@ -68,15 +69,9 @@ std::string to_string(OrganizedPlaneMethod method) {
 
 PclOrganizedParams PclOrganizedParams::MatchedTo(const SegmentationParams& p, OrganizedPlaneMethod method) {
   PclOrganizedParams b;
-  b.crop = p.crop;
-  b.plane = p.plane;
-  b.table = p.table;
+  static_cast<PclMatchedParams&>(b) = PclMatchedParams::From(p);
   b.plane_method = method;
   b.sample_size = p.plane.sample_size;
-  b.tolerance = p.cluster.tolerance;
-  b.min_size = p.cluster.min_size;
-  b.max_size = p.cluster.max_size;
-  b.box = p.box;
   return b;
 }
 
@@ -167,28 +162,13 @@ std::optional<PlaneC> PclOrganizedPipeline::Impl::SacOnSample(const Cloud::Const
   pcl::IndicesPtr sampled(new pcl::Indices);
   sample.filter(*sampled);
 
-  pcl::SACSegmentation<pcl::PointXYZ> seg;
-  seg.setOptimizeCoefficients(true);
-  seg.setMethodType(pcl::SAC_RANSAC);
-  seg.setDistanceThreshold(P.distance_threshold);
-  seg.setMaxIterations(P.max_iterations);
-  seg.setProbability(P.probability);
-  if (P.constrain_normal) {
-    seg.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
-    seg.setAxis(X_WC.linear().transpose().cast<float>() * P.expected_normal.normalized().cast<float>());
-    seg.setEpsAngle(P.max_normal_angle_deg * M_PI / 180.0);
-  } else {
-    seg.setModelType(pcl::SACMODEL_PLANE);
-  }
-  seg.setInputCloud(cropped);
-  seg.setIndices(sampled);
+  // SACSegmentation on the sample, the constraint's axis in the camera frame.
+  PlaneParams in_camera = P;
+  in_camera.expected_normal = X_WC.linear().transpose() * P.expected_normal;
+  Plane plane;
   pcl::PointIndices inliers;
-  pcl::ModelCoefficients coefficients;
-  seg.segment(inliers, coefficients);
-  if (coefficients.values.size() != 4 || inliers.indices.empty()) return std::nullopt;
-  const Eigen::Vector3f n(coefficients.values[0], coefficients.values[1], coefficients.values[2]);
-  if (!(n.norm() > 0)) return std::nullopt;
-  return PlaneC{n.normalized(), coefficients.values[3] / n.norm(), int(inliers.indices.size())};
+  if (!internal::SegmentPlane(cropped, sampled, in_camera, &plane, &inliers)) return std::nullopt;
+  return PlaneC{plane.normal.cast<float>(), float(plane.offset), int(inliers.indices.size())};
 }
 
 std::vector<pcl::PointIndices> PclOrganizedPipeline::Impl::Components(

@@ -33,23 +33,17 @@ enum class IntegralNormalMethod {
   kCovarianceMatrix,   ///< COVARIANCE_MATRIX (PCL's organized segmentation demo).
 };
 
-/// Parameters of the organized pipeline; MatchedTo copies the shipped stage's matching ones.
-struct PclOrganizedParams {
-  CropParams crop;    ///< In the parameters' frame W (the camera pose given to SetInput maps into it).
-  PlaneParams plane;  ///< distance_threshold, constraint, min_inliers, below_margin; RANSAC: max_iterations, probability, seed.
-  TableParams table;  ///< The table box, as the shipped stage.
+/// Parameters of the organized pipeline: the matched ones (crop in the parameters' frame W, which the
+/// camera pose given to SetInput maps into; min_size in points) and its own.
+struct PclOrganizedParams : PclMatchedParams {
   OrganizedPlaneMethod plane_method = OrganizedPlaneMethod::kMultiPlane;
   IntegralNormalMethod normal_method = IntegralNormalMethod::kAverage3dGradient;
   double max_depth_change_factor = 0.02;  ///< kMultiPlane: normals do not smooth across depth steps above this [m/m].
   double normal_smoothing_size = 10.0;    ///< kMultiPlane: integral-image window [px].
   double angular_threshold_deg = 2.0;     ///< kMultiPlane: neighbours in one plane region differ less [deg].
   int sample_size = 4000;                 ///< kSacRandomSample: points RANSAC runs on (the shipped RANSAC scores 4000).
-  double tolerance = 0.02;                ///< EuclideanClusterComparator distance [m].
-  int min_size = 50;                      ///< Smaller components are dropped [points].
-  int max_size = 1000000;                 ///< Larger components are dropped [points].
-  BoxParams box;                          ///< The same box fitting as the shipped stage.
 
-  /// The crop, plane, table, tolerance, minimum / maximum cluster size and box parameters of `p`.
+  /// The matched parameters of `p` (PclMatchedParams::From), its plane.sample_size, and `method`.
   static PclOrganizedParams MatchedTo(const SegmentationParams& p, OrganizedPlaneMethod method);
 };
 

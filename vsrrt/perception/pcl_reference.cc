@@ -17,17 +17,12 @@
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
+#include "vsrrt/perception/internal/pcl_sac_plane.h"
+
 namespace vsrrt {
-namespace {
+namespace internal {
 
-using Cloud = pcl::PointCloud<pcl::PointXYZ>;
-
-double MsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-// SACSegmentation on a PCL cloud (all points, or `indices`), coefficients as a Plane (not oriented).
-bool SegmentPlane(const Cloud::ConstPtr& cloud, const pcl::IndicesPtr& indices, const PlaneParams& params,
+bool SegmentPlane(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const pcl::IndicesPtr& indices, const PlaneParams& params,
                   Plane* plane, pcl::PointIndices* inliers) {
   pcl::SACSegmentation<pcl::PointXYZ> seg;
   seg.setOptimizeCoefficients(true);
@@ -53,6 +48,19 @@ bool SegmentPlane(const Cloud::ConstPtr& cloud, const pcl::IndicesPtr& indices, 
   plane->offset = coefficients.values[3] / n.norm();
   return true;
 }
+
+}  // namespace internal
+
+namespace {
+
+using internal::SegmentPlane;
+
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+double MsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
 
 // Orients a fitted plane as FitPlaneRansac does: towards the expected normal, or towards the sensor.
 Plane Orient(const Plane& plane, const PlaneParams& params, const Vector3& sensor_origin, const Vector3& on_plane) {
@@ -148,15 +156,13 @@ Clusters EuclideanClustersPcl(const std::vector<Eigen::Vector3f>& points, const 
   return CanonicalClusters(std::move(clusters), min_size, max_size);
 }
 
+PclMatchedParams PclMatchedParams::From(const SegmentationParams& p) {
+  return {p.crop, p.plane, p.table, p.cluster.tolerance, p.cluster.min_size, p.cluster.max_size, p.box};
+}
+
 PclVoxelParams PclVoxelParams::MatchedTo(const SegmentationParams& p) {
   PclVoxelParams b;
-  b.crop = p.crop;
-  b.plane = p.plane;
-  b.table = p.table;
-  b.tolerance = p.cluster.tolerance;
-  b.min_size = p.cluster.min_size;
-  b.max_size = p.cluster.max_size;
-  b.box = p.box;
+  static_cast<PclMatchedParams&>(b) = PclMatchedParams::From(p);
   return b;
 }
 

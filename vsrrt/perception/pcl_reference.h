@@ -43,18 +43,25 @@ struct PclBaselineResult {
          total_ms = 0;
 };
 
-/// Parameters of the voxel pipeline, matched to the shipped stage's by PclVoxelParams::MatchedTo.
-struct PclVoxelParams {
+/// What every PCL baseline shares with the shipped stage's parameters ("matched parameters").
+struct PclMatchedParams {
   CropParams crop;            ///< Applied with pcl::CropBox when enabled.
-  double leaf_size = 0.005;   ///< VoxelGrid leaf [m].
-  PlaneParams plane;          ///< distance_threshold, constraint, max_iterations, probability, min_inliers, below_margin.
+  PlaneParams plane;          ///< distance_threshold, constraint, max_iterations, probability, min_inliers, below_margin, seed.
   TableParams table;          ///< The table box, as the shipped stage.
-  double tolerance = 0.02;    ///< EuclideanClusterExtraction tolerance [m].
-  int min_size = 50;          ///< [voxels] (the shipped stage's 50 points, counted in voxels here).
-  int max_size = 1000000;     ///< [voxels]
+  double tolerance = 0.02;    ///< Cluster tolerance [m].
+  int min_size = 50;          ///< Smaller clusters are dropped (the voxel pipeline counts voxels).
+  int max_size = 1000000;     ///< Larger clusters are dropped.
   BoxParams box;              ///< The same box fitting as the shipped stage.
 
-  /// The crop, plane, table, tolerance, minimum / maximum cluster size and box parameters of `p`.
+  /// The crop, plane, table, cluster tolerance, minimum / maximum cluster size and box parameters of `p`.
+  static PclMatchedParams From(const SegmentationParams& p);
+};
+
+/// Parameters of the voxel pipeline.
+struct PclVoxelParams : PclMatchedParams {
+  double leaf_size = 0.005;   ///< VoxelGrid leaf [m].
+
+  /// The matched parameters of `p` (PclMatchedParams::From), the default leaf.
   static PclVoxelParams MatchedTo(const SegmentationParams& p);
 };
 

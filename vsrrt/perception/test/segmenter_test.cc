@@ -92,13 +92,25 @@ TEST(SegmenterTest, NoisyTabletopReachesTheAccuracyTargets) {
   }
 }
 
-TEST(SegmenterTest, SelfFilterRemovesTheArmsReachingOverTheTable) {
+// The default tabletop with both arms reaching over it, through the noisy pedestal camera.
+struct ReachingView {
   const RobotModel& model = test::Baxter();
-  const VectorX q = test::ReachingOverTable(model);
-  SyntheticScene scene = SyntheticScene::DefaultTabletop();
-  scene.AddRobot(model, q);
-  const SyntheticCamera camera = NoisyPedestal();
-  const SyntheticFrame frame = RenderSynthetic(scene, camera);
+  VectorX q = test::ReachingOverTable(model);
+  SyntheticCamera camera = NoisyPedestal();
+  SyntheticFrame frame;
+  ReachingView() {
+    SyntheticScene scene = SyntheticScene::DefaultTabletop();
+    scene.AddRobot(model, q);
+    frame = RenderSynthetic(scene, camera);
+  }
+};
+
+TEST(SegmenterTest, SelfFilterRemovesTheArmsReachingOverTheTable) {
+  const ReachingView view;
+  const RobotModel& model = view.model;
+  const VectorX& q = view.q;
+  const SyntheticCamera& camera = view.camera;
+  const SyntheticFrame& frame = view.frame;
   Segmenter segmenter;
   const SegmentationResult r = segmenter.SegmentDepth(frame.depth, camera.intrinsics, camera.X_WC, &model, &q);
   ASSERT_TRUE(r.ok()) << r.message;
@@ -142,12 +154,11 @@ TEST(SegmenterTest, PclMethodsGiveTheSameObstacles) {
 // method: paper runs PCL's SACSegmentation and k-d tree clustering: the same obstacles as naming those
 // two algorithms one by one, and the accuracy targets on a noisy frame with the arms over the table.
 TEST(SegmenterTest, PaperMethodRunsThePclAlgorithmsAccurately) {
-  const RobotModel& model = test::Baxter();
-  const VectorX q = test::ReachingOverTable(model);
-  SyntheticScene scene = SyntheticScene::DefaultTabletop();
-  scene.AddRobot(model, q);
-  const SyntheticCamera camera = NoisyPedestal();
-  const SyntheticFrame frame = RenderSynthetic(scene, camera);
+  const ReachingView view;
+  const RobotModel& model = view.model;
+  const VectorX& q = view.q;
+  const SyntheticCamera& camera = view.camera;
+  const SyntheticFrame& frame = view.frame;
   SegmentationParams paper_params;
   paper_params.method = SegmentationMethod::kPaper;
   Segmenter paper(paper_params);

@@ -7,20 +7,10 @@
 #include <gtest/gtest.h>
 
 #include "vsrrt/common/error.h"
+#include "vsrrt/common/test/expect_error.h"
 
 namespace vsrrt {
 namespace {
-
-// EXPECT_THROW with a check that the message names what it should.
-#define EXPECT_THROW_WITH(statement, fragment)                                              \
-  do {                                                                                      \
-    try {                                                                                   \
-      statement;                                                                            \
-      ADD_FAILURE() << "no vsrrt::Error from " #statement;                                  \
-    } catch (const Error& e) {                                                              \
-      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();       \
-    }                                                                                       \
-  } while (0)
 
 // ---- run records ----
 TEST(RunOutcomeTest, ReadsEveryFieldAndNullsAsAbsent) {
