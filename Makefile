@@ -1,12 +1,12 @@
 # Two commands do everything on a fresh Debian 12 machine (as root):
-#   make demo   install missing packages, configure, build, run the demo on the default scene
-#   make test   the same set-up, then the whole test suite through ctest
+#   make demo   install missing packages, configure, build only the vsrrt program, run the demo
+#   make test   the same set-up, then build everything (tests, benchmarks) and run the test suite
 BUILD ?= build
 JOBS ?= $(shell nproc)
 OUT ?= out/demo
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all deps configure build demo test bench clean
+.PHONY: all deps configure build app demo test bench clean
 
 all: build
 
@@ -18,10 +18,15 @@ $(BUILD)/CMakeCache.txt: | deps
 
 configure: deps $(BUILD)/CMakeCache.txt
 
+# Everything: the libraries, the program, every test and benchmark.
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
-demo: build
+# Only what the demo needs: the vsrrt program and the libraries it links.
+app: configure
+	cmake --build $(BUILD) -j $(JOBS) --target vsrrt
+
+demo: app
 	$(BUILD)/apps/vsrrt/vsrrt demo --out $(OUT)
 
 test: build
