@@ -61,6 +61,16 @@ std::optional<PlaneC> PickRegion(const std::vector<pcl::ModelCoefficients>& mode
   return best;
 }
 
+// The camera-frame plane in W, oriented as the shipped stage orients it: towards the expected normal
+// when constrained, else towards the sensor.
+Plane InWorld(const PlaneC& plane_C, const Pose& X_WC, const PlaneParams& params) {
+  const Vector3 n_W = X_WC.linear() * plane_C.n.cast<double>();
+  const Plane p_W{n_W, double(plane_C.d) - n_W.dot(X_WC.translation())};
+  const Vector3 on_plane = X_WC * Vector3(-plane_C.d * plane_C.n.cast<double>());
+  return params.constrain_normal ? OrientPlane(p_W, params.expected_normal)
+                                 : OrientPlane(p_W, X_WC.translation() - on_plane);
+}
+
 }  // namespace
 
 std::string to_string(OrganizedPlaneMethod method) {
@@ -86,6 +96,13 @@ struct PclOrganizedPipeline::Impl {
   std::optional<PlaneC> SacOnSample(const Cloud::ConstPtr& cropped) const;
   std::vector<pcl::PointIndices> Components(const Cloud::ConstPtr& cropped,
                                             const pcl::PointCloud<pcl::Label>::Ptr& labels) const;
+  // Labels every point against the plane (in W, as the shipped stage): table band, below, or (label
+  // kClusterLabel in `labels`) to cluster; returns the table points.
+  std::vector<int> SplitAtPlane(const Cloud& cropped, const std::optional<Plane>& plane,
+                                pcl::PointCloud<pcl::Label>& labels, SegmentationResult& seg) const;
+  // The table box and one box per cluster, their points mapped to W first.
+  void FitBoxes(const Cloud& cropped, const Plane& plane, const std::vector<int>& table, const Clusters& clusters,
+                SegmentationResult& seg) const;
 };
 
 PclOrganizedPipeline::PclOrganizedPipeline(PclOrganizedParams params) : impl_(std::make_unique<Impl>()) {
@@ -187,6 +204,66 @@ std::vector<pcl::PointIndices> PclOrganizedPipeline::Impl::Components(
   return indices;
 }
 
+std::vector<int> PclOrganizedPipeline::Impl::SplitAtPlane(const Cloud& cropped, const std::optional<Plane>& plane,
+                                                          pcl::PointCloud<pcl::Label>& labels,
+                                                          SegmentationResult& seg) const {
+  const std::size_t n = cloud_C->size();
+  labels.resize(n);
+  labels.width = cloud_C->width;
+  labels.height = cloud_C->height;
+  std::vector<int> table;
+  const Eigen::Matrix3f R_WC = X_WC.linear().cast<float>();
+  const Eigen::Vector3f t_WC = X_WC.translation().cast<float>();
+  const float thr = float(params.plane.distance_threshold);
+  const float below = -std::max(thr, float(params.plane.below_margin));
+  for (std::size_t i = 0; i < n; ++i) {
+    labels[i].label = 0;
+    if (!pcl::isFinite((*cloud_C)[i])) continue;
+    ++seg.num_finite;
+    if (!pcl::isFinite(cropped[i])) {
+      seg.labels[i] = PointLabel::kCropped;
+      continue;
+    }
+    ++seg.num_in_crop;
+    if (!plane) {
+      seg.labels[i] = PointLabel::kNoise;
+      continue;
+    }
+    const float d = float(plane->normal.cast<float>().dot(R_WC * cropped[i].getVector3fMap() + t_WC) + plane->offset);
+    if (std::abs(d) < thr) {
+      seg.labels[i] = PointLabel::kTable;
+      table.push_back(int(i));
+    } else if (d < below) {
+      seg.labels[i] = PointLabel::kBelowTable;
+    } else {
+      seg.labels[i] = PointLabel::kNoise;  // until a kept cluster takes it
+      labels[i].label = kClusterLabel;
+    }
+  }
+  return table;
+}
+
+void PclOrganizedPipeline::Impl::FitBoxes(const Cloud& cropped, const Plane& plane, const std::vector<int>& table,
+                                          const Clusters& clusters, SegmentationResult& seg) const {
+  // Compact world points: [table | clusters].
+  const Eigen::Matrix3f R_WC = X_WC.linear().cast<float>();
+  const Eigen::Vector3f t_WC = X_WC.translation().cast<float>();
+  std::vector<Eigen::Vector3f> points_W;
+  std::vector<int> table_W;
+  Clusters clusters_W(clusters.size());
+  auto to_world = [&](int i) {
+    points_W.push_back(R_WC * cropped[i].getVector3fMap() + t_WC);
+    return int(points_W.size()) - 1;
+  };
+  for (int i : table) table_W.push_back(to_world(i));
+  for (std::size_t k = 0; k < clusters.size(); ++k)
+    for (int i : clusters[k]) clusters_W[k].push_back(to_world(i));
+  seg.table_plane = plane;
+  seg.table_box = FitTableBox(points_W, table_W, plane, params.table, params.box.hull_bin);
+  seg.objects = FitObjects(points_W, clusters_W, plane, params.box);
+  seg.obstacles = MakeObstacles(seg.table_box, seg.objects, params.box.obstacle);
+}
+
 PclBaselineResult PclOrganizedPipeline::Run() const {
   const Impl& I = *impl_;
   const PclOrganizedParams& p = I.params;
@@ -224,48 +301,9 @@ PclBaselineResult PclOrganizedPipeline::Run() const {
 
   // Every point against the plane (in W, as the shipped stage): table band, below, or to cluster.
   t0 = Clock::now();
-  std::optional<Plane> plane;
-  if (plane_C) {
-    const Eigen::Matrix3d R = I.X_WC.linear();
-    const Vector3 n_W = R * plane_C->n.cast<double>();
-    Plane p_W{n_W, double(plane_C->d) - n_W.dot(I.X_WC.translation())};
-    const Vector3 on_plane = I.X_WC * Vector3(-plane_C->d * plane_C->n.cast<double>());
-    plane = p.plane.constrain_normal ? OrientPlane(p_W, p.plane.expected_normal)
-                                     : OrientPlane(p_W, I.X_WC.translation() - on_plane);
-  }
+  const std::optional<Plane> plane = plane_C ? std::optional<Plane>(InWorld(*plane_C, I.X_WC, p.plane)) : std::nullopt;
   pcl::PointCloud<pcl::Label>::Ptr labels(new pcl::PointCloud<pcl::Label>);
-  labels->resize(n);
-  labels->width = I.cloud_C->width;
-  labels->height = I.cloud_C->height;
-  std::vector<int> table;
-  const Eigen::Matrix3f R_WC = I.X_WC.linear().cast<float>();
-  const Eigen::Vector3f t_WC = I.X_WC.translation().cast<float>();
-  const float thr = float(p.plane.distance_threshold);
-  const float below = -std::max(thr, float(p.plane.below_margin));
-  for (std::size_t i = 0; i < n; ++i) {
-    (*labels)[i].label = 0;
-    if (!pcl::isFinite((*I.cloud_C)[i])) continue;
-    ++seg.num_finite;
-    if (!pcl::isFinite((*cropped)[i])) {
-      seg.labels[i] = PointLabel::kCropped;
-      continue;
-    }
-    ++seg.num_in_crop;
-    if (!plane) {
-      seg.labels[i] = PointLabel::kNoise;
-      continue;
-    }
-    const float d = float(plane->normal.cast<float>().dot(R_WC * (*cropped)[i].getVector3fMap() + t_WC) + plane->offset);
-    if (std::abs(d) < thr) {
-      seg.labels[i] = PointLabel::kTable;
-      table.push_back(int(i));
-    } else if (d < below) {
-      seg.labels[i] = PointLabel::kBelowTable;
-    } else {
-      seg.labels[i] = PointLabel::kNoise;  // until a kept cluster takes it
-      (*labels)[i].label = kClusterLabel;
-    }
-  }
+  const std::vector<int> table = I.SplitAtPlane(*cropped, plane, *labels, seg);
   seg.table_inliers = int(table.size());
   result.extract_ms = MsSince(t0);
   if (!plane || seg.table_inliers < p.plane.min_inliers) {
@@ -287,22 +325,9 @@ PclBaselineResult PclOrganizedPipeline::Run() const {
   clusters = CanonicalClusters(std::move(clusters), p.min_size, p.max_size);
   result.cluster_ms = MsSince(t0);
 
-  // Boxes in W: the table's and the clusters' points mapped there first (compact: [table | clusters]).
+  // Boxes in W.
   t0 = Clock::now();
-  std::vector<Eigen::Vector3f> points_W;
-  std::vector<int> table_W;
-  Clusters clusters_W(clusters.size());
-  auto to_world = [&](int i) {
-    points_W.push_back(R_WC * (*cropped)[i].getVector3fMap() + t_WC);
-    return int(points_W.size()) - 1;
-  };
-  for (int i : table) table_W.push_back(to_world(i));
-  for (std::size_t k = 0; k < clusters.size(); ++k)
-    for (int i : clusters[k]) clusters_W[k].push_back(to_world(i));
-  seg.table_plane = *plane;
-  seg.table_box = FitTableBox(points_W, table_W, *plane, p.table, p.box.hull_bin);
-  seg.objects = FitObjects(points_W, clusters_W, *plane, p.box);
-  seg.obstacles = MakeObstacles(seg.table_box, seg.objects, p.box.obstacle);
+  I.FitBoxes(*cropped, *plane, table, clusters, seg);
   result.boxes_ms = MsSince(t0);
   result.total_ms = MsSince(t_start);
 

@@ -101,6 +101,34 @@ Cloud::Ptr ToPcl(const std::vector<Eigen::Vector3f>& points, int width, int heig
   return cloud;
 }
 
+// The labels of the input points (for scoring, not timed): finite points outside `kept` were cropped,
+// the kept ones take the label and cluster of their voxel (cluster members become kObject).
+void LabelInputPoints(const Cloud& cloud, const pcl::Indices& kept, const std::vector<Eigen::Vector3f>& voxels,
+                      float leaf, const Clusters& clusters, std::vector<PointLabel> voxel_label, SegmentationResult& seg) {
+  const std::size_t n = cloud.size();
+  seg.num_points = int(n);
+  seg.labels.assign(n, PointLabel::kInvalid);
+  seg.cluster.assign(n, -1);
+  std::vector<int> voxel_cluster(voxels.size(), -1);
+  for (std::size_t k = 0; k < clusters.size(); ++k)
+    for (int i : clusters[k]) {
+      voxel_cluster[i] = int(k);
+      voxel_label[i] = PointLabel::kObject;
+    }
+  for (std::size_t i = 0; i < n; ++i)
+    if (pcl::isFinite(cloud[i])) {
+      seg.labels[i] = PointLabel::kCropped;
+      ++seg.num_finite;
+    }
+  const VoxelIndex voxel_of(voxels, leaf);
+  for (int i : kept) {
+    const int v = voxel_of.Find(cloud[i].getVector3fMap());
+    seg.labels[i] = v < 0 ? PointLabel::kNoise : voxel_label[v];
+    seg.cluster[i] = v < 0 ? -1 : voxel_cluster[v];
+    seg.table_inliers += v >= 0 && voxel_label[v] == PointLabel::kTable;
+  }
+}
+
 }  // namespace
 
 PlaneFit FitPlanePcl(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& candidates,
@@ -169,7 +197,6 @@ PclVoxelParams PclVoxelParams::MatchedTo(const SegmentationParams& p) {
 struct PclVoxelPipeline::Impl {
   PclVoxelParams params;
   Cloud::Ptr cloud;
-  std::size_t num_points = 0;
   Vector3 sensor_origin = Vector3::Zero();
 };
 
@@ -183,7 +210,6 @@ PclVoxelPipeline& PclVoxelPipeline::operator=(PclVoxelPipeline&&) noexcept = def
 
 void PclVoxelPipeline::SetInput(const PointCloud& cloud) {
   impl_->cloud = ToPcl(cloud.points, cloud.organized() ? cloud.width : int(cloud.size()), cloud.organized() ? cloud.height : 1);
-  impl_->num_points = cloud.size();
   impl_->sensor_origin = cloud.sensor_origin;
 }
 
@@ -280,32 +306,7 @@ PclBaselineResult PclVoxelPipeline::Run() const {
   result.total_ms = MsSince(t_start);
 
   // Not timed: every input point takes its voxel's label, for scoring.
-  const std::size_t n = impl_->num_points;
-  seg.num_points = int(n);
-  seg.labels.assign(n, PointLabel::kInvalid);
-  seg.cluster.assign(n, -1);
-  std::vector<int> voxel_cluster(voxels->size(), -1);
-  for (std::size_t k = 0; k < clusters.size(); ++k)
-    for (int i : clusters[k]) {
-      voxel_cluster[i] = int(k);
-      voxel_label[i] = PointLabel::kObject;
-    }
-  for (std::size_t i = 0; i < n; ++i)
-    if (pcl::isFinite((*cloud)[i])) {
-      seg.labels[i] = PointLabel::kCropped;
-      ++seg.num_finite;
-    }
-  const VoxelIndex voxel_of(points, float(p.leaf_size));
-  for (int i : *kept) {
-    const int v = voxel_of.Find((*cloud)[i].getVector3fMap());
-    if (v < 0) {
-      seg.labels[i] = PointLabel::kNoise;
-      continue;
-    }
-    seg.labels[i] = voxel_label[v];
-    seg.cluster[i] = voxel_cluster[v];
-    seg.table_inliers += voxel_label[v] == PointLabel::kTable;
-  }
+  LabelInputPoints(*cloud, *kept, points, float(p.leaf_size), clusters, voxel_label, seg);
   seg.num_in_crop = int(kept->size());
   if (!found) {
     seg.status = kept->empty() ? SegmentationStatus::kEmptyCloud : SegmentationStatus::kNoPlane;
