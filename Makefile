@@ -4,7 +4,8 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 OUT ?= out/demo
-CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
+# Precompiled headers halve a fresh build's CPU time (see CMakeLists.txt, VSRRT_PCH).
+CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release -DVSRRT_PCH=ON
 
 .PHONY: all deps configure build app demo test bench clean
 

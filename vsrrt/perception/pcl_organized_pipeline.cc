@@ -18,7 +18,6 @@
 #include <pcl/segmentation/euclidean_cluster_comparator.h>
 #include <pcl/segmentation/organized_connected_component_segmentation.h>
 #include <pcl/segmentation/organized_multi_plane_segmentation.h>
-#include <pcl/segmentation/sac_segmentation.h>
 
 #include "vsrrt/common/error.h"
 #include "vsrrt/perception/internal/pcl_sac_plane.h"
