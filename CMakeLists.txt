@@ -34,27 +34,10 @@ find_package(benchmark REQUIRED)
 include(GoogleTest)
 enable_testing()
 
-# Precompiled headers: the third-party headers nearly every translation unit includes (Eigen, fmt,
-# nlohmann/json, yaml-cpp: ~6 s of g++ per file; CLI11 in the program's files: ~11 s more) are compiled
-# once per target. A fresh build of the demo needs about half the CPU time with them (docs: README,
-# "First demo: measured"). Off by default: with ccache (the developers' builds) precompiled headers
-# defeat the cache unless its sloppiness allows them, and CI builds without them so that a file missing
-# one of these #includes still fails to compile. The Makefile (make demo / make test) turns them on.
-option(VSRRT_PCH "Precompile the common third-party headers (faster fresh builds; leave OFF with ccache)" OFF)
-set(VSRRT_PCH_HEADERS <string> <vector> <Eigen/Core> <Eigen/Geometry> <fmt/format.h> <nlohmann/json.hpp>
-    <yaml-cpp/yaml.h>)
-# vsrrt_precompile(TARGET [HEADER ...]): the common headers (and these) precompiled for TARGET when VSRRT_PCH.
-function(vsrrt_precompile target)
-  if(VSRRT_PCH)
-    target_precompile_headers(${target} PRIVATE ${VSRRT_PCH_HEADERS} ${ARGN})
-  endif()
-endfunction()
-
 # vsrrt_add_test(NAME src.cc LIBS ...): one GoogleTest program, its tests registered with ctest.
 function(vsrrt_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  vsrrt_precompile(${name})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     VSRRT_SHARED_DATA_DIR="${VSRRT_SHARED_DATA_DIR}")
@@ -73,13 +56,3 @@ if(TARGET vsrrt_sim)
   add_subdirectory(apps/vsrrt)
 endif()
 add_subdirectory(bench)
-
-# The libraries get their precompiled headers here, so that no stage's CMakeLists.txt has to know.
-foreach(stage common robot sim perception planning servo pipeline)
-  if(TARGET vsrrt_${stage})
-    vsrrt_precompile(vsrrt_${stage})
-  endif()
-endforeach()
-if(TARGET vsrrt)
-  vsrrt_precompile(vsrrt <CLI/CLI.hpp>)
-endif()

@@ -4,8 +4,7 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 OUT ?= out/demo
-# Precompiled headers halve a fresh build's CPU time (see CMakeLists.txt, VSRRT_PCH).
-CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release -DVSRRT_PCH=ON
+CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
 .PHONY: all deps configure build app demo test bench clean
 
