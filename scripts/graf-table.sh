@@ -7,7 +7,9 @@ G=${2:-../shared/data}/oxford-graf
 [ -d "$G" ] || { echo "graf-table: no data at $G" >&2; exit 2; }
 OUT=$(mktemp -d); trap 'rm -rf "$OUT"' EXIT
 echo "| detector | pair | 1.0 | 0.8 | 0.7 | 0.5 | 0.3 |"; echo "| --- | --- | --- | --- | --- | --- | --- |"
-for det in "surf" "surf --surf-upsample --surf-threshold 50 --surf-octaves 2" sift orb akaze brisk; do
+# surf: the defaults (the 400x320 images are upsampled 2x, SurfParams::upsample_below_px); surf
+# --surf-upsample-below 0: the same SURF on the images as they are; then the tuned row and OpenCV's.
+for det in "surf" "surf --surf-upsample-below 0" "surf --surf-upsample --surf-threshold 50 --surf-octaves 2" sift orb akaze brisk; do
   for k in 2 3; do
     row="| ${det//--surf-/} | graf1 -> graf$k |"
     for r in 1.0 0.8 0.7 0.5 0.3; do
