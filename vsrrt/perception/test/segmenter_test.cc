@@ -103,18 +103,19 @@ struct ReachingView {
     scene.AddRobot(model, q);
     frame = RenderSynthetic(scene, camera);
   }
+  // The frame segmented from its depth image, with the self-filter of the model at q (or without).
+  SegmentationResult Segment(Segmenter& segmenter, bool self_filter = true) const {
+    return self_filter ? segmenter.SegmentDepth(frame.depth, camera.intrinsics, camera.X_WC, &model, &q)
+                       : segmenter.SegmentDepth(frame.depth, camera.intrinsics, camera.X_WC);
+  }
 };
 
 TEST(SegmenterTest, SelfFilterRemovesTheArmsReachingOverTheTable) {
   const ReachingView view;
-  const RobotModel& model = view.model;
-  const VectorX& q = view.q;
-  const SyntheticCamera& camera = view.camera;
-  const SyntheticFrame& frame = view.frame;
   Segmenter segmenter;
-  const SegmentationResult r = segmenter.SegmentDepth(frame.depth, camera.intrinsics, camera.X_WC, &model, &q);
+  const SegmentationResult r = view.Segment(segmenter);
   ASSERT_TRUE(r.ok()) << r.message;
-  const SegmentationMetrics m = ScoreSegmentation(segmenter.cloud(), r, frame.truth);
+  const SegmentationMetrics m = ScoreSegmentation(segmenter.cloud(), r, view.frame.truth);
   EXPECT_GT(r.num_robot, 5000);  // the arms are in view
   EXPECT_LE(m.arm_points_left, 0.005);
   EXPECT_EQ(m.robot_clusters, 0);
@@ -123,8 +124,8 @@ TEST(SegmenterTest, SelfFilterRemovesTheArmsReachingOverTheTable) {
   EXPECT_FALSE(r.robot_capsules.empty());
 
   // Without the self-filter the arms become obstacles.
-  const SegmentationResult unfiltered = segmenter.SegmentDepth(frame.depth, camera.intrinsics, camera.X_WC);
-  const SegmentationMetrics u = ScoreSegmentation(segmenter.cloud(), unfiltered, frame.truth);
+  const SegmentationResult unfiltered = view.Segment(segmenter, /*self_filter=*/false);
+  const SegmentationMetrics u = ScoreSegmentation(segmenter.cloud(), unfiltered, view.frame.truth);
   EXPECT_GT(u.arm_points_left, 0.9);
   EXPECT_GE(u.robot_clusters, 1);
 }
@@ -155,19 +156,15 @@ TEST(SegmenterTest, PclMethodsGiveTheSameObstacles) {
 // two algorithms one by one, and the accuracy targets on a noisy frame with the arms over the table.
 TEST(SegmenterTest, PaperMethodRunsThePclAlgorithmsAccurately) {
   const ReachingView view;
-  const RobotModel& model = view.model;
-  const VectorX& q = view.q;
-  const SyntheticCamera& camera = view.camera;
-  const SyntheticFrame& frame = view.frame;
   SegmentationParams paper_params;
   paper_params.method = SegmentationMethod::kPaper;
   Segmenter paper(paper_params);
-  const SegmentationResult a = paper.SegmentDepth(frame.depth, camera.intrinsics, camera.X_WC, &model, &q);
+  const SegmentationResult a = view.Segment(paper);
   SegmentationParams named;
   named.plane.method = PlaneMethod::kPcl;
   named.cluster.method = ClusterMethod::kKdTree;
   Segmenter pcl(named);
-  const SegmentationResult b = pcl.SegmentDepth(frame.depth, camera.intrinsics, camera.X_WC, &model, &q);
+  const SegmentationResult b = view.Segment(pcl);
   ASSERT_TRUE(a.ok()) << a.message;
   ASSERT_TRUE(b.ok()) << b.message;
   EXPECT_GT(a.num_robot, 1000);
@@ -177,10 +174,10 @@ TEST(SegmenterTest, PaperMethodRunsThePclAlgorithmsAccurately) {
     EXPECT_TRUE(a.obstacles[k].size.isApprox(b.obstacles[k].size)) << k;
   }
   // As accurate as the shipped method on the same frame (the hands hide some of the table from both).
-  const SegmentationMetrics m = ScoreSegmentation(paper.cloud(), a, frame.truth);
+  const SegmentationMetrics m = ScoreSegmentation(paper.cloud(), a, view.frame.truth);
   Segmenter fast;
-  const SegmentationResult c = fast.SegmentDepth(frame.depth, camera.intrinsics, camera.X_WC, &model, &q);
-  const SegmentationMetrics f = ScoreSegmentation(fast.cloud(), c, frame.truth);
+  const SegmentationResult c = view.Segment(fast);
+  const SegmentationMetrics f = ScoreSegmentation(fast.cloud(), c, view.frame.truth);
   EXPECT_EQ(m.objects_matched, m.objects_total);
   EXPECT_EQ(m.objects_total, f.objects_total);
   EXPECT_NEAR(m.mean_iou, f.mean_iou, 0.01);
