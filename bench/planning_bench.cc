@@ -43,6 +43,7 @@
 #include <ompl/config.h>
 
 #include "vsrrt/common/file_io.h"
+#include "vsrrt/common/statistics.h"
 #include "vsrrt/planning/fcl_collision_checker.h"
 #include "vsrrt/planning/group_collision_checker.h"
 #include "vsrrt/planning/moveit_io.h"
@@ -233,12 +234,9 @@ struct Run {
   std::int64_t seed = 0;  ///< The planner's seed of this run.
 };
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+// The project's one median and percentile (vsrrt/common/statistics.h); NaN for no value.
+double Median(const std::vector<double>& v) { return FiniteMedian(v); }
+double Percentile(const std::vector<double>& v, double p) { return v.empty() ? NAN : Quantile(v, p / 100); }
 
 std::vector<std::string> Split(const std::string& s) {
   std::vector<std::string> out;
@@ -383,9 +381,7 @@ int RunReach(int argc, char** argv) {
         simp.push_back(r.result.path_length_rad);
         ee.push_back(r.result.ee_path_length_m);
       }
-      std::vector<double> sorted = t;
-      std::sort(sorted.begin(), sorted.end());
-      const double p90 = sorted.empty() ? NAN : sorted[std::min(sorted.size() - 1, sorted.size() * 9 / 10)];
+      const double p90 = Percentile(t, 90);
       double mean = 0;
       for (double x : t) mean += x / t.size();
       fmt::print("{:<24} {:>9.3f} {:>9.3f} {:>9.3f} {:>8.1f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.0f}\n", key, Median(t),
@@ -474,13 +470,7 @@ int RunMbm(int argc, char** argv) {
   return 0;
 }
 
-// Nearest-rank percentile (p in [0, 100]) of v; NaN when empty.
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const std::size_t rank = static_cast<std::size_t>(std::ceil(p / 100 * v.size()));
-  return v[std::min(v.size() - 1, rank == 0 ? 0 : rank - 1)];
-}
+
 
 // Every MoveIt problem under a folder, for any robot: validity in the exact model (FCL), then each planner.
 int RunMbmDir(int argc, char** argv) {
