@@ -1,6 +1,6 @@
 # Two commands do everything on a fresh Debian 12 machine (as root):
-#   make demo   install missing packages, configure, build, run the demo on the default scene
-#   make test   the same set-up, then the whole test suite through ctest
+#   make demo   install missing packages, configure, build only the vsrrt program, run the demo
+#   make test   the same set-up, then build everything (tests, benchmarks) and run the test suite
 # Reliability (docs/RELIABILITY.md):
 #   make fuzz FUZZ_SECONDS=N   the libFuzzer harnesses (fuzz/), built with clang in build-fuzz, N s each
 #   make sanitize              the whole suite built with ASan + UBSan in build-sanitize
@@ -20,7 +20,7 @@ SANITIZER_ENV = ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 \
   LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/reliability/lsan.supp:print_suppressions=0 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
-.PHONY: all deps configure build demo test bench clean fuzz sanitize
+.PHONY: all deps configure build app demo test bench clean fuzz sanitize
 
 all: build
 
@@ -32,10 +32,15 @@ $(BUILD)/CMakeCache.txt: | deps
 
 configure: deps $(BUILD)/CMakeCache.txt
 
+# Everything: the libraries, the program, every test and benchmark.
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
-demo: build
+# Only what the demo needs: the vsrrt program and the libraries it links.
+app: configure
+	cmake --build $(BUILD) -j $(JOBS) --target vsrrt
+
+demo: app
 	$(BUILD)/apps/vsrrt/vsrrt demo --out $(OUT)
 
 test: build

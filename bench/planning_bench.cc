@@ -11,12 +11,21 @@
 //                                             a summary and writes DIR/tabletop_reach.log (OMPL's benchmark
 //                                             log format, for ompl_benchmark_statistics.py / Planner Arena)
 //                                             and DIR/tabletop_reach.json.
+//   planning_bench --mbm-dir=DIR [--urdf=F --srdf=F --package-path=D,...] [--planners=A,B] [--time=1]
+//                  [--range=0.5] [--resolution=0.03] [--mesh-excess=0.01] [--seed=0] [--limit=N] --out=FILE.json
+//                                             Every scene*.yaml / request*.yaml pair under DIR (any robot;
+//                                             default models/baxter): validity of start and goal in the exact
+//                                             model (FCL on the URDF shapes), then each planner; one record per
+//                                             problem and planner, a summary per planner and per scene type
+//                                             (valid, solved, refused, median, p95, simplification).
 //   planning_bench --mbm=DIR [--runs=10] [--time=10] [--range=0.25] [--resolution=0.03]
 //                  [--planners=BalancedRRTConnect,RRTConnect]
 //                                             The MotionBenchMaker Baxter problems in DIR (seeds 0..runs-1)
 //                                             with our balanced RRT-Connect and OMPL's RRTConnect.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <filesystem>
 #include <ctime>
 #include <cstdio>
 #include <fstream>
@@ -28,12 +37,18 @@
 
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <ompl/config.h>
+
 #include "vsrrt/common/file_io.h"
+#include "vsrrt/common/statistics.h"
 #include "vsrrt/planning/fcl_collision_checker.h"
 #include "vsrrt/planning/group_collision_checker.h"
 #include "vsrrt/planning/moveit_io.h"
+#include "vsrrt/planning/moveit_problem.h"
+#include "vsrrt/planning/planning_group.h"
 #include "vsrrt/planning/motion_planner.h"
 #include "vsrrt/robot/inverse_kinematics.h"
 #include "vsrrt/robot/kinematic_chain.h"
@@ -41,14 +56,17 @@
 namespace vsrrt {
 namespace {
 
-std::shared_ptr<const RobotModel> Baxter() {
-  static const auto model =
-      std::make_shared<const RobotModel>(RobotModel::FromUrdfFile(ResolveDataPath("models/baxter/baxter.urdf")));
-  return model;
+// models/baxter/baxter.urdf with its SRDF, loaded once.
+const RobotDescription& BaxterDescription() {
+  static const RobotDescription d = LoadRobotDescription(
+      {ResolveDataPath("models/baxter/baxter.urdf"), ResolveDataPath("models/baxter/baxter.srdf"), {}, {}});
+  return d;
 }
 
+std::shared_ptr<const RobotModel> Baxter() { return BaxterDescription().model; }
+
 std::shared_ptr<const RobotCollisionModel> BaxterCollision() {
-  static const auto model = std::make_shared<const RobotCollisionModel>(Baxter());
+  static const auto model = std::make_shared<const RobotCollisionModel>(BaxterDescription());
   return model;
 }
 
@@ -152,7 +170,7 @@ std::vector<VectorX> RandomConfigurations(int n) {
 // Left arm random, right arm at neutral: the configurations a left-arm planner asks about.
 std::vector<VectorX> LeftArmConfigurations(int n) {
   auto out = RandomConfigurations(n);
-  const auto left = MakePlanningGroup(*Baxter(), "left_arm").joints;
+  const auto left = MakePlanningGroup(*Baxter(), BaxterDescription().srdf, "left_arm").joints;
   const VectorX neutral = Neutral();
   for (auto& q : out)
     for (int k = 0; k < q.size(); ++k)
@@ -182,7 +200,7 @@ BENCHMARK(BM_StateCheckOursWholeRobot);
 
 void BM_StateCheckOursLeftArm(benchmark::State& state) {
   const auto qs = LeftArmConfigurations(4096);
-  const auto left = MakePlanningGroup(*Baxter(), "left_arm").joints;
+  const auto left = MakePlanningGroup(*Baxter(), BaxterDescription().srdf, "left_arm").joints;
   GroupCollisionChecker checker(BenchScene(), left, Neutral());
   std::vector<VectorX> active;
   for (const auto& q : qs) {
@@ -213,14 +231,12 @@ BENCHMARK(BM_StateCheckFclSpheresWholeRobot);
 // ---- The reach driver ----
 struct Run {
   PlanResult result;
+  std::int64_t seed = 0;  ///< The planner's seed of this run.
 };
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+// The project's one median and percentile (vsrrt/common/statistics.h); NaN for no value.
+double Median(const std::vector<double>& v) { return FiniteMedian(v); }
+double Percentile(const std::vector<double>& v, double p) { return v.empty() ? NAN : Quantile(v, p / 100); }
 
 std::vector<std::string> Split(const std::string& s) {
   std::vector<std::string> out;
@@ -252,7 +268,7 @@ void WriteOmplLog(const std::string& path, const std::string& experiment, double
   std::ostringstream out;
   char host[256] = "unknown";
   gethostname(host, sizeof(host) - 1);
-  out << "OMPL version 1.5.2\n";
+  out << "OMPL version " << OMPL_MAJOR_VERSION << "." << OMPL_MINOR_VERSION << "." << OMPL_PATCH_VERSION << "\n";
   out << "Experiment " << experiment << "\n";
   out << "Running on " << host << "\n";
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
@@ -260,9 +276,14 @@ void WriteOmplLog(const std::string& path, const std::string& experiment, double
   std::strftime(date, sizeof(date), "%Y-%m-%dT%H:%M:%S", std::gmtime(&now));
   out << "Starting at " << date << "\n";
   out << "<<<|\n" << setup << "|>>>\n";
-  out << "0 is the random seed\n";
+  // OMPL's header has one seed and a memory limit: each run's own seed is a run property ("seed"); no
+  // memory limit was set, so the line gives what this process used at most (peak resident set).
+  const std::int64_t first_seed = planners.empty() || planners.front().second.empty() ? 0 : planners.front().second.front().seed;
+  out << first_seed << " is the random seed\n";
   out << time_limit << " seconds per run\n";
-  out << "8192 MB per run\n";
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  out << (usage.ru_maxrss + 1023) / 1024 << " MB per run\n";
   out << runs << " runs per planner\n";
   out << total_s << " seconds spent to collect the data\n";
   out << "1 enum type\nstatus";
@@ -275,7 +296,7 @@ void WriteOmplLog(const std::string& path, const std::string& experiment, double
                                           "simplified solution segments INTEGER", "solution difference REAL",
                                           "solution length REAL",         "solution segments INTEGER",
                                           "solved BOOLEAN",               "status ENUM",
-                                          "time REAL"};
+                                          "time REAL",                    "seed INTEGER"};
   for (const auto& [name, rs] : planners) {
     out << name << "\n0 common properties\n" << props.size() << " properties for each run\n";
     for (const auto& p : props) out << p << "\n";
@@ -290,7 +311,8 @@ void WriteOmplLog(const std::string& path, const std::string& experiment, double
           << "; " << opt(exact, exact) << "; " << opt(exact, r.path_length_rad) << "; "
           << opt(exact, r.path.empty() ? 0.0 : r.path.size() - 1.0) << "; " << opt(solved, r.goal_distance_rad) << "; "
           << opt(solved, r.raw_path_length_rad) << "; " << opt(solved, r.raw_path.empty() ? 0.0 : r.raw_path.size() - 1.0)
-          << "; " << solved << "; " << OmplStatusIndex(r.status) << "; " << r.planning_time_s << "; \n";
+          << "; " << solved << "; " << OmplStatusIndex(r.status) << "; " << r.planning_time_s << "; " << run.seed
+          << "; \n";
     }
     out << ".\n";
   }
@@ -329,7 +351,7 @@ int RunReach(int argc, char** argv) {
         params.planner = planner;
         params.time_limit_s = time_limit;
         params.seed = static_cast<std::int64_t>(problem.seed);
-        runs[planner + "/" + backend].push_back({Plan(scene, request, params)});
+        runs[planner + "/" + backend].push_back({Plan(scene, request, params), params.seed});
       }
     }
     std::fprintf(stderr, "\rproblem %llu / %d", static_cast<unsigned long long>(problem.seed + 1), seeds);
@@ -359,9 +381,7 @@ int RunReach(int argc, char** argv) {
         simp.push_back(r.result.path_length_rad);
         ee.push_back(r.result.ee_path_length_m);
       }
-      std::vector<double> sorted = t;
-      std::sort(sorted.begin(), sorted.end());
-      const double p90 = sorted.empty() ? NAN : sorted[std::min(sorted.size() - 1, sorted.size() * 9 / 10)];
+      const double p90 = Percentile(t, 90);
       double mean = 0;
       for (double x : t) mean += x / t.size();
       fmt::print("{:<24} {:>9.3f} {:>9.3f} {:>9.3f} {:>8.1f} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.0f}\n", key, Median(t),
@@ -426,7 +446,7 @@ int RunMbm(int argc, char** argv) {
       cp.allowed_links = AllowedLinksIn(ms, *Baxter());
       cp.allowed_links.emplace_back("left_upper_elbow_visual", "torso");
       cp.allowed_links.emplace_back("right_upper_elbow_visual", "torso");
-      PlanningScene scene(Baxter(), cp);
+      PlanningScene scene(BaxterDescription(), cp);
       scene.SetObstacles(ms.obstacles);
       const PlanRequest request = ToPlanRequest(mr, *Baxter(), ms.robot_state);
       std::vector<double> times;
@@ -450,6 +470,124 @@ int RunMbm(int argc, char** argv) {
   return 0;
 }
 
+
+
+// Every MoveIt problem under a folder, for any robot: validity in the exact model (FCL), then each planner.
+int RunMbmDir(int argc, char** argv) {
+  const std::string dir = Arg(argc, argv, "mbm-dir", "");
+  const std::string urdf = Arg(argc, argv, "urdf", "");
+  const auto planners = Split(Arg(argc, argv, "planners", "BalancedRRTConnect"));
+  const double time_limit = std::stod(Arg(argc, argv, "time", "1"));
+  const std::string range = Arg(argc, argv, "range", "0.5");
+  const double resolution = std::stod(Arg(argc, argv, "resolution", "0.03"));
+  const std::int64_t seed = std::stoll(Arg(argc, argv, "seed", "0"));
+  const std::size_t limit = std::stoul(Arg(argc, argv, "limit", "0"));
+  const std::string out = Arg(argc, argv, "out", "mbm.json");
+  RobotDescription description = BaxterDescription();
+  if (!urdf.empty()) {
+    RobotDescriptionSource source;
+    source.urdf = urdf;
+    source.srdf = Arg(argc, argv, "srdf", "");
+    source.package_path.paths = Split(Arg(argc, argv, "package-path", ""));
+    description = LoadRobotDescription(source);
+  }
+  CollisionModelParams collision = MoveItCollisionParams();
+  collision.mesh_max_excess = std::stod(Arg(argc, argv, "mesh-excess", fmt::format("{}", collision.mesh_max_excess)));
+  auto problems = FindMoveItProblems(dir);
+  if (limit > 0 && problems.size() > limit) problems.resize(limit);
+  if (problems.empty()) Throw("no scene*.yaml / request*.yaml pairs under '{}'", dir);
+  fmt::print("planning_bench: {} problems under {}, robot '{}' ({}), planners {}, {} s each\n", problems.size(), dir,
+             description.model->name(), description.urdf_path, Arg(argc, argv, "planners", "BalancedRRTConnect"), time_limit);
+  std::fflush(stdout);
+
+  nlohmann::json records = nlohmann::json::array();
+  struct Stats {
+    int problems = 0, valid = 0, solved = 0, refused = 0;
+    std::vector<double> times, simplify, lengths;
+  };
+  std::map<std::string, Stats> per_planner, per_type;  // per_type keyed "planner | type"
+  const auto t_all = std::chrono::steady_clock::now();
+  for (const auto& [scene_path, request_path] : problems) {
+    const MoveItProblem problem = LoadMoveItProblem(description, scene_path, request_path, collision);
+    const std::string conflict = ExactModelConflict(problem);
+    const bool valid = conflict.empty();
+    const std::string type = std::filesystem::path(scene_path).parent_path().filename().string();
+    const std::string name = std::filesystem::relative(scene_path, dir).string();
+    for (const std::string& planner : planners) {
+      PlannerParams params;
+      params.planner = planner;
+      params.time_limit_s = time_limit;
+      if (!range.empty()) params.range = std::stod(range);
+      params.motion_resolution_m = resolution;
+      params.seed = seed;
+      const PlanResult r = Plan(problem.scene, problem.request, params);
+      const bool refused = valid && (r.status == PlanStatus::kStartInCollision || r.status == PlanStatus::kGoalInCollision);
+      for (Stats* st : {&per_planner[planner], &per_type[planner + " | " + type]}) {
+        ++st->problems;
+        st->valid += valid;
+        st->refused += refused;
+        if (valid && r.ok()) {
+          ++st->solved;
+          st->times.push_back(r.planning_time_s);
+          st->simplify.push_back(r.simplify_time_s);
+          st->lengths.push_back(r.path_length_rad);
+        }
+      }
+      records.push_back({{"problem", name},
+                         {"type", type},
+                         {"planner", planner},
+                         {"valid", valid},
+                         {"exact_model_conflict", conflict},
+                         {"status", to_string(r.status)},
+                         {"message", r.ok() ? "" : r.message.substr(0, 300)},
+                         {"planning_time_s", r.planning_time_s},
+                         {"simplify_time_s", r.simplify_time_s},
+                         {"path_length_rad", r.ok() ? nlohmann::json(r.path_length_rad) : nlohmann::json(nullptr)},
+                         {"collision_checks", r.collision_checks}});
+    }
+  }
+  const auto summarize = [](const Stats& st) {
+    return nlohmann::json{{"problems", st.problems},
+                          {"valid", st.valid},
+                          {"solved", st.solved},
+                          {"refused_valid", st.refused},
+                          {"solved_fraction_of_valid", st.valid ? double(st.solved) / st.valid : 0.0},
+                          {"median_s", Percentile(st.times, 50)},
+                          {"p95_s", Percentile(st.times, 95)},
+                          {"median_simplify_s", Percentile(st.simplify, 50)},
+                          {"median_path_length_rad", Percentile(st.lengths, 50)}};
+  };
+  nlohmann::json summary, by_type;
+  fmt::print("{:<44} {:>5} {:>5} {:>6} {:>7} {:>10} {:>10} {:>10}\n", "planner | scene type", "all", "valid", "solved",
+             "refused", "median ms", "p95 ms", "simpl. ms");
+  for (const auto& [key, st] : per_type) {
+    by_type[key] = summarize(st);
+    fmt::print("{:<44} {:>5} {:>5} {:>6} {:>7} {:>10.3f} {:>10.3f} {:>10.3f}\n", key, st.problems, st.valid, st.solved,
+               st.refused, 1e3 * Percentile(st.times, 50), 1e3 * Percentile(st.times, 95), 1e3 * Percentile(st.simplify, 50));
+  }
+  for (const auto& [planner, st] : per_planner) {
+    summary[planner] = summarize(st);
+    fmt::print("{:<44} {:>5} {:>5} {:>6} {:>7} {:>10.3f} {:>10.3f} {:>10.3f}\n", planner + " | all", st.problems, st.valid,
+               st.solved, st.refused, 1e3 * Percentile(st.times, 50), 1e3 * Percentile(st.times, 95),
+               1e3 * Percentile(st.simplify, 50));
+  }
+  const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
+  WriteJson(out, {{"dir", dir},
+                  {"robot", description.model->name()},
+                  {"urdf", description.urdf_path},
+                  {"srdf", description.srdf_path},
+                  {"time_limit_s", time_limit},
+                  {"range_rad", range.empty() ? nlohmann::json(nullptr) : nlohmann::json(std::stod(range))},
+                  {"motion_resolution_m", resolution},
+                  {"seed", seed},
+                  {"total_s", total_s},
+                  {"summary", summary},
+                  {"by_type", by_type},
+                  {"problems", records}});
+  fmt::print("wrote {} ({:.0f} s)\n", out, total_s);
+  return 0;
+}
+
 }  // namespace
 }  // namespace vsrrt
 
@@ -459,6 +597,7 @@ int main(int argc, char** argv) {
       const std::string a = argv[i];
       if (a == "--reach") return vsrrt::RunReach(argc, argv);
       if (a.rfind("--mbm=", 0) == 0) return vsrrt::RunMbm(argc, argv);
+      if (a.rfind("--mbm-dir=", 0) == 0) return vsrrt::RunMbmDir(argc, argv);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "planning_bench: %s\n", e.what());

@@ -25,6 +25,7 @@
 #include <fmt/format.h>
 
 #include "apps/vsrrt/command.h"
+#include "apps/vsrrt/scene_options.h"
 #include "vsrrt/common/error.h"
 #include "vsrrt/common/file_io.h"
 #include "vsrrt/pipeline/batch_summary.h"
@@ -44,7 +45,8 @@ struct BatchOptions {
   int jobs = 2;
   std::string out;
   // Forwarded verbatim to every `vsrrt run` (empty / unset: not forwarded).
-  std::string scene, planner, detector, ratio, config, planning_time, max_matches;
+  std::string robot, scene, planner, detector, ratio, config, planning_time, max_matches, perception_method;
+  std::vector<std::string> package_paths;
   bool no_report = false;
 };
 
@@ -145,6 +147,8 @@ std::vector<std::string> WorkerArguments(const BatchOptions& o, std::uint64_t se
       args.push_back(value);
     }
   };
+  forward("--robot", o.robot);
+  for (const std::string& p : o.package_paths) forward("--package-path", p);
   forward("--scene", o.scene);
   forward("--config", o.config);
   forward("--planner", o.planner);
@@ -152,6 +156,7 @@ std::vector<std::string> WorkerArguments(const BatchOptions& o, std::uint64_t se
   forward("--detector", o.detector);
   forward("--ratio", o.ratio);
   forward("--max-matches", o.max_matches);
+  forward("--perception-method", o.perception_method);
   if (o.no_report) args.push_back("--no-report");
   return args;
 }
@@ -294,8 +299,14 @@ int RunBatch(const BatchOptions& o) {
   // Everything that can be checked is checked before a worker starts or a folder is made.
   const std::vector<std::uint64_t> seeds = ParseSeedList(o.seeds);
   if (o.jobs < 1) Throw("--jobs {} must be at least 1", o.jobs);
-  if (!o.scene.empty()) (void)LoadScene(o.scene);  // names the file and field of a bad scene
-  if (!o.config.empty()) (void)MissionParams::FromFile(o.config);
+  // The robot, its scene and the parameters, read as `vsrrt run` reads them (each names its file and field).
+  SceneOptions scene_options;
+  scene_options.robot = o.robot;
+  scene_options.package_paths = o.package_paths;
+  const RobotConfig robot = ResolveRobotConfig(scene_options);
+  (void)LoadRobotConfigDescription(robot);
+  if (!o.scene.empty()) (void)LoadScene(o.scene, RobotBaseScene(robot));
+  if (!o.config.empty()) (void)MissionParams::FromFile(o.config, robot.mission);
   const std::string exe = SelfExecutable();
   const std::string command_line = OwnCommandLine();
   if (fs::exists(o.out) && !fs::is_directory(o.out)) Throw("--out '{}' exists and is not a folder", o.out);
@@ -440,6 +451,8 @@ const int kRegistered = RegisterCommand({
       sub.add_option("--jobs,-j", o->jobs, "Worker processes at a time (each runs one seed)")->capture_default_str();
       sub.add_option("--out", o->out, "Output folder (created if missing): summary.json, summary.md, seed_NNNN/")
           ->required();
+      sub.add_option("--robot", o->robot, "Forwarded to each run: the robot config (default configs/robots/baxter.yaml)");
+      sub.add_option("--package-path", o->package_paths, "Forwarded to each run: a package:// search folder (repeatable)");
       sub.add_option("--scene", o->scene, "Forwarded to each run: the scene file the seeds draw on");
       sub.add_option("--config", o->config, "Forwarded to each run: mission parameters (YAML)");
       sub.add_option("--planner", o->planner, "Forwarded to each run: OMPL planner");
@@ -447,6 +460,8 @@ const int kRegistered = RegisterCommand({
       sub.add_option("--detector", o->detector, "Forwarded to each run: servo keypoint detector");
       sub.add_option("--ratio", o->ratio, "Forwarded to each run: Lowe's ratio");
       sub.add_option("--max-matches", o->max_matches, "Forwarded to each run: keep the N best matches");
+      sub.add_option("--perception-method", o->perception_method,
+                     "Forwarded to each run: perception 'fast' (this project's) or 'paper' (PCL)");
       sub.add_flag("--no-report", o->no_report, "Forwarded to each run: do not write report.html");
       sub.footer(
           "Runs `vsrrt run --seed N --quiet --out OUT/seed_NNNN [forwarded options]` for every seed, each in\n"

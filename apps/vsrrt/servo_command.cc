@@ -33,8 +33,10 @@ struct ServoOptions {
 int RunServo(const ServoOptions& o, const CLI::App& sub) {
   // Parameters: the config file (if any), then the flags given on the command line; all checked before
   // anything runs.
-  ServoSimulationParams params;
-  if (!o.config.empty()) params = ServoSimulationParams::FromYaml(LoadYamlFile(o.config), o.config);
+  const RobotConfig robot = ResolveRobotConfig(o.scene);
+  ServoSimulationParams params = ServoSimulationParams::FromYaml(
+      MergeYaml(robot.mission["servo"], o.config.empty() ? YAML::Node() : LoadYamlFile(o.config)),
+      o.config.empty() ? robot.file + ": mission.servo" : o.config);
   auto given = [&](const char* name) { return sub.get_option(name)->count() > 0; };
   ServoParams& servo = params.servo;
   if (given("--detector")) servo.features.detector = o.detector;
@@ -45,12 +47,10 @@ int RunServo(const ServoOptions& o, const CLI::App& sub) {
   if (given("--gain")) servo.gain = o.gain;
   if (given("--interaction")) servo.interaction = ParseInteractionMatrixType(o.interaction);
   if (given("--no-mask")) params.mask_robot = !o.no_mask;
-  try {
+  WithErrorContext("invalid parameter", [&] {
     params.Validate();
-  } catch (const Error& e) {
-    Throw("invalid parameter: {}", e.what());
-  }
-  const Scene scene = ResolveScene(o.scene);
+  });
+  const Scene scene = ResolveScene(o.scene, robot);
 
   // The run, then every output in memory, then the files.
   Simulator sim(scene);

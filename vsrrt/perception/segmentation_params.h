@@ -2,8 +2,8 @@
 // Every parameter of the segmentation pipeline, in one plain struct per step, with documented defaults,
 // loadable from YAML and printed into run records (ToJson).
 //
-// Two presets: the defaults are for clouds in the world frame W of docs/frames.md (Baxter's base,
-// z up, table top near z = -0.19 m); CameraFramePreset() is for clouds in a camera's optical frame
+// Two presets: the defaults are for clouds in the world frame W of docs/frames.md (the robot's base,
+// z up, table top near z = -0.19 m, as the default scene has it; a robot config overrides them); CameraFramePreset() is for clouds in a camera's optical frame
 // (e.g. recorded PCD files): no crop box, and the plane is not constrained to a direction (the
 // dominant plane's normal is oriented towards the sensor instead). A YAML file may start from either
 // with `preset: world` or `preset: camera`.
@@ -23,8 +23,8 @@ namespace vsrrt {
 /// Step 1: keep points inside a box of the input frame.
 struct CropParams {
   bool enabled = true;               ///< false: keep every finite point.
-  Vector3 min{0.25, -1.0, -0.45};    ///< Lower corner [m] (default: in front of Baxter, above the floor).
-  Vector3 max{1.60, 1.0, 0.50};      ///< Upper corner [m] (below Baxter's head and screen).
+  Vector3 min{0.25, -1.0, -0.45};    ///< Lower corner [m] (default: in front of the robot, above the floor).
+  Vector3 max{1.60, 1.0, 0.50};      ///< Upper corner [m] (below the robot's head).
 };
 
 /// How the dominant plane is found.
@@ -65,7 +65,7 @@ struct ArmChainSpec {
 /// origins of each arm, from the nominal model at the current joint positions; the paper's method).
 struct SelfFilterParams {
   bool enabled = true;
-  std::vector<ArmChainSpec> arms{{"base", "left_hand"}, {"base", "right_hand"}};
+  std::vector<ArmChainSpec> arms;  ///< The robot's arms (its robot config names them); none: nothing is removed.
   /// true: each capsule's radius covers the collision shapes of the link it runs through (from the
   /// model); false (or a link without shapes): `radius` (or link_radius[link]).
   bool radius_from_model = true;
@@ -114,9 +114,18 @@ struct BoxParams {
   double trim_fraction = 0.002;
 };
 
+/// Which pipeline turns the cloud into obstacles (the Segmenter dispatches on it). Both crop, self-filter
+/// and fit boxes the same way and produce the same Obstacle boxes; they differ in the plane and clusters.
+enum class SegmentationMethod {
+  kFast,   ///< This project's: `plane.method` and `cluster.method` as set (defaults: our RANSAC, image-space scans).
+  kPaper,  ///< The paper's (Sec. III-A): PCL's SACSegmentation RANSAC plane and EuclideanClusterExtraction
+           ///< with a k-d tree, on every point (`plane.method` and `cluster.method` are not used).
+};
+
 /// All parameters of the pipeline.
 struct SegmentationParams {
   std::string preset = "world";  ///< "world" (these defaults) or "camera" (CameraFramePreset()).
+  SegmentationMethod method = SegmentationMethod::kFast;  ///< YAML `method: fast | paper`.
   CropParams crop;
   PlaneParams plane;
   TableParams table;
@@ -135,7 +144,8 @@ struct SegmentationParams {
   /// @throws vsrrt::Error naming the field and its value.
   void Validate() const;
 
-  /// Every field, for run records.
+  /// Every field, for run records; with method kPaper, plane.method and cluster.method are written as
+  /// the ones that run (pcl, kdtree), so the record reads back as the same pipeline.
   nlohmann::json ToJson() const;
 };
 
@@ -143,8 +153,16 @@ struct SegmentationParams {
 /// @throws vsrrt::Error naming the file, field and value.
 SegmentationParams LoadSegmentationParams(const std::string& path);
 
+/// The method named `name` ("fast" or "paper"). @throws vsrrt::Error naming the value and the valid names.
+SegmentationMethod ParseSegmentationMethod(const std::string& name);
+
+/// "fast" or "paper".
+std::string to_string(SegmentationMethod method);
+/// "fast" or "pcl".
 std::string to_string(PlaneMethod method);
+/// "auto", "organized" or "kdtree".
 std::string to_string(ClusterMethod method);
+/// "oriented" or "axis_aligned".
 std::string to_string(ObstacleBoxType type);
 
 }  // namespace vsrrt

@@ -65,6 +65,7 @@ double BoundingRadius(const SyntheticShape& s) {
     case ShapeType::kBox: return s.size.norm() / 2;
     case ShapeType::kCylinder: return std::hypot(s.size.x(), s.size.y() / 2);
     case ShapeType::kSphere: return s.size.x();
+    case ShapeType::kMesh: break;  // synthetic scenes hold primitives only
   }
   return kInf;
 }
@@ -188,9 +189,10 @@ SyntheticFrame RenderSynthetic(const SyntheticScene& scene, const SyntheticCamer
   const Vector3 floor_n_C = X_CW.linear() * Vector3::UnitZ();
   const double floor_d = scene.floor_z ? -(floor_n_C.dot(X_CW * Vector3(0, 0, *scene.floor_z))) : 0;
 
+  const std::vector<Eigen::Vector2d> rays = K.PixelGridToNormalized();
   for (int v = 0; v < K.height; ++v)
     for (int u = 0; u < K.width; ++u) {
-      const Eigen::Vector2d xy = K.PixelToNormalized({double(u), double(v)});
+      const Eigen::Vector2d& xy = rays[std::size_t(v) * K.width + u];
       const Vector3 ray(xy.x(), xy.y(), 1.0);
       const Vector3 d = ray.normalized();
       double best = kInf;
@@ -206,6 +208,7 @@ SyntheticFrame RenderSynthetic(const SyntheticScene& scene, const SyntheticCamer
           case ShapeType::kBox: t = HitBox(o_S, d_S, l.shape->size / 2); break;
           case ShapeType::kCylinder: t = HitCylinder(o_S, d_S, l.shape->size.x(), l.shape->size.y() / 2); break;
           case ShapeType::kSphere: t = HitSphere(o_S, d_S, l.shape->size.x()); break;
+          case ShapeType::kMesh: break;  // synthetic scenes hold primitives only
         }
         if (t < best) {
           best = t;
@@ -251,6 +254,7 @@ double SignedDistance(const SyntheticShape& shape, const Vector3& p_W) {
       return d.cwiseMax(0.0).norm() + std::min(d.maxCoeff(), 0.0);
     }
     case ShapeType::kSphere: return p.norm() - shape.size.x();
+    case ShapeType::kMesh: break;  // synthetic scenes hold primitives only
   }
   return kInf;
 }

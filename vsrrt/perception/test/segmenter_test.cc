@@ -92,17 +92,30 @@ TEST(SegmenterTest, NoisyTabletopReachesTheAccuracyTargets) {
   }
 }
 
-TEST(SegmenterTest, SelfFilterRemovesTheArmsReachingOverTheTable) {
+// The default tabletop with both arms reaching over it, through the noisy pedestal camera.
+struct ReachingView {
   const RobotModel& model = test::Baxter();
-  const VectorX q = test::ReachingOverTable(model);
-  SyntheticScene scene = SyntheticScene::DefaultTabletop();
-  scene.AddRobot(model, q);
-  const SyntheticCamera camera = NoisyPedestal();
-  const SyntheticFrame frame = RenderSynthetic(scene, camera);
-  Segmenter segmenter;
-  const SegmentationResult r = segmenter.SegmentDepth(frame.depth, camera.intrinsics, camera.X_WC, &model, &q);
+  VectorX q = test::ReachingOverTable(model);
+  SyntheticCamera camera = NoisyPedestal();
+  SyntheticFrame frame;
+  ReachingView() {
+    SyntheticScene scene = SyntheticScene::DefaultTabletop();
+    scene.AddRobot(model, q);
+    frame = RenderSynthetic(scene, camera);
+  }
+  // The frame segmented from its depth image, with the self-filter of the model at q (or without).
+  SegmentationResult Segment(Segmenter& segmenter, bool self_filter = true) const {
+    return self_filter ? segmenter.SegmentDepth(frame.depth, camera.intrinsics, camera.X_WC, &model, &q)
+                       : segmenter.SegmentDepth(frame.depth, camera.intrinsics, camera.X_WC);
+  }
+};
+
+TEST(SegmenterTest, SelfFilterRemovesTheArmsReachingOverTheTable) {
+  const ReachingView view;
+  Segmenter segmenter(test::BaxterSegmentation());
+  const SegmentationResult r = view.Segment(segmenter);
   ASSERT_TRUE(r.ok()) << r.message;
-  const SegmentationMetrics m = ScoreSegmentation(segmenter.cloud(), r, frame.truth);
+  const SegmentationMetrics m = ScoreSegmentation(segmenter.cloud(), r, view.frame.truth);
   EXPECT_GT(r.num_robot, 5000);  // the arms are in view
   EXPECT_LE(m.arm_points_left, 0.005);
   EXPECT_EQ(m.robot_clusters, 0);
@@ -111,8 +124,8 @@ TEST(SegmenterTest, SelfFilterRemovesTheArmsReachingOverTheTable) {
   EXPECT_FALSE(r.robot_capsules.empty());
 
   // Without the self-filter the arms become obstacles.
-  const SegmentationResult unfiltered = segmenter.SegmentDepth(frame.depth, camera.intrinsics, camera.X_WC);
-  const SegmentationMetrics u = ScoreSegmentation(segmenter.cloud(), unfiltered, frame.truth);
+  const SegmentationResult unfiltered = view.Segment(segmenter, /*self_filter=*/false);
+  const SegmentationMetrics u = ScoreSegmentation(segmenter.cloud(), unfiltered, view.frame.truth);
   EXPECT_GT(u.arm_points_left, 0.9);
   EXPECT_GE(u.robot_clusters, 1);
 }
@@ -137,6 +150,44 @@ TEST(SegmenterTest, PclMethodsGiveTheSameObstacles) {
     EXPECT_NEAR(a.objects[k].num_points, b.objects[k].num_points, 0.02 * b.objects[k].num_points) << k;
     EXPECT_GT(BoxIoU(a.objects[k].oriented, b.objects[k].oriented), 0.9) << k;
   }
+}
+
+// method: paper runs PCL's SACSegmentation and k-d tree clustering: the same obstacles as naming those
+// two algorithms one by one, and the accuracy targets on a noisy frame with the arms over the table.
+TEST(SegmenterTest, PaperMethodRunsThePclAlgorithmsAccurately) {
+  const ReachingView view;
+  SegmentationParams paper_params = test::BaxterSegmentation();
+  paper_params.method = SegmentationMethod::kPaper;
+  Segmenter paper(paper_params);
+  const SegmentationResult a = view.Segment(paper);
+  SegmentationParams named = test::BaxterSegmentation();
+  named.plane.method = PlaneMethod::kPcl;
+  named.cluster.method = ClusterMethod::kKdTree;
+  Segmenter pcl(named);
+  const SegmentationResult b = view.Segment(pcl);
+  ASSERT_TRUE(a.ok()) << a.message;
+  ASSERT_TRUE(b.ok()) << b.message;
+  EXPECT_GT(a.num_robot, 1000);
+  ASSERT_EQ(a.obstacles.size(), b.obstacles.size());
+  for (std::size_t k = 0; k < a.obstacles.size(); ++k) {
+    EXPECT_TRUE(a.obstacles[k].X_FB.isApprox(b.obstacles[k].X_FB)) << k;
+    EXPECT_TRUE(a.obstacles[k].size.isApprox(b.obstacles[k].size)) << k;
+  }
+  // As accurate as the shipped method on the same frame (the hands hide some of the table from both).
+  const SegmentationMetrics m = ScoreSegmentation(paper.cloud(), a, view.frame.truth);
+  Segmenter fast(test::BaxterSegmentation());
+  const SegmentationResult c = view.Segment(fast);
+  const SegmentationMetrics f = ScoreSegmentation(fast.cloud(), c, view.frame.truth);
+  EXPECT_EQ(m.objects_matched, m.objects_total);
+  EXPECT_EQ(m.objects_total, f.objects_total);
+  EXPECT_NEAR(m.mean_iou, f.mean_iou, 0.01);
+  EXPECT_GE(m.mean_iou, 0.75);
+  EXPECT_GE(m.object_points_covered, 0.999);
+  EXPECT_NEAR(m.table_recall, f.table_recall, 0.005);
+  EXPECT_GE(m.table_precision, 0.95);
+  EXPECT_LT(m.table_normal_error_deg, 1.0);
+  EXPECT_LE(m.arm_points_left, 0.005);
+  EXPECT_EQ(m.robot_clusters, 0);
 }
 
 TEST(SegmenterTest, UnorganizedShuffledCloudGivesTheSameObjects) {
