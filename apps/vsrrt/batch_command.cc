@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -192,7 +193,7 @@ std::variant<pid_t, std::string> SpawnWorker(const std::string& exe, const std::
 }
 
 // What a finished worker left: its run.json, or how it ended.
-RunOutcome CollectOutcome(const Worker& w, int wait_status) {
+RunOutcome CollectRecord(const Worker& w, int wait_status) {
   const std::string record = w.dir + "/run.json";
   const bool exited = WIFEXITED(wait_status);
   const int code = exited ? WEXITSTATUS(wait_status) : -1;
@@ -228,6 +229,13 @@ RunOutcome CollectOutcome(const Worker& w, int wait_status) {
   outcome.signal = signal;
   outcome.detail = unreadable.empty() ? LastLogLine(w.dir + "/log.txt") : unreadable;
   if (outcome.detail.empty()) outcome.detail = "no run.json, empty log.txt";
+  return outcome;
+}
+
+// The worker's record or how it ended, and its peak memory (from wait4's resource usage).
+RunOutcome CollectOutcome(const Worker& w, int wait_status, const struct rusage& usage) {
+  RunOutcome outcome = CollectRecord(w, wait_status);
+  outcome.peak_rss_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
   return outcome;
 }
 
@@ -364,7 +372,8 @@ int RunBatch(const BatchOptions& o) {
     // Reap the workers that ended.
     for (;;) {
       int status = 0;
-      const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+      struct rusage usage {};
+      const pid_t pid = ::wait4(-1, &status, WNOHANG, &usage);
       if (pid <= 0) break;
       auto it = running.find(pid);
       if (it == running.end()) continue;
@@ -372,7 +381,7 @@ int RunBatch(const BatchOptions& o) {
       running.erase(it);
       changed = true;
       if (g_stop_signal && WIFSIGNALED(status)) continue;  // killed by the same Ctrl-C: not finished
-      RunOutcome outcome = CollectOutcome(w, status);
+      RunOutcome outcome = CollectOutcome(w, status, usage);
       if (outcome.has_record) ++records;
       if (!outcome.has_record && outcome.exit_code == kExitBadInput && records == 0) {
         bad_input = fmt::format("the worker for seed {} rejected its input (exit code 2): {}", w.seed, outcome.detail);

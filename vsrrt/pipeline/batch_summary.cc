@@ -119,6 +119,7 @@ const Quantity kQuantities[] = {
     {&BatchSummary::servo_iterations, "servo_iterations", "servo iterations", 0},
     {&BatchSummary::servo_time_s, "servo_time_s", "servo time (simulated) [s]", -1},
     {&BatchSummary::wall_time_s, "wall_time_s", "run wall time [s]", -1},
+    {&BatchSummary::peak_rss_mb, "peak_rss_mb", "run peak memory [MB]", 0},
 };
 
 }  // namespace
@@ -310,6 +311,7 @@ BatchSummary SummarizeRuns(const std::vector<RunOutcome>& outcomes, const Succes
   s.servo_iterations = collect(&RunOutcome::servo_iterations);
   s.servo_time_s = collect(&RunOutcome::servo_time_s);
   s.wall_time_s = collect(&RunOutcome::wall_time_s);
+  s.peak_rss_mb = collect(&RunOutcome::peak_rss_mb);
 
   // Targets. The success rate is compared in whole runs so that 95 of 100 meets 0.95 exactly.
   const long needed = s.runs == 0 ? 1 : static_cast<long>(std::ceil(criteria.min_success_rate * s.runs - 1e-9));
@@ -393,7 +395,8 @@ nlohmann::json BatchSummary::ToJson() const {
                        {"final_position_error_mm", OrNull(o.final_position_error_mm)},
                        {"final_orientation_error_deg", OrNull(o.final_orientation_error_deg)},
                        {"collisions", OrNull(o.collisions)},
-                       {"wall_time_s", OrNull(o.wall_time_s)}});
+                       {"wall_time_s", OrNull(o.wall_time_s)},
+                       {"peak_rss_mb", OrNull(o.peak_rss_mb)}});
   }
   j["per_run"] = per_run;
   return j;

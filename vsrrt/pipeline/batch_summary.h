@@ -42,6 +42,8 @@ struct RunOutcome {
   std::optional<double> final_orientation_error_deg;  ///< [deg]
   std::optional<double> servo_time_s;                 ///< [s] simulated seconds of servoing
   std::optional<double> wall_time_s;                  ///< [s] wall clock of the whole run
+  /// [MB] the worker process's peak resident memory (getrusage's ru_maxrss), measured by the batch.
+  std::optional<double> peak_rss_mb;
 
   /// The stage that failed: the part of `status` before ':' ("success" for a successful status).
   std::string stage() const;
@@ -130,7 +132,7 @@ struct BatchSummary {
 
   Distribution open_loop_position_error_mm, open_loop_orientation_error_deg;
   Distribution final_position_error_mm, final_orientation_error_deg;
-  Distribution planning_time_s, servo_iterations, servo_time_s, wall_time_s;
+  Distribution planning_time_s, servo_iterations, servo_time_s, wall_time_s, peak_rss_mb;
 
   std::vector<FailedRun> failures;   ///< In the order of the outcomes.
   std::vector<BatchTarget> targets;  ///< success rate, collisions, median final position error.
