@@ -59,6 +59,7 @@ vsrrt_fuzz_harness(obstacles LIBS vsrrt_planning)
 vsrrt_fuzz_harness(urdf LIBS vsrrt_robot SEEDS models/baxter/baxter.urdf
                    SHARED_SEEDS baxter/baxter.urdf panda/panda.urdf)
 vsrrt_fuzz_harness(image LIBS vsrrt_common SHARED_SEEDS oxford-graf/graf1.png)
-# SRDF (being written): add srdf_fuzzer.cc beside these (as urdf_fuzzer.cc, calling the SRDF reader) and
-# this line; seeds go in corpus/srdf/, keywords in dict/srdf.dict:
-# vsrrt_fuzz_harness(srdf LIBS vsrrt_robot SHARED_SEEDS baxter/baxter.srdf panda/panda.srdf)
+vsrrt_fuzz_harness(srdf LIBS vsrrt_robot SEEDS models/baxter/baxter.srdf SHARED_SEEDS baxter/baxter.srdf)
+vsrrt_fuzz_harness(robot_config LIBS vsrrt_pipeline SEEDS configs/robots/baxter.yaml configs/robots/panda.yaml)
+# Mesh inputs start with a byte that picks the extension, so the corpus is made for it (no raw seed files).
+vsrrt_fuzz_harness(mesh LIBS vsrrt_robot)
