@@ -35,7 +35,7 @@ if(VSRRT_SANITIZE)
 else()
   set(VSRRT_TEST_DATA_LIMIT_KB 204800)
 endif()
-foreach(case bad_input_limits determinism)
+foreach(case bad_input_limits determinism faults)
   add_test(NAME vsrrt.Reliability.${case}
            COMMAND ${CMAKE_COMMAND} -DVSRRT=$<TARGET_FILE:vsrrt> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/reliability_test_${case}
                    -DCASE=${case} -DFINDINGS=${CMAKE_SOURCE_DIR}/fuzz/findings -DDATA_LIMIT_KB=${VSRRT_TEST_DATA_LIMIT_KB}

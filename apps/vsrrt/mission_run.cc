@@ -93,7 +93,8 @@ int RunMissionAndWrite(const MissionRunOptions& o, const std::string& command) {
       Throw("unknown planner '{}' (known: {})", bare, list);
     }
   }
-  const Scene scene = ResolveScene(o.scene, robot);
+  Scene scene = ResolveScene(o.scene, robot);
+  ApplySceneFaults(params.faults, &scene);  // none unless the config has a faults: section
   const std::string scene_name = o.scene.scene_file.empty() ? scene.name : o.scene.scene_file;
 
   Simulator sim(scene);

@@ -6,6 +6,10 @@
 #                     limit (200 MB: the points a header claims are refused before they are allocated).
 #   determinism:      seeds 0-2 through `vsrrt batch --jobs 1` and `--jobs 2`, and seed 1 through `vsrrt run`,
 #                     give the same run.json, wall-clock times aside.
+#   faults:           seed 0 without faults, with a stuck joint and a lagging, biased arm, and with an
+#                     unreachable goal (a `faults:` config section): each ends in success or a named stage
+#                     status (exit 0 or 1, run.json written), touches nothing, and no commanded joint step
+#                     is over its velocity limit x the control period (never a jump).
 cmake_minimum_required(VERSION 3.19)  # string(JSON)
 
 function(fail)
@@ -130,6 +134,46 @@ elseif(CASE STREQUAL "determinism")
     string(JSON status GET "${one}" status)
     string(LENGTH "${one}" length)
     message(STATUS "seed ${seed}: run.json the same with --jobs 1 and 2${alone_too} (${length} characters, status ${status})")
+  endforeach()
+
+elseif(CASE STREQUAL "faults")
+  # name | faults section | the status the run must end in (a regular expression)
+  set(cases
+      "none|{}|^(success|servo: .*|scoring: .*)$"
+      "stuck_lagging_biased|{stuck_joint: left_w1, actuator_lag_s: 0.05, actuator_bias_deg: 0.5}|^(success|servo: .*|scoring: .*)$"
+      "unreachable_goal|{unreachable_goal: true}|^calibration: ")
+  foreach(entry IN LISTS cases)
+    string(REPLACE "|" ";" parts "${entry}")
+    list(GET parts 0 name)
+    list(GET parts 1 faults)
+    list(GET parts 2 expected)
+    file(WRITE "${OUT}/${name}.yaml" "faults: ${faults}\n")
+    execute_process(COMMAND "${VSRRT}" run --seed 0 --quiet --no-report --config "${OUT}/${name}.yaml"
+                            --out "${OUT}/${name}" RESULT_VARIABLE code ERROR_VARIABLE err)
+    if(NOT code EQUAL 0 AND NOT code EQUAL 1)
+      fail("${name}: exit ${code}, expected 0 or 1 (a named status): ${err}")
+    endif()
+    file(READ "${OUT}/${name}/run.json" json)
+    string(JSON status GET "${json}" status)
+    string(JSON collisions GET "${json}" collisions)
+    string(JSON ratio GET "${json}" max_step_velocity_ratio)
+    string(JSON recorded GET "${json}" parameters faults)
+    message(STATUS "${name}: exit ${code}, status '${status}', collisions ${collisions}, max step / (v_max T) ${ratio}")
+    if(NOT status MATCHES "${expected}")
+      fail("${name}: status '${status}' does not match '${expected}'")
+    endif()
+    if(NOT collisions EQUAL 0)
+      fail("${name}: ${collisions} collisions")
+    endif()
+    if(ratio GREATER 1.0)
+      fail("${name}: a commanded joint step was ${ratio} x velocity limit x period (a jump)")
+    endif()
+    if(name STREQUAL "none" AND NOT ratio GREATER 0.05)
+      fail("none: max step ratio ${ratio}: the arm moved, so the measure measures nothing")
+    endif()
+    if(name STREQUAL "stuck_lagging_biased" AND NOT recorded MATCHES "\"stuck_joint\" *: *\"left_w1\"")
+      fail("${name}: the faults are not in run.json's parameters: ${recorded}")
+    endif()
   endforeach()
 
 else()

@@ -3,6 +3,7 @@
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 
 add_library(vsrrt_pipeline
+  faults.cc
   robot_pixels.cc
   servo_simulation.cc
   servo_figures.cc
@@ -29,7 +30,7 @@ target_link_libraries(vsrrt_pipeline PUBLIC vsrrt_planning)
 
 # Batch summary (vsrrt batch): run.json records -> success counts, failures by stage, percentiles, targets.
 target_sources(vsrrt_pipeline PRIVATE batch_summary.cc)
-vsrrt_add_test(pipeline_batch_test SOURCES test/batch_summary_test.cc LIBS vsrrt_pipeline)
+vsrrt_add_test(pipeline_batch_test SOURCES test/batch_summary_test.cc test/faults_test.cc LIBS vsrrt_pipeline)
 
 # The run report (report.html): one self-contained page; its test renders it in Debian's headless Chromium.
 target_sources(vsrrt_pipeline PRIVATE report.cc)

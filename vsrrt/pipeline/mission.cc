@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <set>
 
 #include <fmt/format.h>
@@ -75,8 +76,27 @@ class StageRunner {
 
 const std::set<std::string>& KnownSections() {
   static const std::set<std::string> kSections = {"perception", "perception_scoring", "collision", "planner",
-                                                  "timing",     "servo",              "execution", "success"};
+                                                  "timing",     "servo",              "execution", "success",
+                                                  "faults"};
   return kSections;
+}
+
+// The movable joints' velocity limits [rad/s] in the model's q order.
+VectorX MovableVelocityLimits(const RobotModel& model) {
+  VectorX v(model.num_movable());
+  for (int k = 0; k < v.size(); ++k) v[k] = model.joints()[model.movable_joints()[k]].velocity;
+  return v;
+}
+
+// The wrist camera frozen from image `after` on (-1: never): the controller gets that frame again.
+ServoImageFault FrozenImageFault(int after) {
+  if (after < 0) return {};
+  auto frozen = std::make_shared<ImageU8>();
+  return [after, frozen](int iteration, ImageU8 image) {
+    if (iteration < after) return image;
+    if (frozen->empty()) *frozen = std::move(image);
+    return *frozen;
+  };
 }
 
 }  // namespace
@@ -111,6 +131,7 @@ void MissionParams::Validate() const {
   segmentation.Validate();
   scoring.Validate();
   servo.Validate();
+  faults.Validate();
   const auto positive = [](double v, const char* name) {
     if (!std::isfinite(v) || v <= 0) Throw("{} = {} must be > 0", name, v);
   };
@@ -157,6 +178,7 @@ MissionParams MissionParams::FromYaml(const YAML::Node& given, const std::string
     p.servo_guard_link_padding = ReadFieldOr(s, "servo_guard_link_padding", c, p.servo_guard_link_padding);
     p.servo_depth_from_perception = ReadFieldOr(s, "servo_depth_from_perception", c, p.servo_depth_from_perception);
   }
+  if (section("faults")) p.faults = FaultParams::FromYaml(section("faults"), where("faults"));
   if (const YAML::Node s = section("success")) {
     const std::string c = where("success");
     CheckFields(s, {"max_position_error_mm", "max_orientation_error_deg"}, c);
@@ -190,7 +212,8 @@ nlohmann::json MissionParams::ToJson() const {
                          {"servo_guard_link_padding", servo_guard_link_padding},
                          {"servo_depth_from_perception", servo_depth_from_perception}}},
           {"success", {{"max_position_error_mm", success_position_mm},
-                       {"max_orientation_error_deg", success_orientation_deg}}}};
+                       {"max_orientation_error_deg", success_orientation_deg}}},
+          {"faults", faults.ToJson()}};
 }
 
 ServoStepGuard PlanningSceneGuard(const PlanningScene& scene, double resolution_m) {
@@ -229,6 +252,7 @@ MissionResult RunMission(Simulator& sim, const MissionRobot& robot, const Missio
   ok = stages.Run(MissionStage::kCalibration, [&] {
     result.goal = SolveGoalInBothModels(sim);
     TakeReferenceAtGoal(sim, result.goal.q_true, params.servo, &servo);
+    servo.reference.intrinsics = BelievedWristIntrinsics(params.faults, servo.reference.intrinsics);
     sim.SetJointPositions(result.q_start);
     sim.Step(10);
     return fmt::format("reference taken {:.2f} mm from the goal, {} keypoints", servo.reference_position_error_mm,
@@ -281,11 +305,16 @@ MissionResult RunMission(Simulator& sim, const MissionRobot& robot, const Missio
   if (ok)
     ok = stages.Run(MissionStage::kExecution, [&] {
       sim.ResetCollisionMonitor();
+      sim.SetActuatorFaults(params.faults.actuator());
       const double t_start = sim.time();
       const int steps_per_sample = std::max(1, int(std::lround(1.0 / (params.timing.control_rate_hz * sim.timestep()))));
       const double dt = steps_per_sample * sim.timestep();
+      const VectorX velocity = MovableVelocityLimits(*model);
       for (double t = 0;; t += dt) {
-        sim.CommandJointPositions(result.trajectory.Evaluate(t).q);
+        const VectorX q_command = result.trajectory.Evaluate(t).q;
+        result.max_step_velocity_ratio = std::max(
+            result.max_step_velocity_ratio, StepVelocityRatio(q_command - sim.CommandedJointPositions(), velocity, dt));
+        sim.CommandJointPositions(q_command);
         sim.Step(steps_per_sample);
         result.max_tracking_error_rad = std::max(result.max_tracking_error_rad, sim.TrackingError());
         if (t >= result.trajectory.duration()) break;
@@ -321,7 +350,9 @@ MissionResult RunMission(Simulator& sim, const MissionRobot& robot, const Missio
         servo_params.servo.depth_source = DepthSource::kReferenceDepth;
       }
       ServoClosedLoop(sim, servo_params, &servo, params.guard_servo_steps ? guard : ServoStepGuard{},
-                      [&](const ServoIterationRecord& r) { stages.Emit(MissionStage::kServo, false, true, "", &r); });
+                      [&](const ServoIterationRecord& r) { stages.Emit(MissionStage::kServo, false, true, "", &r); },
+                      FrozenImageFault(params.faults.wrist_image_frozen_after));
+      result.max_step_velocity_ratio = std::max(result.max_step_velocity_ratio, servo.max_step_velocity_ratio);
       result.collisions += servo.robot_contacts;
       result.final_position_error_mm = servo.final_position_error_mm;
       result.final_orientation_error_deg = servo.final_orientation_error_deg;
@@ -384,6 +415,7 @@ nlohmann::json MissionRunJson(const MissionResult& r, const MissionParams& param
   j["final_position_error_mm"] = OrNull(r.final_position_error_mm);
   j["final_orientation_error_deg"] = OrNull(r.final_orientation_error_deg);
   j["collisions"] = r.collisions;
+  j["max_step_velocity_ratio"] = r.max_step_velocity_ratio;
   j["wall_time_s"] = r.wall_time_s;
   j["parameters"] = params.ToJson();
 

@@ -25,6 +25,7 @@
 
 #include "vsrrt/common/image.h"
 #include "vsrrt/perception/segmentation_params.h"
+#include "vsrrt/pipeline/faults.h"
 #include "vsrrt/pipeline/perception_simulation.h"
 #include "vsrrt/pipeline/servo_simulation.h"
 #include "vsrrt/planning/motion_planner.h"
@@ -42,6 +43,7 @@ struct MissionParams {
   PlannerParams planner;                  ///< OMPL planner, time limit, seed (`planner`).
   TimingParams timing = DefaultTiming();  ///< Time parameterization (`timing`).
   ServoSimulationParams servo;            ///< The servo run (`servo`, as `vsrrt servo --config`).
+  FaultParams faults;                     ///< Injected faults (`faults`, vsrrt/pipeline/faults.h); none by default.
   /// After the trajectory's end the arm rests this long [s] before the open loop is scored; @pre > 0.
   double execution_settle_time = 2.0;
   /// Check each servo step against the planning scene before taking it (`execution` section).
@@ -126,6 +128,9 @@ struct MissionResult {
 
   double execution_time_s = 0;               ///< Simulated time of execution: trajectory + settling [s].
   double max_tracking_error_rad = 0;         ///< Largest |q - q_cmd| while following the trajectory [rad].
+  /// Largest commanded joint step over velocity limit x control period, in execution and servo
+  /// (StepVelocityRatio): above 1 a command jumped.
+  double max_step_velocity_ratio = 0;
   Pose X_open_loop = Pose::Identity();       ///< True wrist camera after the open loop.
   double open_loop_position_error_mm = NAN;  ///< X_open_loop vs the goal [mm].
   double open_loop_orientation_error_deg = NAN;

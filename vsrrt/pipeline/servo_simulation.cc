@@ -7,6 +7,7 @@
 
 #include "vsrrt/common/error.h"
 #include "vsrrt/common/file_io.h"
+#include "vsrrt/pipeline/faults.h"
 #include "vsrrt/pipeline/robot_pixels.h"
 #include "vsrrt/robot/inverse_kinematics.h"
 #include "vsrrt/robot/kinematic_chain.h"
@@ -146,6 +147,7 @@ nlohmann::json ServoSimulationResult::ToJson() const {
           {"goal_camera_pose", vsrrt::ToJson(X_goal)},
           {"start_camera_pose", vsrrt::ToJson(X_start)},
           {"final_camera_pose", vsrrt::ToJson(X_final)},
+          {"max_step_velocity_ratio", max_step_velocity_ratio},
           {"arm_joints", arm_joints},
           {"q_reference", vec(q_reference)},
           {"q_start", vec(q_start)},
@@ -215,7 +217,7 @@ void TakeReferenceAtGoal(Simulator& sim, const VectorX& q_true_goal, const Servo
 }
 
 void ServoClosedLoop(Simulator& sim, const ServoSimulationParams& params, ServoSimulationResult* result_ptr,
-                     const ServoStepGuard& guard, const ServoProgress& progress) {
+                     const ServoStepGuard& guard, const ServoProgress& progress, const ServoImageFault& image_fault) {
   params.Validate();
   ServoSimulationResult& result = *result_ptr;
   if (result.reference.image.empty()) Throw("servo: the closed loop needs a reference (TakeReferenceAtGoal)");
@@ -243,9 +245,11 @@ void ServoClosedLoop(Simulator& sim, const ServoSimulationParams& params, ServoS
   result.within_joint_limits = true;
   result.refused_step.clear();
   result.history.clear();
+  result.max_step_velocity_ratio = 0;
   result.min_joint_limit_distance = LimitDistance(nominal, result.q_start);
   for (;;) {
-    const ImageU8 image = sim.RenderRgb(SimCamera::kWrist);
+    ImageU8 image = sim.RenderRgb(SimCamera::kWrist);
+    if (image_fault) image = image_fault(controller.iterations(), std::move(image));
     const VectorX q = nominal.FromModelPositions(sim.JointPositions());
     const Pose X = sim.TrueEndEffectorPose();
     const auto clock = std::chrono::steady_clock::now();
@@ -278,6 +282,9 @@ void ServoClosedLoop(Simulator& sim, const ServoSimulationParams& params, ServoS
     // The step is checked before it is taken; a refused one ends the run with the arm holding still.
     const VectorX q_from = sim.CommandedJointPositions();
     const VectorX q_to = WithArm(nominal, q_from, step.q_command);
+    result.max_step_velocity_ratio =
+        std::max(result.max_step_velocity_ratio, StepVelocityRatio(step.q_command - nominal.FromModelPositions(q_from),
+                                                                   nominal.velocity(), servo.control_period));
     if (guard) {
       result.refused_step = guard(q_from, q_to);
       if (!result.refused_step.empty()) break;

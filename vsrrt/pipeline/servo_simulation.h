@@ -96,6 +96,9 @@ struct ServoSimulationResult {
   /// Why a commanded step was refused by the step guard (see ServoClosedLoop); empty when none was.
   /// The run stops there, the arm holding its last accepted command.
   std::string refused_step;
+  /// The largest commanded arm joint step over velocity limit x control period (StepVelocityRatio):
+  /// above 1 the command jumped.
+  double max_step_velocity_ratio = 0;
   std::vector<ServoIterationRecord> history;  ///< One per image.
   std::vector<ServoFrame> frames;             ///< Kept live images, by iteration (first and last included).
   ServoReference reference;                   ///< The reference (image, mask, depth, features).
@@ -136,13 +139,17 @@ using ServoStepGuard = std::function<std::string(const VectorX& q_from, const Ve
 /// Called after each image with its record (progress displays); may be empty.
 using ServoProgress = std::function<void(const ServoIterationRecord&)>;
 
+/// What the controller sees of the wrist image of `iteration` (a fault: e.g. a frozen frame); may be empty.
+using ServoImageFault = std::function<ImageU8(int iteration, ImageU8 image)>;
+
 /// The closed loop from wherever the arm is now (result->reference must be set, see TakeReferenceAtGoal):
 /// scores the start (X_start, q_start, initial errors), resets the collision monitor, then renders ->
 /// IbvsController -> command -> physics until the controller stops or `guard` (when set) refuses a step
 /// (result->refused_step; the arm holds), then rests final_settle_time and scores the end.
 /// @throws vsrrt::Error on invalid parameters or a result without a reference.
 void ServoClosedLoop(Simulator& sim, const ServoSimulationParams& params, ServoSimulationResult* result,
-                     const ServoStepGuard& guard = {}, const ServoProgress& progress = {});
+                     const ServoStepGuard& guard = {}, const ServoProgress& progress = {},
+                     const ServoImageFault& image_fault = {});
 
 /// Runs calibration, open loop (the nominal goal solution teleported and settled: no path planning) and
 /// closed loop on `sim` (its state is changed), see the file comment.

@@ -113,6 +113,10 @@ struct Simulator::Impl {
   std::vector<std::string> joint_names;
   std::vector<int> qpos_adr, dof_adr, actuator;
   VectorX lower, upper, q_cmd;
+  VectorX target;  // what the actuators are driven to: q_cmd with the faults
+  ActuatorFaults faults;
+  int stuck = -1;  // index of the stuck joint, -1: none
+  double stuck_target = 0;
 
   // Per geom: robot or not, and what it is called in contact reports.
   std::vector<char> geom_is_robot;
@@ -278,7 +282,16 @@ struct Simulator::Impl {
 
   void Command(const VectorX& q) {
     q_cmd = q;
-    for (size_t i = 0; i < actuator.size(); ++i) d->ctrl[actuator[i]] = q[i];
+    target = q.array() + faults.bias;
+    if (stuck >= 0) target[stuck] = stuck_target;
+    if (faults.lag_s > 0) return;  // Step moves the actuators towards the target
+    for (size_t i = 0; i < actuator.size(); ++i) d->ctrl[actuator[i]] = target[i];
+  }
+
+  // One physics step of the actuators' first-order lag towards the target.
+  void Lag() {
+    const double a = m->opt.timestep / (faults.lag_s + m->opt.timestep);
+    for (size_t i = 0; i < actuator.size(); ++i) d->ctrl[actuator[i]] += a * (target[i] - d->ctrl[actuator[i]]);
   }
 
   void Teleport(const VectorX& q) {
@@ -323,6 +336,7 @@ struct Simulator::Impl {
   void Step(int steps) {
     if (steps < 0) Throw("Step: number of steps {} must be >= 0", steps);
     for (int s = 0; s < steps; ++s) {
+      if (faults.lag_s > 0) Lag();
       mj_step1(m, d);
       if (options.gravity_compensation) mju_copy(d->qfrc_applied, d->qfrc_bias, m->nv);
       monitor.RecordStep(d->time, RobotContacts());
@@ -489,6 +503,22 @@ void Simulator::CommandJointPositions(const VectorX& q) { impl_->Command(impl_->
 
 void Simulator::CommandJointPositions(const std::map<std::string, double>& q) {
   impl_->Command(impl_->CheckedPositions(impl_->Merge(impl_->q_cmd, q), "CommandJointPositions"));
+}
+
+void Simulator::SetActuatorFaults(const ActuatorFaults& faults) {
+  if (!(faults.lag_s >= 0) || !std::isfinite(faults.lag_s) || !std::isfinite(faults.bias))
+    Throw("actuator faults: lag {} s must be >= 0 and bias {} finite", faults.lag_s, faults.bias);
+  int stuck = -1;
+  if (!faults.stuck_joint.empty()) {
+    const auto& names = impl_->joint_names;
+    const auto it = std::find(names.begin(), names.end(), faults.stuck_joint);
+    if (it == names.end()) Throw("actuator faults: stuck joint '{}' is not a joint of the robot", faults.stuck_joint);
+    stuck = static_cast<int>(it - names.begin());
+    impl_->stuck_target = impl_->target.size() ? impl_->target[stuck] : impl_->q_cmd[stuck];
+  }
+  impl_->faults = faults;
+  impl_->stuck = stuck;
+  impl_->Command(impl_->q_cmd);
 }
 
 VectorX Simulator::CommandedJointPositions() const { return impl_->q_cmd; }

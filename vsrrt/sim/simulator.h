@@ -20,6 +20,14 @@
 
 namespace vsrrt {
 
+/// Actuator faults (the fault matrix, docs/RELIABILITY.md); none by default. The software's command
+/// (CommandedJointPositions) is unchanged; what the actuators are driven to is not.
+struct ActuatorFaults {
+  double bias = 0;          ///< Added to every joint's position target [rad] ([m] for a slide joint).
+  double lag_s = 0;         ///< First-order lag of the targets, time constant [s]; 0: none.
+  std::string stuck_joint;  ///< This joint's actuator holds the target it had when the faults were set.
+};
+
 /// The simulated cameras.
 enum class SimCamera {
   kDepth,  ///< The pedestal RGB-D camera ("depth").
@@ -105,6 +113,9 @@ class Simulator {
   /// @throws vsrrt::Error naming the joint, value and limits when a value is outside the limits
   /// (beyond 1e-9 rad) or not finite, or on a size mismatch.
   void CommandJointPositions(const VectorX& q);
+  /// Sets the actuator faults from now on (the stuck joint holds its current target).
+  /// @throws vsrrt::Error naming an unknown stuck joint or a negative lag.
+  void SetActuatorFaults(const ActuatorFaults& faults);
   /// Commands the named joints [rad]; the others keep their previous command.
   /// @throws vsrrt::Error naming an unknown joint or a value outside its limits.
   void CommandJointPositions(const std::map<std::string, double>& q);

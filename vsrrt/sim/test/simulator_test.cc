@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "vsrrt/common/error.h"
+#include "vsrrt/common/test/expect_error.h"
 #include "vsrrt/robot/inverse_kinematics.h"
 #include "vsrrt/robot/kinematic_chain.h"
 #include "vsrrt/robot/kinematic_error.h"
@@ -195,6 +196,44 @@ TEST_F(SimulatorTest, TracksCommandsToUnderOneMilliradian) {
   VectorX expected = step;
   expected[Index(sim, "left_w2")] = 0.25;
   EXPECT_EQ(sim.CommandedJointPositions(), expected);
+}
+
+// Actuator faults: the software's command stays what it said; the arm does not follow it as told.
+TEST_F(SimulatorTest, ActuatorFaultsBiasLagAndStickTheArm) {
+  Simulator sim(scene_);
+  sim.Step(200);
+  const VectorX q0 = sim.JointPositions();
+  const int e1 = Index(sim, "left_e1"), w1 = Index(sim, "left_w1");
+  EXPECT_THROW_WITH(sim.SetActuatorFaults({0, 0, "left_knee"}), "stuck joint 'left_knee'");
+  EXPECT_THROW_WITH(sim.SetActuatorFaults({0, -1, ""}), "lag -1 s");
+
+  // Bias: every joint settles 0.01 rad off its command; the command is reported unchanged.
+  sim.SetActuatorFaults({0.01, 0, ""});
+  sim.Step(int(1.0 / sim.timestep()));
+  EXPECT_EQ(sim.CommandedJointPositions(), q0);
+  EXPECT_NEAR(sim.JointPositions()[e1] - q0[e1], 0.01, 1e-3);
+
+  // Stuck: left_w1 holds its target while the others follow a step of 0.2 rad.
+  sim.SetActuatorFaults({0, 0, "left_w1"});
+  VectorX q1 = q0;
+  q1[e1] += 0.2;
+  q1[w1] += 0.2;
+  sim.CommandJointPositions(q1);
+  sim.Step(int(1.0 / sim.timestep()));
+  EXPECT_NEAR(sim.JointPositions()[e1], q1[e1], 1e-3);
+  EXPECT_NEAR(sim.JointPositions()[w1], q0[w1] + 0.01, 2e-3);  // where the biased target left it
+
+  // Lag: 0.5 s time constant: after 0.1 s the joint has covered less than a fifth of a new step
+  // (1 - exp(-0.2) = 18 % of the target's path, the arm behind it); unlagged it would be most of the way.
+  sim.SetActuatorFaults({0, 0.5, ""});
+  VectorX q2 = q1;
+  q2[e1] += 0.2;
+  const double before = sim.JointPositions()[e1];
+  sim.CommandJointPositions(q2);
+  sim.Step(int(0.1 / sim.timestep()));
+  EXPECT_LT(sim.JointPositions()[e1] - before, 0.2 * 0.19);
+  sim.Step(int(4.0 / sim.timestep()));
+  EXPECT_NEAR(sim.JointPositions()[e1], q2[e1], 2e-3);
 }
 
 TEST_F(SimulatorTest, RejectsBadCommands) {
