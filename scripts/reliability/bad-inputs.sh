@@ -34,7 +34,7 @@ measure() {  # name, then the vsrrt arguments (outputs, if any, go to $work/out)
   median=$(printf '%s\n' "${walls[@]}" | sort -n | sed -n "$(( (runs + 1) / 2 ))p")
   local written=yes
   [ -e "$work/out" ] && written="NO: $work/out exists"
-  message=$(grep -v '^Command exited' "$work/err" | head -1 | sed "s|$src/||g; s/|/\\\\|/g")
+  message=$( (grep -v '^Command exited' "$work/err" || true) | head -1 | sed "s|$src/||g; s/|/\\\\|/g")
   echo "| $name | $code | $median | $cpu | $(( rss / 1024 )) | $written | $message |"
   rm -rf "$work/out"
 }
