@@ -4,7 +4,8 @@
 # statuses the others ended in, collisions, and the largest commanded joint step over velocity limit x
 # control period (run.json's max_step_velocity_ratio). Exits 1 when a run crashed, collided or jumped
 # (ratio > 1): every run must end in success or a named status, touch nothing, never jump.
-# Usage: scripts/reliability/fault-matrix.sh [BUILD_DIR] [OUT_DIR] [FAULT...]; JOBS=2 by default.
+# Usage: scripts/reliability/fault-matrix.sh [BUILD_DIR] [OUT_DIR] [FAULT...] (the faults by name, in
+# that order; default all); JOBS=2 by default.
 set -euo pipefail
 src=$(cd "$(dirname "$0")/../.." && pwd)
 build=${1:-$src/build}
@@ -38,14 +39,24 @@ faults=(
 bad=0
 echo "| fault | success | other statuses (runs) | collisions | crashed | max step / (v_max T) |"
 echo "|---|---|---|---|---|---|"
-for entry in "${faults[@]}"; do
+# The faults named on the command line, in that order (default: all).
+chosen=()
+for entry in "${faults[@]}"; do [ $# -eq 0 ] && chosen+=("$entry"); done
+for want in "$@"; do
+  found=0
+  for entry in "${faults[@]}"; do [ "${entry%%|*}" = "$want" ] && chosen+=("$entry") && found=1; done
+  [ $found = 1 ] || { echo "$0: unknown fault '$want'" >&2; exit 2; }
+done
+for entry in "${chosen[@]}"; do
   name=${entry%%|*}
   section=${entry#*|}
-  if [ $# -gt 0 ] && ! printf '%s\n' "$@" | grep -qxF "$name"; then continue; fi
   dir="$out/$(echo "$name" | tr ' %+' '___')"
   printf 'faults: %s\n' "$section" > "$dir.yaml"
-  "$build/apps/vsrrt/vsrrt" batch --seeds "$seeds" -j "$jobs" --no-report --config "$dir.yaml" --out "$dir" \
-    2> "$dir.log" || true
+  # A fault whose batch finished before (summary.json, not interrupted) is tabulated again, not rerun.
+  if ! grep -qs '"interrupted": false' "$dir/summary.json"; then
+    "$build/apps/vsrrt/vsrrt" batch --seeds "$seeds" -j "$jobs" --no-report --config "$dir.yaml" --out "$dir" \
+      > "$dir.log" 2>&1 || true
+  fi
   row=$(python3 - "$dir" "$name" <<'PY'
 import collections, glob, json, re, sys
 d, name = sys.argv[1], sys.argv[2]
@@ -60,11 +71,11 @@ for f in glob.glob(d + "/seed_*/run.json"):
     ratio = max(ratio, json.load(open(f)).get("max_step_velocity_ratio") or 0.0)
 other = "; ".join(f"{k.replace('|', '/')} ({v})" for k, v in statuses.most_common()) or "-"
 bad = s["crashed"] + s["internal_errors"] > 0 or s["total_collisions"] > 0 or ratio > 1
-print(f"{int(bad)}|| {name} | {s['succeeded']}/{s['runs']} | {other} | {s['total_collisions']} | "
+print(f"{int(bad)}\t| {name} | {s['succeeded']}/{s['runs']} | {other} | {s['total_collisions']} | "
       f"{s['crashed'] + s['internal_errors']} | {ratio:.3f} |")
 PY
 )
-  [ "${row%%||*}" = 1 ] && bad=1
-  echo "${row#*||}"
+  [ "${row%%$'\t'*}" = 1 ] && bad=1
+  echo "${row#*$'\t'}"
 done
 exit $bad
