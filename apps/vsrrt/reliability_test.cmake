@@ -137,13 +137,13 @@ elseif(CASE STREQUAL "determinism")
   endforeach()
 
 elseif(CASE STREQUAL "faults")
-  # name | faults section | the status the run must end in (a regular expression)
+  # name ! faults section ! the status the run must end in (a regular expression)
   set(cases
-      "none|{}|^(success|servo: .*|scoring: .*)$"
-      "stuck_lagging_biased|{stuck_joint: left_w1, actuator_lag_s: 0.05, actuator_bias_deg: 0.5}|^(success|servo: .*|scoring: .*)$"
-      "unreachable_goal|{unreachable_goal: true}|^calibration: ")
+      "none!{}!^(success|servo: .*|scoring: .*)$"
+      "stuck_lagging_biased!{stuck_joint: left_w1, actuator_lag_s: 0.05, actuator_bias_deg: 0.5}!^(success|servo: .*|scoring: .*)$"
+      "unreachable_goal!{unreachable_goal: true}!^calibration: ")
   foreach(entry IN LISTS cases)
-    string(REPLACE "|" ";" parts "${entry}")
+    string(REPLACE "!" ";" parts "${entry}")
     list(GET parts 0 name)
     list(GET parts 1 faults)
     list(GET parts 2 expected)
