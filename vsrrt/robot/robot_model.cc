@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <mutex>
 
 #include <console_bridge/console.h>
@@ -99,6 +100,30 @@ std::vector<std::string> ElementNames(const TiXmlElement* robot, const char* tag
   return names;
 }
 
+// The <joint> elements' child -> parent links must form a tree: urdfdom refuses a link with two parents
+// or a cycle of joints too, but only after linking the links by shared pointers, and a cycle of them is
+// never freed (found by fuzz/urdf_fuzzer.cc under LeakSanitizer). So both are refused here, first.
+void CheckJointTree(const TiXmlElement* robot, const std::string& source_name) {
+  std::map<std::string, std::string> parent_of;
+  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const TiXmlElement* parent = j->FirstChildElement("parent");
+    const TiXmlElement* child = j->FirstChildElement("child");
+    const char* p = parent ? parent->Attribute("link") : nullptr;
+    const char* c = child ? child->Attribute("link") : nullptr;
+    if (!p || !c) continue;  // urdfdom names what is missing
+    if (!parent_of.emplace(c, p).second)
+      Throw("'{}' is not a valid URDF: link '{}' is the child of two joints", source_name, c);
+  }
+  for (const auto& [link, first_parent] : parent_of) {
+    std::string at = first_parent;
+    for (std::size_t steps = 0; parent_of.count(at); ++steps) {
+      if (at == link || steps > parent_of.size())
+        Throw("'{}' is not a valid URDF: the joints form a cycle through link '{}'", source_name, link);
+      at = parent_of.at(at);
+    }
+  }
+}
+
 // Roll-pitch-yaw (URDF convention) that reproduces R to rounding even at and near gimbal lock
 // (pitch = +-pi/2, as some arms' elbow and wrist origins have): yaw first, then roll and pitch from Rz(-yaw) R,
 // whose middle row is (0, cos roll, -sin roll) whatever the pitch.
@@ -156,6 +181,7 @@ RobotModel RobotModel::FromUrdfString(const std::string& xml, const std::string&
   const TiXmlElement* robot = document.RootElement();
   if (!robot || std::string(robot->Value()) != "robot")
     Throw("'{}' is not a URDF: its root element is not <robot>", source_name);
+  CheckJointTree(robot, source_name);
 
   urdf::ModelInterfaceSharedPtr urdf_model;
   std::string parser_messages;

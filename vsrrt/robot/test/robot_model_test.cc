@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -238,6 +239,35 @@ TEST(RobotModelTest, ToUrdfEscapesNames) {
   EXPECT_EQ(copy.links()[1].name, "c<");
   ASSERT_EQ(copy.joints().size(), 1u);
   EXPECT_EQ(copy.joints()[0].name, "j'");
+}
+
+// Found by fuzz/urdf_fuzzer.cc under LeakSanitizer: urdfdom leaks the links of a joint cycle before it
+// refuses it (fuzz/findings/urdf/joint_cycle_leak.urdf); the model refuses cycles and two parents first.
+TEST(RobotModelTest, JointsMustFormATree) {
+  const std::string links = R"(<link name="a"/><link name="b"/><link name="c"/>)";
+  const auto joint = [](const char* name, const char* parent, const char* child) {
+    return fmt::format(R"(<joint name="{}" type="fixed"><parent link="{}"/><child link="{}"/></joint>)", name, parent,
+                       child);
+  };
+  EXPECT_NE(ThrownMessage([&] {
+              RobotModel::FromUrdfString("<robot name='r'>" + links + joint("j1", "a", "b") + joint("j2", "b", "c") +
+                                             joint("j3", "c", "b") + "</robot>",
+                                         "cycle.urdf");
+            }).find("'cycle.urdf' is not a valid URDF: link 'b' is the child of two joints"),
+            std::string::npos);
+  const std::string cycle = ThrownMessage([&] {
+    RobotModel::FromUrdfString("<robot name='r'>" + links + joint("j1", "b", "c") + joint("j2", "c", "b") + "</robot>",
+                               "cycle.urdf");
+  });
+  EXPECT_NE(cycle.find("'cycle.urdf' is not a valid URDF: the joints form a cycle through link"), std::string::npos)
+      << cycle;
+  // A tree still loads.
+  EXPECT_EQ(RobotModel::FromUrdfString("<robot name='r'>" + links + joint("j1", "a", "b") + joint("j2", "b", "c") +
+                                           "</robot>",
+                                       "tree.urdf")
+                .joints()
+                .size(),
+            2u);
 }
 
 TEST(RobotModelTest, MissingFileNamesTheFile) {
