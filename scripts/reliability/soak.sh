@@ -11,7 +11,7 @@ out=${2:-$build/soak}
 seeds=${SEEDS:-10000-10999}
 jobs=${JOBS:-2}
 set +e
-"$build/apps/vsrrt/vsrrt" batch --seeds "$seeds" -j "$jobs" --no-report --out "$out" 2> "$out.log"
+"$build/apps/vsrrt/vsrrt" batch --seeds "$seeds" -j "$jobs" --no-report --out "$out" > "$out.log" 2>&1
 code=$?
 set -e
 echo "batch exit code $code (0: all targets met, 1: a target missed), log $out.log" >&2
