@@ -4,6 +4,8 @@
 # Reliability (docs/RELIABILITY.md):
 #   make fuzz FUZZ_SECONDS=N   the libFuzzer harnesses (fuzz/), built with clang in build-fuzz, N s each
 #   make sanitize              the whole suite built with ASan + UBSan in build-sanitize
+#   make soak                  seeds 10000-10999 through vsrrt batch -j2, the table (~35 min)
+#   make fault-matrix          each fault of the matrix over 20 seeds, the table
 BUILD ?= build
 JOBS ?= $(shell nproc)
 OUT ?= out/demo
@@ -20,7 +22,7 @@ SANITIZER_ENV = ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 \
   LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/reliability/lsan.supp:print_suppressions=0 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
-.PHONY: all deps configure build app demo test bench clean fuzz sanitize
+.PHONY: all deps configure build app demo test bench clean fuzz sanitize soak fault-matrix
 
 all: build
 
@@ -59,6 +61,12 @@ sanitize: deps
 	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVSRRT_SANITIZE=address,undefined $(EXTRA_CMAKE_FLAGS)
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 	$(SANITIZER_ENV) ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS) $(SANITIZE_CTEST_ARGS)
+
+soak: app
+	bash scripts/reliability/soak.sh $(BUILD) $(BUILD)/soak
+
+fault-matrix: app
+	bash scripts/reliability/fault-matrix.sh $(BUILD) $(BUILD)/fault-matrix
 
 clean:
 	rm -rf $(BUILD)
