@@ -57,6 +57,11 @@ for entry in "${chosen[@]}"; do
     "$build/apps/vsrrt/vsrrt" batch --seeds "$seeds" -j "$jobs" --no-report --config "$dir.yaml" --out "$dir" \
       > "$dir.log" 2>&1 || true
   fi
+  if [ ! -f "$dir/summary.json" ]; then  # the batch did not start (e.g. the program was being relinked)
+    echo "| $name | - | the batch did not run: $(tail -1 "$dir.log" | tr '|' '/') | - | - | - |"
+    bad=1
+    continue
+  fi
   row=$(python3 - "$dir" "$name" <<'PY'
 import collections, glob, json, re, sys
 d, name = sys.argv[1], sys.argv[2]
