@@ -12,7 +12,8 @@
 //                                             log format, for ompl_benchmark_statistics.py / Planner Arena)
 //                                             and DIR/tabletop_reach.json.
 //   planning_bench --mbm-dir=DIR [--urdf=F --srdf=F --package-path=D,...] [--planners=A,B] [--time=1]
-//                  [--range=0.5] [--resolution=0.03] [--mesh-excess=0.01] [--seed=0] [--limit=N] --out=FILE.json
+//                  [--range=0.5] [--resolution=0.03] [--mesh-excess=0.01] [--seed=0] [--limit=N]
+//                  [--collision=moveit|spheres] --out=FILE.json
 //                                             Every scene*.yaml / request*.yaml pair under DIR (any robot;
 //                                             default models/baxter): validity of start and goal in the exact
 //                                             model (FCL on the URDF shapes), then each planner; one record per
@@ -491,7 +492,9 @@ int RunMbmDir(int argc, char** argv) {
     source.package_path.paths = Split(Arg(argc, argv, "package-path", ""));
     description = LoadRobotDescription(source);
   }
-  CollisionModelParams collision = MoveItCollisionParams();
+  const std::string geometry = Arg(argc, argv, "collision", "moveit");
+  if (geometry != "moveit" && geometry != "spheres") Throw("--collision={}: expected moveit or spheres", geometry);
+  CollisionModelParams collision = geometry == "spheres" ? MoveItSphereParams() : MoveItCollisionParams();
   collision.mesh_max_excess = std::stod(Arg(argc, argv, "mesh-excess", fmt::format("{}", collision.mesh_max_excess)));
   auto problems = FindMoveItProblems(dir);
   if (limit > 0 && problems.size() > limit) problems.resize(limit);

@@ -16,6 +16,8 @@ packages=(
   libmujoco-dev libqhull-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libgles-dev libosmesa6-dev
   # perception, planning, servo
   libpcl-dev libompl-dev libvisp-dev libopencv-dev libopencv-contrib-dev
+  # planning at speed: SIMD collision checking (Google Highway), k-d trees (nanoflann)
+  libhwy-dev libnanoflann-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # helper scripts (scripts/*.sh read the JSON outputs)

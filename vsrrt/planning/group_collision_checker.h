@@ -62,12 +62,22 @@ class GroupCollisionChecker {
   /// Number of IsFree calls so far (all entry points), for statistics.
   std::uint64_t num_checks() const { return num_checks_; }
 
- private:
+  /// A self-collision pair checked per query.
   struct PairTask {
-    int a, b;       // bodies; a has spheres
-    bool b_static;  // b is checked through its exact static primitives
-    bool masked;    // some link pairs of (a, b) are allowed
+    int a, b;       ///< Bodies; a moves and has spheres.
+    bool b_static;  ///< b is checked through its exact static primitives.
+    bool masked;    ///< Some link pairs of (a, b) are allowed.
   };
+  /// Bodies that move with the active joints, parents first.
+  const std::vector<int>& moving_bodies() const { return moving_bodies_; }
+  bool is_moving(int body) const { return is_moving_[body] != 0; }
+  /// Self-collision pairs with at least one moving body (the others are checked once: fixed_part_free()).
+  const std::vector<PairTask>& pairs() const { return pairs_; }
+  /// Pose in the world of a body that does not move.
+  const RigidTransform& FixedBodyPose(int body) const { return X_WB_[body]; }
+  const VectorX& q_fixed() const { return q_fixed_; }
+
+ private:
   template <bool kReport>
   bool Run(const std::vector<int>& obstacle_bodies, const std::vector<PairTask>& pairs, CollisionReport* report) const;
   // Exact confirmation of sphere hits (params.exact_confirmation), memoized per query.

@@ -47,8 +47,9 @@
 #include "vsrrt/common/error.h"
 #include "vsrrt/common/file_io.h"
 #include "vsrrt/planning/fcl_collision_checker.h"
-#include "vsrrt/planning/group_collision_checker.h"
+#include "vsrrt/planning/batch_collision_checker.h"
 #include "vsrrt/planning/internal/balanced_rrt_connect.h"
+#include "vsrrt/planning/internal/fast_rrt_connect.h"
 #include "vsrrt/planning/internal/motion_check.h"
 #include "vsrrt/robot/inverse_kinematics.h"
 #include "vsrrt/robot/kinematic_chain.h"
@@ -155,6 +156,8 @@ const std::vector<std::pair<std::string, PlannerFactory>>& Factories() {
       {"RRTConnect", [](const auto& si) { return std::make_shared<og::RRTConnect>(si); }},
       // RRT-Connect growing the smaller tree each iteration (ours): solves goals in pockets (see its header).
       {"BalancedRRTConnect", [](const auto& si) { return std::make_shared<internal::BalancedRrtConnect>(si); }},
+      // Balanced RRT-Connect without OMPL on the SIMD batch checker (ours; no factory: PlanFast runs it).
+      {"FastRRTConnect", nullptr},
       {"InformedRRTstar", [](const auto& si) { return std::make_shared<og::InformedRRTstar>(si); }},
       {"SORRTstar", [](const auto& si) { return std::make_shared<og::SORRTstar>(si); }},
       {"RRTsharp", [](const auto& si) { return std::make_shared<og::RRTsharp>(si); }},
@@ -206,35 +209,36 @@ const PlannerFactory& FindFactory(const std::string& name) {
 class Backend {
  public:
   Backend(const PlanningScene& scene, const std::vector<int>& joints, const VectorX& q_start, CollisionBackend kind)
-      : group_(scene, joints, q_start), tmp_(joints.size()) {
+      : batch_(scene, joints, q_start), tmp_(joints.size()) {
     if (kind == CollisionBackend::kFclSpheres)
       fcl_ = std::make_unique<FclCollisionChecker>(scene, FclGeometry::kSpheres);
     else if (kind == CollisionBackend::kFclPrimitives)
       fcl_ = std::make_unique<FclCollisionChecker>(scene, FclGeometry::kLinkPrimitives);
   }
-  const GroupCollisionChecker& group() const { return group_; }
+  const GroupCollisionChecker& group() const { return batch_.group(); }
+  const BatchCollisionChecker& batch() const { return batch_; }
   bool IsFree(const double* q) {
-    if (!fcl_) return group_.IsFree(q);
+    if (!fcl_) return batch_.IsFree(q);
     ++fcl_checks_;
-    for (std::size_t i = 0; i < group_.active().size(); ++i) q_full_[group_.active()[i]] = q[i];
+    for (std::size_t i = 0; i < group().active().size(); ++i) q_full_[group().active()[i]] = q[i];
     return fcl_->IsFree(q_full_);
   }
-  void PrepareFull() { q_full_ = group_.FullConfiguration(tmp_.data()); }
+  void PrepareFull() { q_full_ = group().FullConfiguration(tmp_.data()); }
   bool IsMotionFree(const double* a, const double* b, double res) {
-    if (!fcl_) return group_.IsMotionFree(a, b, res);
+    if (!fcl_) return batch_.IsMotionFree(a, b, res);
     if (!IsFree(b)) return false;
-    return internal::InteriorFreeBisection(a, b, group_.dim(), group_.MotionSteps(a, b, res), tmp_.data(),
+    return internal::InteriorFreeBisection(a, b, group().dim(), group().MotionSteps(a, b, res), tmp_.data(),
                                            [this](const double* q) { return IsFree(q); });
   }
   bool MotionPrefix(const double* a, const double* b, double res, double* last_valid) {
-    if (!fcl_) return group_.CheckMotionPrefix(a, b, res, last_valid);
-    return internal::PrefixFree(a, b, group_.dim(), group_.MotionSteps(a, b, res), tmp_.data(), last_valid,
+    if (!fcl_) return group().CheckMotionPrefix(a, b, res, last_valid);
+    return internal::PrefixFree(a, b, group().dim(), group().MotionSteps(a, b, res), tmp_.data(), last_valid,
                                 [this](const double* q) { return IsFree(q); });
   }
-  std::uint64_t num_checks() const { return group_.num_checks() + fcl_checks_; }
+  std::uint64_t num_checks() const { return group().num_checks() + batch_.num_states() + fcl_checks_; }
 
  private:
-  GroupCollisionChecker group_;
+  BatchCollisionChecker batch_;
   std::unique_ptr<FclCollisionChecker> fcl_;
   std::vector<double> tmp_;
   VectorX q_full_;
@@ -398,6 +402,200 @@ nlohmann::json ToJson(const PlanResult& r, const RobotModel& model) {
   return j;
 }
 
+// What every planner gets: the scene, the parameters, the checker, the start and the goal states (group values).
+struct PlanProblem {
+  const PlanningScene& scene;
+  const PlannerParams& params;
+  Backend& backend;
+  const VectorX& start_group;
+  const std::vector<VectorX>& goals;
+};
+
+// An OMPL planner (seeded before any OMPL generator is created), then OMPL's PathSimplifier.
+void PlanWithOmpl(const PlanProblem& p, const PlannerFactory& factory, PlanResult* result) {
+  const GroupCollisionChecker& checker = p.backend.group();
+  const int d = checker.dim();
+  const VectorX& start_group = p.start_group;
+  const std::vector<VectorX>& goals = p.goals;
+  if (p.params.seed >= 0) ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(p.params.seed + 1));
+  auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(d));
+  space->setBounds(Bounds(p.scene.robot(), result->joints));
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker(std::make_shared<ValidityChecker>(si, &p.backend));
+  si->setMotionValidator(std::make_shared<MotionValidator>(si, &p.backend, p.params.motion_resolution_m));
+  si->setup();
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  {
+    ob::ScopedState<ob::RealVectorStateSpace> s(space);
+    for (int i = 0; i < d; ++i) s[i] = start_group[i];
+    pdef->addStartState(s);
+  }
+  auto goal = std::make_shared<ob::GoalStates>(si);
+  for (const auto& g : goals) {
+    ob::ScopedState<ob::RealVectorStateSpace> s(space);
+    for (int i = 0; i < d; ++i) s[i] = g[i];
+    goal->addState(s);
+  }
+  pdef->setGoal(goal);
+  pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+
+  ob::PlannerPtr planner = factory(si);
+  if (p.params.range > 0 && planner->params().hasParam("range"))
+    planner->params().setParam("range", fmt::format("{}", p.params.range));
+  if (planner->params().hasParam("goal_bias")) planner->params().setParam("goal_bias", fmt::format("{}", p.params.goal_bias));
+  for (const auto& [name, value] : p.params.planner_params) {
+    if (!planner->params().hasParam(name)) {
+      std::vector<std::string> names;
+      planner->params().getParamNames(names);
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      Throw("planner '{}' has no parameter '{}' (it has: {})", result->planner, name, list);
+    }
+    if (!planner->params().setParam(name, value))
+      Throw("planner '{}': parameter '{}' does not accept the value '{}'", result->planner, name, value);
+  }
+  planner->setProblemDefinition(pdef);
+
+  const auto t_plan = std::chrono::steady_clock::now();
+  planner->setup();
+  const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(p.params.time_limit_s));
+  result->planning_time_s = Seconds(t_plan);
+
+  const auto to_full = [&](const og::PathGeometric& path) {
+    std::vector<VectorX> out;
+    for (std::size_t i = 0; i < path.getStateCount(); ++i) out.push_back(checker.FullConfiguration(Values(path.getState(i))));
+    return out;
+  };
+
+  if (status != ob::PlannerStatus::EXACT_SOLUTION && status != ob::PlannerStatus::APPROXIMATE_SOLUTION) {
+    if (status == ob::PlannerStatus::TIMEOUT) {
+      result->status = PlanStatus::kTimeout;
+      result->message = fmt::format("{} found no path within {} s", result->planner, p.params.time_limit_s);
+    } else {
+      result->status = PlanStatus::kPlannerFailure;
+      result->message = fmt::format("{} failed: {}", result->planner, status.asString());
+    }
+    return;
+  }
+  auto* solution = pdef->getSolutionPath()->as<og::PathGeometric>();
+  const bool approximate = status == ob::PlannerStatus::APPROXIMATE_SOLUTION || pdef->hasApproximateSolution();
+  if (approximate) {
+    // OMPL 1.5's RRTConnect can return a branch of its goal tree as the approximate solution (it starts at
+    // the goal and ends `range` away from it, "range rad from the goal"): only a path from the start counts.
+    bool from_start = solution->getStateCount() > 0;
+    for (int i = 0; from_start && i < d; ++i) from_start = Values(solution->getState(0))[i] == start_group[i];
+    if (!from_start) {
+      result->status = PlanStatus::kTimeout;
+      result->message = fmt::format("{} found no path within {} s (its approximate solution does not begin at the "
+                                    "start: a branch of the goal tree, dropped)",
+                                    result->planner, p.params.time_limit_s);
+      return;
+    }
+  }
+  result->raw_path = to_full(*solution);
+  result->raw_path_length_rad = PathLength(result->raw_path);
+  if (approximate) {
+    result->status = PlanStatus::kApproximateOnly;
+    result->goal_distance_rad = pdef->getSolutionDifference();
+    result->path = result->raw_path;
+    result->message = fmt::format("{} found only an approximate path ending {:.3f} rad from the goal within {} s",
+                                  result->planner, result->goal_distance_rad, p.params.time_limit_s);
+    return;
+  }
+
+  // ---- Simplify, then check the simplified path again (states and motions) ----
+  result->status = PlanStatus::kSuccess;
+  result->path = result->raw_path;
+  if (p.params.simplify && solution->getStateCount() > 2) {
+    const auto t_simplify = std::chrono::steady_clock::now();
+    og::PathGeometric simplified(*solution);
+    og::PathSimplifier simplifier(si, goal);
+    simplifier.simplify(simplified, p.params.simplify_time_s);
+    bool valid = simplified.getStateCount() >= 2;
+    for (std::size_t i = 0; valid && i < simplified.getStateCount(); ++i)
+      valid = p.backend.IsFree(Values(simplified.getState(i)));
+    for (std::size_t i = 1; valid && i < simplified.getStateCount(); ++i)
+      valid = p.backend.IsMotionFree(Values(simplified.getState(i - 1)), Values(simplified.getState(i)),
+                                     p.params.motion_resolution_m);
+    valid = valid && goal->isSatisfied(simplified.getState(simplified.getStateCount() - 1));
+    if (!valid) {
+      result->message = "the simplified path failed the collision re-check; the raw path is returned";
+    } else if (simplified.length() > solution->length()) {
+      result->message = "simplification did not shorten the path; the raw path is returned";
+    } else {
+      result->path = to_full(simplified);
+      result->simplified = true;
+    }
+    result->simplify_time_s = Seconds(t_simplify);
+  }
+}
+
+// FastRRTConnect on the batch checker, then ShortcutPath.
+void PlanFast(const PlanProblem& p, PlanResult* result) {
+  if (p.params.collision_backend != CollisionBackend::kSpheres)
+    Throw("planner '{}' runs on the sphere checker only (collision_backend: spheres), not '{}'", result->planner,
+          to_string(p.params.collision_backend));
+  internal::FastRrtConnectParams fast;
+  fast.range = p.params.range > 0 ? p.params.range : fast.range;
+  fast.time_limit_s = p.params.time_limit_s;
+  fast.seed = static_cast<std::uint64_t>(std::max<std::int64_t>(p.params.seed, 0));
+  fast.resolution_m = p.params.motion_resolution_m;
+  for (const auto& [name, value] : p.params.planner_params) {
+    if (name != "range" && name != "larger_tree_period")
+      Throw("planner '{}' has no parameter '{}' (it has: range, larger_tree_period)", result->planner, name);
+    char* end = nullptr;
+    const double v = std::strtod(value.c_str(), &end);
+    if (end == value.c_str() || *end != 0 || !(v > 0) || (name == "larger_tree_period" && v != std::floor(v)))
+      Throw("planner '{}': parameter '{}' does not accept the value '{}'", result->planner, name, value);
+    if (name == "range") fast.range = v;
+    else fast.larger_tree_period = static_cast<int>(v);
+  }
+  const RobotModel& model = p.scene.robot();
+  VectorX lower(result->joints.size()), upper(result->joints.size());
+  for (std::size_t i = 0; i < result->joints.size(); ++i) {
+    const Joint& j = model.joints()[model.movable_joints()[result->joints[i]]];
+    lower[i] = j.lower;
+    upper[i] = j.upper;
+  }
+  const BatchCollisionChecker& checker = p.backend.batch();
+  const auto t_plan = std::chrono::steady_clock::now();
+  internal::FastRrtConnectResult found =
+      internal::FastRrtConnect(checker, lower, upper, p.start_group, p.goals, fast);
+  result->planning_time_s = Seconds(t_plan);
+  if (!found.solved) {
+    result->status = PlanStatus::kTimeout;
+    result->message = fmt::format("{} found no path within {} s ({} states)", result->planner, p.params.time_limit_s,
+                                  found.num_states);
+    return;
+  }
+  const auto to_full = [&](const std::vector<VectorX>& path) {
+    std::vector<VectorX> out;
+    for (const VectorX& q : path) out.push_back(checker.group().FullConfiguration(q.data()));
+    return out;
+  };
+  result->status = PlanStatus::kSuccess;
+  result->raw_path = to_full(found.path);
+  result->raw_path_length_rad = PathLength(result->raw_path);
+  result->path = result->raw_path;
+  if (p.params.simplify && found.path.size() > 2) {
+    const auto t_simplify = std::chrono::steady_clock::now();
+    const std::vector<VectorX> shorter =
+        internal::ShortcutPath(checker, found.path, fast.resolution_m, p.params.simplify_time_s, fast.seed);
+    bool valid = true;  // every change was checked as it was made; the whole path once more
+    for (std::size_t i = 1; valid && i < shorter.size(); ++i)
+      valid = checker.IsMotionFree(shorter[i - 1].data(), shorter[i].data(), fast.resolution_m);
+    if (!valid) {
+      result->message = "the simplified path failed the collision re-check; the raw path is returned";
+    } else if (PathLength(shorter) > PathLength(found.path)) {
+      result->message = "simplification did not shorten the path; the raw path is returned";
+    } else {
+      result->path = to_full(shorter);
+      result->simplified = true;
+    }
+    result->simplify_time_s = Seconds(t_simplify);
+  }
+}
+
 PlanResult Plan(const PlanningScene& scene, const PlanRequest& request, const PlannerParams& params) {
   InstallOmplLogging();
   ValidateParams(params);
@@ -521,125 +719,13 @@ PlanResult Plan(const PlanningScene& scene, const PlanRequest& request, const Pl
   }
   for (const auto& g : goals) result.goal_states.push_back(checker.FullConfiguration(g.data()));
 
-  // ---- OMPL problem (seeded before any OMPL generator is created) ----
-  if (params.seed >= 0) ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(params.seed + 1));
-  auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(d));
-  space->setBounds(Bounds(model, group.joints));
-  auto si = std::make_shared<ob::SpaceInformation>(space);
-  si->setStateValidityChecker(std::make_shared<ValidityChecker>(si, backend.get()));
-  si->setMotionValidator(std::make_shared<MotionValidator>(si, backend.get(), params.motion_resolution_m));
-  si->setup();
-  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  {
-    ob::ScopedState<ob::RealVectorStateSpace> s(space);
-    for (int i = 0; i < d; ++i) s[i] = start_group[i];
-    pdef->addStartState(s);
-  }
-  auto goal = std::make_shared<ob::GoalStates>(si);
-  for (const auto& g : goals) {
-    ob::ScopedState<ob::RealVectorStateSpace> s(space);
-    for (int i = 0; i < d; ++i) s[i] = g[i];
-    goal->addState(s);
-  }
-  pdef->setGoal(goal);
-  pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
-
-  ob::PlannerPtr planner = factory(si);
-  if (params.range > 0 && planner->params().hasParam("range"))
-    planner->params().setParam("range", fmt::format("{}", params.range));
-  if (planner->params().hasParam("goal_bias")) planner->params().setParam("goal_bias", fmt::format("{}", params.goal_bias));
-  for (const auto& [name, value] : params.planner_params) {
-    if (!planner->params().hasParam(name)) {
-      std::vector<std::string> names;
-      planner->params().getParamNames(names);
-      std::string list;
-      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-      Throw("planner '{}' has no parameter '{}' (it has: {})", result.planner, name, list);
-    }
-    if (!planner->params().setParam(name, value))
-      Throw("planner '{}': parameter '{}' does not accept the value '{}'", result.planner, name, value);
-  }
-  planner->setProblemDefinition(pdef);
-
-  const auto t_plan = std::chrono::steady_clock::now();
-  planner->setup();
-  const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(params.time_limit_s));
-  result.planning_time_s = Seconds(t_plan);
-
-  const auto to_full = [&](const og::PathGeometric& path) {
-    std::vector<VectorX> out;
-    for (std::size_t i = 0; i < path.getStateCount(); ++i) out.push_back(checker.FullConfiguration(Values(path.getState(i))));
-    return out;
-  };
-
-  if (status != ob::PlannerStatus::EXACT_SOLUTION && status != ob::PlannerStatus::APPROXIMATE_SOLUTION) {
-    result.collision_checks = backend->num_checks();
-    if (status == ob::PlannerStatus::TIMEOUT) {
-      result.status = PlanStatus::kTimeout;
-      result.message = fmt::format("{} found no path within {} s", result.planner, params.time_limit_s);
-    } else {
-      result.status = PlanStatus::kPlannerFailure;
-      result.message = fmt::format("{} failed: {}", result.planner, status.asString());
-    }
-    return result;
-  }
-  auto* solution = pdef->getSolutionPath()->as<og::PathGeometric>();
-  const bool approximate = status == ob::PlannerStatus::APPROXIMATE_SOLUTION || pdef->hasApproximateSolution();
-  if (approximate) {
-    // OMPL 1.5's RRTConnect can return a branch of its goal tree as the approximate solution (it starts at
-    // the goal and ends `range` away from it, "range rad from the goal"): only a path from the start counts.
-    bool from_start = solution->getStateCount() > 0;
-    for (int i = 0; from_start && i < d; ++i) from_start = Values(solution->getState(0))[i] == start_group[i];
-    if (!from_start) {
-      result.collision_checks = backend->num_checks();
-      result.status = PlanStatus::kTimeout;
-      result.message = fmt::format("{} found no path within {} s (its approximate solution does not begin at the "
-                                   "start: a branch of the goal tree, dropped)",
-                                   result.planner, params.time_limit_s);
-      return result;
-    }
-  }
-  result.raw_path = to_full(*solution);
-  result.raw_path_length_rad = PathLength(result.raw_path);
-  if (approximate) {
-    result.status = PlanStatus::kApproximateOnly;
-    result.goal_distance_rad = pdef->getSolutionDifference();
-    result.path = result.raw_path;
-    result.path_length_rad = result.raw_path_length_rad;
+  const PlanProblem problem{scene, params, *backend, start_group, goals};
+  if (factory) PlanWithOmpl(problem, factory, &result);
+  else PlanFast(problem, &result);
+  if (!result.path.empty()) {
+    result.path_length_rad = PathLength(result.path);
     result.ee_path_length_m = LinkPathLength(cmodel, result.path, tip);
-    result.collision_checks = backend->num_checks();
-    result.message = fmt::format("{} found only an approximate path ending {:.3f} rad from the goal within {} s",
-                                 result.planner, result.goal_distance_rad, params.time_limit_s);
-    return result;
   }
-
-  // ---- Simplify, then check the simplified path again (states and motions) ----
-  result.status = PlanStatus::kSuccess;
-  result.path = result.raw_path;
-  if (params.simplify && solution->getStateCount() > 2) {
-    const auto t_simplify = std::chrono::steady_clock::now();
-    og::PathGeometric simplified(*solution);
-    og::PathSimplifier simplifier(si, goal);
-    simplifier.simplify(simplified, params.simplify_time_s);
-    bool valid = simplified.getStateCount() >= 2;
-    for (std::size_t i = 0; valid && i < simplified.getStateCount(); ++i)
-      valid = backend->IsFree(Values(simplified.getState(i)));
-    for (std::size_t i = 1; valid && i < simplified.getStateCount(); ++i)
-      valid = backend->IsMotionFree(Values(simplified.getState(i - 1)), Values(simplified.getState(i)),
-                                    params.motion_resolution_m);
-    valid = valid && goal->isSatisfied(simplified.getState(simplified.getStateCount() - 1));
-    if (!valid) {
-      result.message = "the simplified path failed the collision re-check; the raw path is returned";
-    } else if (simplified.length() > solution->length()) {
-      result.message = "simplification did not shorten the path; the raw path is returned";
-    } else {
-      result.path = to_full(simplified);
-      result.simplified = true;
-    }
-    result.simplify_time_s = Seconds(t_simplify);
-  }
-  result.path_length_rad = PathLength(result.path);
-  result.ee_path_length_m = LinkPathLength(cmodel, result.path, tip);
   result.collision_checks = backend->num_checks();
   return result;
 }

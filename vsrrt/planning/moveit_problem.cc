@@ -17,6 +17,13 @@ CollisionModelParams MoveItCollisionParams() {
   return p;
 }
 
+CollisionModelParams MoveItSphereParams() {
+  CollisionModelParams p = MoveItCollisionParams();
+  p.exact_confirmation = ExactConfirmation::kNone;
+  p.exact_static_links = false;
+  return p;
+}
+
 MoveItProblem LoadMoveItProblem(const RobotDescription& description, const std::string& scene_path,
                                 const std::string& request_path, const CollisionModelParams& params) {
   MoveItScene ms = LoadMoveItScene(scene_path);

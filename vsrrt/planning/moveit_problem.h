@@ -16,6 +16,10 @@ namespace vsrrt {
 /// confirmed on the links' exact shapes (the answer is the URDF geometry's, as FCL's in MoveIt).
 CollisionModelParams MoveItCollisionParams();
 
+/// MoveIt's geometry (no padding, the same ACM) as spheres only: no confirmation of sphere hits, static links
+/// as spheres too. Conservative by the covers' excess; what BatchCollisionChecker runs in SIMD lanes.
+CollisionModelParams MoveItSphereParams();
+
 /// A problem ready to plan: the obstacles and the scene's ACM in a planning scene of the robot, and the
 /// request (group from group_name, start from the scene's robot state then start_state, goal from the
 /// joint constraints; joints the group does not move stay at the start).

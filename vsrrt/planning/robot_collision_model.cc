@@ -397,6 +397,11 @@ void RobotCollisionModel::BuildLeverArms() {
     if (bodies_[b].joint >= 0) lever_arm_[bodies_[b].joint] = bodies_[b].prismatic ? 1.0 : reach[b];
 }
 
+RigidTransform RigidBody::Motion(double q) const {
+  if (prismatic) return {Eigen::Matrix3d::Identity(), axis * q};
+  return {AxisRotation(axis, q), Vector3::Zero()};
+}
+
 void RobotCollisionModel::BodyPoses(const double* q, std::vector<RigidTransform>* X_WB) const {
   const std::size_t nb = bodies_.size();
   X_WB->resize(nb);

@@ -117,6 +117,8 @@ struct RigidBody {
   int cluster_begin = 0, cluster_end = 0;  ///< Its per-link clusters: clusters()[cluster_begin, cluster_end).
   Vector3 bound_center_B = Vector3::Zero();  ///< Bounding sphere of its spheres (unpadded) in the body frame [m].
   double bound_radius = -1;  ///< [m]; -1 when the body has no spheres.
+  /// The body frame in the joint frame at joint value q (a rotation about `axis`, or a slide along it).
+  RigidTransform Motion(double q) const;
 };
 
 /// Why a pair of bodies is excluded from self-collision checking.

@@ -1,0 +1,241 @@
+#include "vsrrt/planning/batch_collision_checker.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "vsrrt/planning/internal/batch_kernel.h"
+
+namespace vsrrt {
+
+namespace {
+
+using internal::BatchBody;
+using internal::BatchCluster;
+using internal::BatchModel;
+using internal::BatchPrimitive;
+using internal::Transform12;
+
+Transform12 ToFloat(const RigidTransform& X) {
+  Transform12 t;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) t.r[3 * r + c] = static_cast<float>(X.R(r, c));
+    t.r[9 + r] = static_cast<float>(X.p[r]);
+  }
+  return t;
+}
+
+void ToFloat(const Vector3& v, float* out) {
+  for (int i = 0; i < 3; ++i) out[i] = static_cast<float>(v[i]);
+}
+
+BatchPrimitive ToBatch(const CollisionObject& o) {
+  BatchPrimitive p;
+  p.type = o.type == ShapeType::kBox ? 0 : o.type == ShapeType::kCylinder ? 1 : 2;
+  const Eigen::Matrix3d R_OW = o.X_WO.linear().transpose();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) p.R_OW[3 * r + c] = static_cast<float>(R_OW(r, c));
+  ToFloat(o.X_WO.translation(), p.p_WO);
+  if (o.type == ShapeType::kBox) ToFloat(o.size / 2, p.half);
+  if (o.type == ShapeType::kCylinder) p.half[0] = static_cast<float>(o.size[0]), p.half[1] = static_cast<float>(o.size[1] / 2);
+  if (o.type == ShapeType::kSphere) p.half[0] = static_cast<float>(o.size[0]);
+  p.padding = static_cast<float>(o.padding);
+  return p;
+}
+
+BatchCluster ToBatch(const SphereCluster& c, const RigidTransform& X) {
+  BatchCluster b;
+  b.link = c.link;
+  b.sphere_begin = c.sphere_begin;
+  b.sphere_end = c.sphere_end;
+  ToFloat(X * c.center_B, b.center);
+  b.radius = static_cast<float>(c.radius);
+  return b;
+}
+
+// The moving bodies, parents first, with their joints and spheres.
+void AddMovingBodies(const GroupCollisionChecker& group, BatchModel* out) {
+  const RobotCollisionModel& m = group.collision_model();
+  std::vector<int> slot_of(m.bodies().size(), -1);
+  for (int b : group.moving_bodies()) {
+    const RigidBody& body = m.bodies()[b];
+    BatchBody bb;
+    bb.body = b;
+    const auto row = std::find(group.active().begin(), group.active().end(), body.joint);
+    // An inactive joint under a moving body keeps its fixed value: folded into the joint frame.
+    const RigidTransform X_PJ = row == group.active().end() ? body.X_PJ * body.Motion(group.q_fixed()[body.joint]) : body.X_PJ;
+    if (row == group.active().end()) {
+      bb.joint = internal::BatchJoint::kFixed;
+    } else {
+      bb.q_row = static_cast<int>(row - group.active().begin());
+      const bool z = body.axis.x() == 0 && body.axis.y() == 0;
+      bb.joint = body.prismatic ? internal::BatchJoint::kPrismatic
+                 : !z           ? internal::BatchJoint::kRevolute
+                 : body.axis.z() > 0 ? internal::BatchJoint::kRevoluteZ
+                                     : internal::BatchJoint::kRevoluteMinusZ;
+      ToFloat(body.axis, bb.axis);
+    }
+    bb.parent_slot = slot_of[body.parent];
+    if (bb.parent_slot < 0) bb.X_WJ = ToFloat(group.FixedBodyPose(body.parent) * X_PJ);
+    else bb.X_PJ = ToFloat(X_PJ);
+    bb.cluster_begin = body.cluster_begin;
+    bb.cluster_end = body.cluster_end;
+    ToFloat(body.bound_center_B, bb.bound_center);
+    bb.bound_radius = static_cast<float>(body.bound_radius);
+    slot_of[b] = static_cast<int>(out->bodies.size());
+    out->bodies.push_back(bb);
+  }
+  for (const GroupCollisionChecker::PairTask& t : group.pairs()) {
+    internal::BatchPair p;
+    p.a = slot_of[t.a];
+    p.b_body = t.b;
+    p.b_slot = slot_of[t.b];
+    p.b_static = t.b_static;
+    p.masked = t.masked;
+    const bool b_has_spheres = m.bodies()[t.b].bound_radius >= 0;
+    if (p.a < 0 || m.bodies()[t.a].bound_radius < 0 || (!p.b_static && !b_has_spheres)) continue;
+    out->pairs.push_back(p);
+  }
+}
+
+// Spheres (body frames), clusters, and the fixed bodies' spheres in the world.
+void AddSpheres(const GroupCollisionChecker& group, BatchModel* out) {
+  const RobotCollisionModel& m = group.collision_model();
+  const double margin = BatchCollisionChecker::kFloatMargin;
+  for (const CollisionSphere& s : m.spheres()) {
+    out->sx.push_back(static_cast<float>(s.p_BS.x()));
+    out->sy.push_back(static_cast<float>(s.p_BS.y()));
+    out->sz.push_back(static_cast<float>(s.p_BS.z()));
+    out->r_obstacle.push_back(static_cast<float>(s.radius + m.params().link_padding + margin));
+    out->r_self.push_back(static_cast<float>(s.radius + m.params().self_padding + margin));
+    out->sphere_link.push_back(s.link);
+    const Vector3 c = group.is_moving(s.body) ? Vector3::Zero() : group.FixedBodyPose(s.body) * s.p_BS;
+    out->fx.push_back(static_cast<float>(c.x()));
+    out->fy.push_back(static_cast<float>(c.y()));
+    out->fz.push_back(static_cast<float>(c.z()));
+  }
+  out->f_r_self = out->r_self;
+  for (const SphereCluster& c : m.clusters()) out->clusters.push_back(ToBatch(c, RigidTransform{}));
+  out->fixed_bodies.assign(m.bodies().size(), {});
+  for (std::size_t b = 0; b < m.bodies().size(); ++b) {
+    const RigidBody& body = m.bodies()[b];
+    if (group.is_moving(static_cast<int>(b)) || body.bound_radius < 0) continue;
+    const RigidTransform& X = group.FixedBodyPose(static_cast<int>(b));
+    internal::BatchFixedBody& f = out->fixed_bodies[b];
+    f.cluster_begin = static_cast<int>(out->fixed_clusters.size());
+    for (int c = body.cluster_begin; c < body.cluster_end; ++c) out->fixed_clusters.push_back(ToBatch(m.clusters()[c], X));
+    f.cluster_end = static_cast<int>(out->fixed_clusters.size());
+    ToFloat(X * body.bound_center_B, f.center);
+    f.radius = static_cast<float>(body.bound_radius);
+  }
+}
+
+void AddPrimitives(const PlanningScene& scene, BatchModel* out) {
+  const RobotCollisionModel& m = scene.collision_model();
+  for (const CollisionObject& o : scene.obstacles()) out->obstacles.push_back(ToBatch(o));
+  const std::size_t nb = m.bodies().size();
+  out->statics_begin.assign(nb, 0);
+  out->statics_end.assign(nb, 0);
+  for (std::size_t b = 0; b < nb; ++b) {
+    out->statics_begin[b] = static_cast<int>(out->statics.size());
+    for (const StaticPrimitive& sp : m.static_primitives()) {
+      if (sp.body != static_cast<int>(b)) continue;
+      BatchPrimitive p = ToBatch(sp.shape);
+      p.link = sp.link;
+      p.body = sp.body;
+      out->statics.push_back(p);
+    }
+    out->statics_end[b] = static_cast<int>(out->statics.size());
+  }
+  out->num_links = static_cast<int>(m.robot().links().size());
+  out->link_allowed.assign(static_cast<std::size_t>(out->num_links) * out->num_links, 0);
+  for (int a = 0; a < out->num_links; ++a)
+    for (int b = 0; b < out->num_links; ++b) out->link_allowed[a * out->num_links + b] = m.link_allowed(a, b);
+}
+
+}  // namespace
+
+std::string BatchCollisionChecker::WhyNotVectorized(const PlanningScene& scene) {
+  const RobotCollisionModel& m = scene.collision_model();
+  for (const CollisionObject& o : scene.obstacles())
+    if (o.type == ShapeType::kMesh) return fmt::format("obstacle '{}' is a mesh", o.name);
+  for (const StaticPrimitive& sp : m.static_primitives())
+    if (sp.shape.type == ShapeType::kMesh)
+      return fmt::format("static link '{}' keeps its exact mesh (exact_static_links)", m.robot().links()[sp.link].name);
+  const ExactConfirmation confirm = m.params().exact_confirmation;
+  if (confirm == ExactConfirmation::kAll) return "sphere hits are confirmed on the exact shapes (exact_confirmation: all)";
+  if (confirm == ExactConfirmation::kMeshes)
+    for (const Link& link : m.robot().links())
+      for (const Shape& shape : link.collision)
+        if (shape.type == ShapeType::kMesh)
+          return fmt::format("hits of link '{}' (a mesh) are confirmed on it (exact_confirmation: meshes)", link.name);
+  return "";
+}
+
+BatchCollisionChecker::BatchCollisionChecker(const PlanningScene& scene, std::vector<int> active, const VectorX& q_fixed)
+    : group_(std::make_unique<GroupCollisionChecker>(scene, std::move(active), q_fixed)) {
+  if (!WhyNotVectorized(scene).empty()) return;
+  model_ = std::make_unique<BatchModel>();
+  model_->dim = group_->dim();
+  model_->link_padding = static_cast<float>(scene.collision_model().params().link_padding);
+  model_->self_padding = static_cast<float>(scene.collision_model().params().self_padding);
+  model_->margin = static_cast<float>(kFloatMargin);
+  AddMovingBodies(*group_, model_.get());
+  AddSpheres(*group_, model_.get());
+  AddPrimitives(scene, model_.get());
+  lanes_ = static_cast<int>(internal::BatchLanes());
+  scratch_ = std::make_unique<internal::BatchScratch>();
+  scratch_->transforms.assign(model_->bodies.size() * 12 * lanes_, 0.f);
+  scratch_->centers.assign(model_->sx.size() * 3 * lanes_, 0.f);
+  scratch_->cluster_stamp.assign(model_->clusters.size(), 0);
+  scratch_->q.assign(static_cast<std::size_t>(model_->dim) * lanes_, 0.f);
+  t_.resize(lanes_);
+}
+
+BatchCollisionChecker::~BatchCollisionChecker() = default;
+
+std::string BatchCollisionChecker::target() const {
+  return vectorized() ? internal::BatchTargetName() : "scalar checker";
+}
+
+bool BatchCollisionChecker::StatesFree(const double* a, const double* b, const double* t, int count) const {
+  num_states_ += count;
+  if (!group_->fixed_part_free()) return false;
+  const int d = dim();
+  float* q = scratch_->q.data();
+  for (int i = 0; i < d; ++i) {
+    const double delta = b[i] - a[i];
+    for (int j = 0; j < lanes_; ++j) q[i * lanes_ + j] = static_cast<float>(a[i] + t[std::min(j, count - 1)] * delta);
+  }
+  return internal::CollidingLanes(*model_, scratch_.get(), /*first_hit=*/true) == 0;
+}
+
+bool BatchCollisionChecker::IsFree(const double* q_active) const {
+  if (!vectorized()) {
+    return group_->IsFree(q_active);
+  }
+  const double one = 1.0;
+  return StatesFree(q_active, q_active, &one, 1);
+}
+
+bool BatchCollisionChecker::IsMotionFree(const double* a, const double* b, double resolution) const {
+  if (!vectorized()) {
+    return group_->IsMotionFree(a, b, resolution);
+  }
+  // States k = 1..n; call j takes k = 1 + j + i * calls in lane i: each call spans the whole motion.
+  const int n = group_->MotionSteps(a, b, resolution);
+  const int calls = (n + lanes_ - 1) / lanes_;
+  for (int j = 0; j < calls; ++j) {
+    int count = 0;
+    for (int i = 0; i < lanes_; ++i) {
+      const int k = 1 + j + i * calls;
+      if (k > n) break;
+      t_[count++] = static_cast<double>(k) / n;
+    }
+    if (!StatesFree(a, b, t_.data(), count)) return false;
+  }
+  return true;
+}
+
+}  // namespace vsrrt

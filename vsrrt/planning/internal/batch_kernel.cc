@@ -1,0 +1,380 @@
+// The batch collision kernel, compiled once per SIMD target (Google Highway's foreach_target) and
+// dispatched at run time to the best this CPU has. One configuration per lane.
+//
+// Same answer on every target: each lane runs the same IEEE float operations (add, sub, mul, sqrt,
+// floor, min/max, compares; no fused multiply-add, and this file is compiled with -ffp-contract=off),
+// so a configuration's verdict does not depend on the vector width it ran in.
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "vsrrt/planning/internal/batch_kernel.cc"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include "vsrrt/planning/internal/batch_kernel.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace vsrrt::internal {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+using D = hn::ScalableTag<float>;
+using V = hn::Vec<D>;
+using M = hn::Mask<D>;
+
+struct V3 {
+  V x, y, z;
+};
+
+// sin and cos to ~1e-7 for |x| < 1e4: reduction to [-pi, pi] (2 pi split in two for precision), folding to
+// [-pi/2, pi/2], and the Taylor polynomial of degree 11 (error < 6e-8 there).
+HWY_INLINE V SinFolded(D d, V u) {
+  const V u2 = hn::Mul(u, u);
+  V p = hn::Set(d, -2.5052108e-8f);
+  p = hn::Add(hn::Mul(p, u2), hn::Set(d, 2.7557319e-6f));
+  p = hn::Add(hn::Mul(p, u2), hn::Set(d, -1.9841270e-4f));
+  p = hn::Add(hn::Mul(p, u2), hn::Set(d, 8.3333333e-3f));
+  p = hn::Add(hn::Mul(p, u2), hn::Set(d, -1.6666667e-1f));
+  p = hn::Add(hn::Mul(p, u2), hn::Set(d, 1.0f));
+  return hn::Mul(p, u);
+}
+
+HWY_INLINE void SinCos(D d, V x, V* s, V* c) {
+  const V k = hn::Floor(hn::Add(hn::Mul(x, hn::Set(d, 0.15915494f)), hn::Set(d, 0.5f)));
+  const V r = hn::Sub(hn::Sub(x, hn::Mul(k, hn::Set(d, 6.28125f))), hn::Mul(k, hn::Set(d, 1.9353072e-3f)));
+  const V pi = hn::Set(d, 3.14159265f), half_pi = hn::Set(d, 1.57079633f);
+  const V rs = hn::IfThenElse(hn::Gt(r, half_pi), hn::Sub(pi, r),
+                              hn::IfThenElse(hn::Lt(r, hn::Neg(half_pi)), hn::Sub(hn::Neg(pi), r), r));
+  V u = hn::Sub(half_pi, r);  // cos r = sin(pi/2 - r), u in [-pi/2, 3 pi/2]
+  u = hn::IfThenElse(hn::Gt(u, half_pi), hn::Sub(pi, u), u);
+  *s = SinFolded(d, rs);
+  *c = SinFolded(d, u);
+}
+
+HWY_INLINE V Dot3(V a0, V a1, V a2, V b0, V b1, V b2) {
+  return hn::Add(hn::Add(hn::Mul(a0, b0), hn::Mul(a1, b1)), hn::Mul(a2, b2));
+}
+
+// T * (x, y, z) for a point constant over the lanes; T = 12 vectors (rotation row-major, translation).
+HWY_INLINE V3 Apply(D d, const V* T, const float* p) {
+  const V x = hn::Set(d, p[0]), y = hn::Set(d, p[1]), z = hn::Set(d, p[2]);
+  return {hn::Add(Dot3(T[0], T[1], T[2], x, y, z), T[9]), hn::Add(Dot3(T[3], T[4], T[5], x, y, z), T[10]),
+          hn::Add(Dot3(T[6], T[7], T[8], x, y, z), T[11])};
+}
+
+HWY_INLINE V3 Broadcast(D d, const float* p) { return {hn::Set(d, p[0]), hn::Set(d, p[1]), hn::Set(d, p[2])}; }
+
+// Lanes where a sphere (centre c, radius `reach` including the robot's padding) meets the padded primitive.
+HWY_INLINE M Hits(D d, const BatchPrimitive& o, const V3& c, V reach) {
+  const V dx = hn::Sub(c.x, hn::Set(d, o.p_WO[0]));
+  const V dy = hn::Sub(c.y, hn::Set(d, o.p_WO[1]));
+  const V dz = hn::Sub(c.z, hn::Set(d, o.p_WO[2]));
+  const V r = hn::Add(reach, hn::Set(d, o.padding));
+  if (o.type == 2) {
+    const V s = hn::Add(r, hn::Set(d, o.half[0]));
+    return hn::Lt(Dot3(dx, dy, dz, dx, dy, dz), hn::Mul(s, s));
+  }
+  const float* R = o.R_OW;
+  const V lx = Dot3(hn::Set(d, R[0]), hn::Set(d, R[1]), hn::Set(d, R[2]), dx, dy, dz);
+  const V ly = Dot3(hn::Set(d, R[3]), hn::Set(d, R[4]), hn::Set(d, R[5]), dx, dy, dz);
+  const V lz = Dot3(hn::Set(d, R[6]), hn::Set(d, R[7]), hn::Set(d, R[8]), dx, dy, dz);
+  const V zero = hn::Zero(d);
+  if (o.type == 0) {
+    const V ex = hn::Max(hn::Sub(hn::Abs(lx), hn::Set(d, o.half[0])), zero);
+    const V ey = hn::Max(hn::Sub(hn::Abs(ly), hn::Set(d, o.half[1])), zero);
+    const V ez = hn::Max(hn::Sub(hn::Abs(lz), hn::Set(d, o.half[2])), zero);
+    return hn::Lt(Dot3(ex, ey, ez, ex, ey, ez), hn::Mul(r, r));
+  }
+  const V rho = hn::Sqrt(hn::Add(hn::Mul(lx, lx), hn::Mul(ly, ly)));
+  const V er = hn::Max(hn::Sub(rho, hn::Set(d, o.half[0])), zero);
+  const V ez = hn::Max(hn::Sub(hn::Abs(lz), hn::Set(d, o.half[1])), zero);
+  return hn::Lt(hn::Add(hn::Mul(er, er), hn::Mul(ez, ez)), hn::Mul(r, r));
+}
+
+HWY_INLINE M SpheresHit(const V3& a, V ra, const V3& b, V rb) {
+  const V dx = hn::Sub(a.x, b.x), dy = hn::Sub(a.y, b.y), dz = hn::Sub(a.z, b.z);
+  const V s = hn::Add(ra, rb);
+  return hn::Lt(Dot3(dx, dy, dz, dx, dy, dz), hn::Mul(s, s));
+}
+
+class Kernel {
+ public:
+  Kernel(const BatchModel& model, BatchScratch* scratch) : m_(model), s_(*scratch), n_(hn::Lanes(d_)) {}
+
+  std::uint64_t Run(bool first_hit) {
+    ++s_.stamp;
+    if (s_.stamp == 0) {  // wrapped: stale stamps could match
+      std::fill(s_.cluster_stamp.begin(), s_.cluster_stamp.end(), 0u);
+      s_.stamp = 1;
+    }
+    Kinematics();
+    hit_ = hn::FirstN(d_, 0);
+    if (Obstacles(first_hit) && first_hit) return Bits();
+    SelfPairs(first_hit);
+    return Bits();
+  }
+
+ private:
+  V Ld(const float* p) const { return hn::LoadU(d_, p); }
+  const float* TransformPtr(int slot) const { return s_.transforms.data() + static_cast<std::size_t>(slot) * 12 * n_; }
+  float* TransformPtr(int slot) { return s_.transforms.data() + static_cast<std::size_t>(slot) * 12 * n_; }
+  void LoadTransform(int slot, V* out) const {
+    const float* p = TransformPtr(slot);
+    for (int i = 0; i < 12; ++i) out[i] = Ld(p + i * n_);
+  }
+
+  // Poses of the moving bodies, parents first.
+  void Kinematics() {
+    for (std::size_t slot = 0; slot < m_.bodies.size(); ++slot) {
+      const BatchBody& b = m_.bodies[slot];
+      V RJ[12];
+      if (b.parent_slot < 0) {
+        for (int i = 0; i < 12; ++i) RJ[i] = hn::Set(d_, b.X_WJ.r[i]);
+      } else {
+        V P[12];
+        LoadTransform(b.parent_slot, P);
+        const float* J = b.X_PJ.r;
+        for (int r = 0; r < 3; ++r) {
+          for (int c = 0; c < 3; ++c)
+            RJ[3 * r + c] = Dot3(P[3 * r], P[3 * r + 1], P[3 * r + 2], hn::Set(d_, J[c]), hn::Set(d_, J[3 + c]),
+                                 hn::Set(d_, J[6 + c]));
+          RJ[9 + r] = hn::Add(Dot3(P[3 * r], P[3 * r + 1], P[3 * r + 2], hn::Set(d_, J[9]), hn::Set(d_, J[10]),
+                                   hn::Set(d_, J[11])),
+                              P[9 + r]);
+        }
+      }
+      Turn(b, RJ);
+      float* out = TransformPtr(static_cast<int>(slot));
+      for (int i = 0; i < 12; ++i) hn::StoreU(RJ[i], d_, out + i * n_);
+    }
+  }
+
+  // Applies the joint's motion to X_WJ (in place).
+  void Turn(const BatchBody& b, V* X) const {
+    if (b.joint == BatchJoint::kFixed) return;
+    const V q = Ld(s_.q.data() + static_cast<std::size_t>(b.q_row) * n_);
+    if (b.joint == BatchJoint::kPrismatic) {
+      for (int r = 0; r < 3; ++r) {
+        const V along = Dot3(X[3 * r], X[3 * r + 1], X[3 * r + 2], hn::Set(d_, b.axis[0]), hn::Set(d_, b.axis[1]),
+                             hn::Set(d_, b.axis[2]));
+        X[9 + r] = hn::Add(X[9 + r], hn::Mul(along, q));
+      }
+      return;
+    }
+    V s, c;
+    SinCos(d_, q, &s, &c);
+    if (b.joint == BatchJoint::kRevoluteMinusZ) s = hn::Neg(s);
+    if (b.joint != BatchJoint::kRevolute) {
+      for (int r = 0; r < 3; ++r) {
+        const V a = X[3 * r], e = X[3 * r + 1];
+        X[3 * r] = hn::Add(hn::Mul(c, a), hn::Mul(s, e));
+        X[3 * r + 1] = hn::Sub(hn::Mul(c, e), hn::Mul(s, a));
+      }
+      return;
+    }
+    // Rot = c I + s [a]x + (1 - c) a a^T; X.R = X.R * Rot.
+    const float* a = b.axis;
+    const V one_c = hn::Sub(hn::Set(d_, 1.0f), c);
+    V Rot[9];
+    const float K[9] = {0, -a[2], a[1], a[2], 0, -a[0], -a[1], a[0], 0};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        V e = hn::Add(hn::Mul(s, hn::Set(d_, K[3 * i + j])), hn::Mul(one_c, hn::Set(d_, a[i] * a[j])));
+        if (i == j) e = hn::Add(e, c);
+        Rot[3 * i + j] = e;
+      }
+    for (int r = 0; r < 3; ++r) {
+      const V x0 = X[3 * r], x1 = X[3 * r + 1], x2 = X[3 * r + 2];
+      for (int j = 0; j < 3; ++j) X[3 * r + j] = Dot3(x0, x1, x2, Rot[j], Rot[3 + j], Rot[6 + j]);
+    }
+  }
+
+  // World centres of a moving cluster's spheres (computed once per batch).
+  void EnsureCenters(int cluster, const V* X) {
+    if (s_.cluster_stamp[cluster] == s_.stamp) return;
+    s_.cluster_stamp[cluster] = s_.stamp;
+    const BatchCluster& cl = m_.clusters[cluster];
+    for (int t = cl.sphere_begin; t < cl.sphere_end; ++t) {
+      const float p[3] = {m_.sx[t], m_.sy[t], m_.sz[t]};
+      const V3 c = Apply(d_, X, p);
+      float* out = s_.centers.data() + static_cast<std::size_t>(t) * 3 * n_;
+      hn::StoreU(c.x, d_, out);
+      hn::StoreU(c.y, d_, out + n_);
+      hn::StoreU(c.z, d_, out + 2 * n_);
+    }
+  }
+  V3 Center(int sphere) const {
+    const float* p = s_.centers.data() + static_cast<std::size_t>(sphere) * 3 * n_;
+    return {Ld(p), Ld(p + n_), Ld(p + 2 * n_)};
+  }
+
+  void Add(M m) { hit_ = hn::Or(hit_, m); }
+  bool Any() const { return !hn::AllFalse(d_, hit_); }
+  std::uint64_t Bits() const {
+    std::uint8_t bits[8] = {0};
+    hn::StoreMaskBits(d_, hit_, bits);
+    std::uint64_t out = 0;
+    for (int i = 0; i < 8; ++i) out |= static_cast<std::uint64_t>(bits[i]) << (8 * i);
+    return out;
+  }
+
+  // Moving spheres against the obstacles: body bound, cluster bound, spheres.
+  bool Obstacles(bool first_hit) {
+    const V pad = hn::Set(d_, m_.link_padding + m_.margin);
+    for (std::size_t slot = 0; slot < m_.bodies.size(); ++slot) {
+      const BatchBody& b = m_.bodies[slot];
+      if (b.bound_radius < 0 || m_.obstacles.empty()) continue;
+      V X[12];
+      LoadTransform(static_cast<int>(slot), X);
+      const V3 bc = Apply(d_, X, b.bound_center);
+      const bool several = b.cluster_end - b.cluster_begin > 1;
+      for (const BatchPrimitive& o : m_.obstacles) {
+        if (hn::AllFalse(d_, Hits(d_, o, bc, hn::Add(hn::Set(d_, b.bound_radius), pad)))) continue;
+        for (int c = b.cluster_begin; c < b.cluster_end; ++c) {
+          const BatchCluster& cl = m_.clusters[c];
+          if (several &&
+              hn::AllFalse(d_, Hits(d_, o, Apply(d_, X, cl.center), hn::Add(hn::Set(d_, cl.radius), pad))))
+            continue;
+          EnsureCenters(c, X);
+          for (int t = cl.sphere_begin; t < cl.sphere_end; ++t) Add(Hits(d_, o, Center(t), hn::Set(d_, m_.r_obstacle[t])));
+          if (first_hit && Any()) return true;
+        }
+      }
+    }
+    return Any();
+  }
+
+  bool Allowed(bool masked, int link_a, int link_b) const {
+    return masked && m_.link_allowed[static_cast<std::size_t>(link_a) * m_.num_links + link_b] != 0;
+  }
+
+  void SelfPairs(bool first_hit) {
+    const V pad = hn::Set(d_, m_.self_padding + m_.margin);
+    for (const BatchPair& p : m_.pairs) {
+      const BatchBody& A = m_.bodies[p.a];
+      V XA[12];
+      LoadTransform(p.a, XA);
+      const V3 ca = Apply(d_, XA, A.bound_center);
+      const V ra = hn::Add(hn::Set(d_, A.bound_radius), pad);
+      if (p.b_static) {
+        PairWithStatics(p, XA, ca, ra, pad);
+      } else if (p.b_slot >= 0) {
+        PairWithMoving(p, XA, ca, ra, pad);
+      } else {
+        PairWithFixed(p, XA, ca, ra, pad);
+      }
+      if (first_hit && Any()) return;
+    }
+  }
+
+  void PairWithStatics(const BatchPair& p, const V* XA, const V3& ca, V ra, V pad) {
+    const BatchBody& A = m_.bodies[p.a];
+    for (int i = m_.statics_begin[p.b_body]; i < m_.statics_end[p.b_body]; ++i) {
+      const BatchPrimitive& prim = m_.statics[i];
+      if (hn::AllFalse(d_, Hits(d_, prim, ca, ra))) continue;
+      for (int c = A.cluster_begin; c < A.cluster_end; ++c) {
+        const BatchCluster& cl = m_.clusters[c];
+        if (Allowed(p.masked, cl.link, prim.link)) continue;
+        if (hn::AllFalse(d_, Hits(d_, prim, Apply(d_, XA, cl.center), hn::Add(hn::Set(d_, cl.radius), pad)))) continue;
+        EnsureCenters(c, XA);
+        for (int t = cl.sphere_begin; t < cl.sphere_end; ++t) Add(Hits(d_, prim, Center(t), hn::Set(d_, m_.r_self[t])));
+      }
+    }
+  }
+
+  void PairWithMoving(const BatchPair& p, const V* XA, const V3& ca, V ra, V pad) {
+    const BatchBody& A = m_.bodies[p.a];
+    const BatchBody& B = m_.bodies[p.b_slot];
+    V XB[12];
+    LoadTransform(p.b_slot, XB);
+    const V3 cb = Apply(d_, XB, B.bound_center);
+    const V rb = hn::Add(hn::Set(d_, B.bound_radius), pad);
+    if (hn::AllFalse(d_, SpheresHit(ca, ra, cb, rb))) return;
+    for (int c = A.cluster_begin; c < A.cluster_end; ++c) {
+      const BatchCluster& cla = m_.clusters[c];
+      const V3 pa = Apply(d_, XA, cla.center);
+      const V rca = hn::Add(hn::Set(d_, cla.radius), pad);
+      if (hn::AllFalse(d_, SpheresHit(pa, rca, cb, rb))) continue;
+      for (int e = B.cluster_begin; e < B.cluster_end; ++e) {
+        const BatchCluster& clb = m_.clusters[e];
+        if (Allowed(p.masked, cla.link, clb.link)) continue;
+        if (hn::AllFalse(d_, SpheresHit(pa, rca, Apply(d_, XB, clb.center), hn::Add(hn::Set(d_, clb.radius), pad))))
+          continue;
+        EnsureCenters(c, XA);
+        EnsureCenters(e, XB);
+        for (int s = cla.sphere_begin; s < cla.sphere_end; ++s) {
+          const V3 ps = Center(s);
+          const V rs = hn::Set(d_, m_.r_self[s]);
+          for (int u = clb.sphere_begin; u < clb.sphere_end; ++u)
+            Add(SpheresHit(ps, rs, Center(u), hn::Set(d_, m_.r_self[u])));
+        }
+      }
+    }
+  }
+
+  void PairWithFixed(const BatchPair& p, const V* XA, const V3& ca, V ra, V pad) {
+    const BatchBody& A = m_.bodies[p.a];
+    const BatchFixedBody& B = m_.fixed_bodies[p.b_body];
+    const V3 cb = Broadcast(d_, B.center);
+    const V rb = hn::Add(hn::Set(d_, B.radius), pad);
+    if (hn::AllFalse(d_, SpheresHit(ca, ra, cb, rb))) return;
+    for (int c = A.cluster_begin; c < A.cluster_end; ++c) {
+      const BatchCluster& cla = m_.clusters[c];
+      const V3 pa = Apply(d_, XA, cla.center);
+      const V rca = hn::Add(hn::Set(d_, cla.radius), pad);
+      if (hn::AllFalse(d_, SpheresHit(pa, rca, cb, rb))) continue;
+      for (int e = B.cluster_begin; e < B.cluster_end; ++e) {
+        const BatchCluster& clb = m_.fixed_clusters[e];
+        if (Allowed(p.masked, cla.link, clb.link)) continue;
+        if (hn::AllFalse(d_, SpheresHit(pa, rca, Broadcast(d_, clb.center), hn::Add(hn::Set(d_, clb.radius), pad))))
+          continue;
+        EnsureCenters(c, XA);
+        for (int s = cla.sphere_begin; s < cla.sphere_end; ++s) {
+          const V3 ps = Center(s);
+          const V rs = hn::Set(d_, m_.r_self[s]);
+          for (int u = clb.sphere_begin; u < clb.sphere_end; ++u) {
+            const float pu[3] = {m_.fx[u], m_.fy[u], m_.fz[u]};
+            Add(SpheresHit(ps, rs, Broadcast(d_, pu), hn::Set(d_, m_.f_r_self[u])));
+          }
+        }
+      }
+    }
+  }
+
+  const BatchModel& m_;
+  BatchScratch& s_;
+  D d_;
+  std::size_t n_;
+  M hit_ = hn::FirstN(D(), 0);
+};
+
+std::size_t LanesImpl() { return hn::Lanes(D()); }
+const char* TargetNameImpl() { return hwy::TargetName(HWY_TARGET); }
+std::uint64_t CollidingLanesImpl(const BatchModel& model, BatchScratch* scratch, bool first_hit) {
+  return Kernel(model, scratch).Run(first_hit);
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace vsrrt::internal
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace vsrrt::internal {
+
+HWY_EXPORT(LanesImpl);
+HWY_EXPORT(TargetNameImpl);
+HWY_EXPORT(CollidingLanesImpl);
+
+std::size_t BatchLanes() { return HWY_DYNAMIC_DISPATCH(LanesImpl)(); }
+const char* BatchTargetName() { return HWY_DYNAMIC_DISPATCH(TargetNameImpl)(); }
+std::vector<std::int64_t> BatchTargets() {
+  std::vector<std::int64_t> out;
+  for (std::int64_t t = hwy::SupportedTargets() & HWY_TARGETS; t != 0; t &= t - 1) out.push_back(t & -t);
+  return out;
+}
+void UseBatchTargetForTest(std::int64_t target) { hwy::SetSupportedTargetsForTest(target); }
+std::uint64_t CollidingLanes(const BatchModel& model, BatchScratch* scratch, bool first_hit) {
+  return HWY_DYNAMIC_DISPATCH(CollidingLanesImpl)(model, scratch, first_hit);
+}
+
+}  // namespace vsrrt::internal
+#endif

@@ -1,0 +1,120 @@
+#pragma once
+// Internal: the data of the batch collision checker in flat float arrays, and its SIMD kernel (one
+// configuration per lane, Google Highway with run-time dispatch). Built by BatchCollisionChecker.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace vsrrt::internal {
+
+/// A transform in float: rotation row-major r[0..8], translation r[9..11].
+struct Transform12 {
+  float r[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+};
+
+/// How a moving body's joint turns it.
+enum class BatchJoint : std::uint8_t {
+  kRevoluteZ,      ///< About +z of the joint frame.
+  kRevoluteMinusZ, ///< About -z.
+  kRevolute,       ///< About `axis`.
+  kPrismatic,      ///< Along `axis`.
+  kFixed,          ///< Its joint is not active: X_PJ already includes the joint's fixed value.
+};
+
+/// A body that moves with the active joints (topological order: a parent before its children).
+struct BatchBody {
+  int parent_slot = -1;      ///< Slot (index in BatchModel::bodies) of a moving parent; -1: a fixed parent.
+  Transform12 X_WJ;          ///< With a fixed parent: the joint frame in the world (constant).
+  Transform12 X_PJ;          ///< With a moving parent: the joint frame in the parent frame.
+  BatchJoint joint = BatchJoint::kFixed;
+  int q_row = -1;            ///< Row of the active joint in the lane input.
+  float axis[3] = {0, 0, 1};
+  int body = -1;             ///< RobotCollisionModel body index.
+  // Spheres (for obstacles) of the body, if any: clusters[cluster_begin, cluster_end).
+  int cluster_begin = 0, cluster_end = 0;
+  float bound_center[3] = {0, 0, 0};  ///< Bounding sphere of its spheres, body frame.
+  float bound_radius = -1;            ///< Unpadded; -1: no spheres.
+};
+
+/// Spheres of one link close together, with their bounding sphere (body frame).
+struct BatchCluster {
+  int link = -1;
+  int sphere_begin = 0, sphere_end = 0;
+  float center[3] = {0, 0, 0};
+  float radius = 0;  ///< Unpadded.
+};
+
+/// A box, cylinder (axis z, half = radius, half length) or sphere in the world.
+struct BatchPrimitive {
+  int type = 0;        ///< 0 box, 1 cylinder, 2 sphere.
+  float R_OW[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  float p_WO[3] = {0, 0, 0};
+  float half[3] = {0, 0, 0};
+  float padding = 0;   ///< Its own padding [m].
+  float bound_radius = 0;
+  int link = -1;       ///< Static link primitives: the link; obstacles: -1.
+  int body = -1;       ///< Static link primitives: the body.
+};
+
+/// A body that does not move, met by self-collision pairs: its clusters and spheres in the world.
+struct BatchFixedBody {
+  int cluster_begin = 0, cluster_end = 0;  ///< BatchModel::fixed_clusters[begin, end).
+  float center[3] = {0, 0, 0};             ///< Bounding sphere in the world.
+  float radius = -1;
+};
+
+/// A self-collision pair with at least one moving body; `a` is a moving slot.
+struct BatchPair {
+  int a = -1;              ///< Moving slot.
+  int b_slot = -1;         ///< Moving slot of b, or -1.
+  int b_body = -1;         ///< Body index of b.
+  bool b_static = false;   ///< b is checked through static primitives (statics with body == b_body).
+  bool masked = false;     ///< Some link pairs of the two are allowed (link_allowed).
+};
+
+/// Everything the kernel reads. Paddings are folded into the radii (plus the float margin).
+struct BatchModel {
+  int dim = 0;
+  std::vector<BatchBody> bodies;
+  std::vector<BatchCluster> clusters;
+  // Spheres in body frames (moving bodies) or in the world (fixed bodies), SoA.
+  std::vector<float> sx, sy, sz;
+  std::vector<float> r_obstacle, r_self;  ///< Padded radii + margin.
+  std::vector<int> sphere_link;
+  float link_padding = 0, self_padding = 0, margin = 0;
+  std::vector<BatchPrimitive> obstacles;
+  std::vector<BatchPrimitive> statics;
+  std::vector<BatchPair> pairs;
+  std::vector<int> statics_begin, statics_end;  ///< Per body index: its range in `statics`.
+  // Bodies that do not move, by body index: their clusters and spheres in the world.
+  std::vector<BatchFixedBody> fixed_bodies;
+  std::vector<BatchCluster> fixed_clusters;                 ///< Centres in the world.
+  std::vector<float> fx, fy, fz, f_r_self;                  ///< Fixed spheres in the world.
+  std::vector<int> f_link;
+  int num_links = 0;
+  std::vector<std::uint8_t> link_allowed;  ///< num_links x num_links.
+};
+
+/// Scratch memory of one checker (one thread).
+struct BatchScratch {
+  std::vector<float> transforms;   ///< [slot][12][lanes]
+  std::vector<float> centers;      ///< [sphere][3][lanes]
+  std::vector<std::uint32_t> cluster_stamp;
+  std::uint32_t stamp = 0;
+  std::vector<float> q;            ///< [dim][lanes] input
+};
+
+/// Lanes of the dispatched target (float vectors: 16 with AVX-512, 8 with AVX2, 4 with SSE4, 1 scalar).
+std::size_t BatchLanes();
+/// Name of the dispatched target ("AVX3", "AVX2", "SSE4", "EMU128", ...).
+const char* BatchTargetName();
+/// The SIMD targets the kernel was compiled for that this CPU runs (each an HWY_* bit).
+std::vector<std::int64_t> BatchTargets();
+/// Makes the kernel dispatch to `target` (one of BatchTargets()), or back to the best with 0. For tests.
+void UseBatchTargetForTest(std::int64_t target);
+/// Bit i set when lane i's configuration (scratch.q, row-major [dim][BatchLanes()]) collides; with
+/// `first_hit`, returns as soon as some lane collides (the mask then may not have every colliding lane).
+std::uint64_t CollidingLanes(const BatchModel& model, BatchScratch* scratch, bool first_hit);
+
+}  // namespace vsrrt::internal
