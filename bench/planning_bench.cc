@@ -13,7 +13,7 @@
 //                                             and DIR/tabletop_reach.json.
 //   planning_bench --mbm-dir=DIR [--urdf=F --srdf=F --package-path=D,...] [--planners=A,B] [--time=1]
 //                  [--range=0.5] [--resolution=0.03] [--mesh-excess=0.01] [--seed=0] [--limit=N]
-//                  [--collision=moveit|spheres] --out=FILE.json
+//                  [--collision=moveit|spheres] [--simplify-time=0.1 (0: off)] --out=FILE.json
 //                                             Every scene*.yaml / request*.yaml pair under DIR (any robot;
 //                                             default models/baxter): validity of start and goal in the exact
 //                                             model (FCL on the URDF shapes), then each planner; one record per
@@ -473,6 +473,13 @@ int RunMbm(int argc, char** argv) {
 
 
 
+// CPU time of this thread [s]: on shared cores, wall-clock time also counts the other jobs' turns.
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 // Every MoveIt problem under a folder, for any robot: validity in the exact model (FCL), then each planner.
 int RunMbmDir(int argc, char** argv) {
   const std::string dir = Arg(argc, argv, "mbm-dir", "");
@@ -483,6 +490,7 @@ int RunMbmDir(int argc, char** argv) {
   const double resolution = std::stod(Arg(argc, argv, "resolution", "0.03"));
   const std::int64_t seed = std::stoll(Arg(argc, argv, "seed", "0"));
   const std::size_t limit = std::stoul(Arg(argc, argv, "limit", "0"));
+  const double simplify_time = std::stod(Arg(argc, argv, "simplify-time", "0.1"));
   const std::string out = Arg(argc, argv, "out", "mbm.json");
   RobotDescription description = BaxterDescription();
   if (!urdf.empty()) {
@@ -523,7 +531,11 @@ int RunMbmDir(int argc, char** argv) {
       if (!range.empty()) params.range = std::stod(range);
       params.motion_resolution_m = resolution;
       params.seed = seed;
+      params.simplify_time_s = simplify_time;
+      params.simplify = simplify_time > 0;
+      const double cpu0 = ThreadCpuSeconds();
       const PlanResult r = Plan(problem.scene, problem.request, params);
+      const double cpu_s = ThreadCpuSeconds() - cpu0;
       const bool refused = valid && (r.status == PlanStatus::kStartInCollision || r.status == PlanStatus::kGoalInCollision);
       for (Stats* st : {&per_planner[planner], &per_type[planner + " | " + type]}) {
         ++st->problems;
@@ -545,6 +557,7 @@ int RunMbmDir(int argc, char** argv) {
                          {"message", r.ok() ? "" : r.message.substr(0, 300)},
                          {"planning_time_s", r.planning_time_s},
                          {"simplify_time_s", r.simplify_time_s},
+                         {"plan_call_cpu_s", cpu_s},
                          {"path_length_rad", r.ok() ? nlohmann::json(r.path_length_rad) : nlohmann::json(nullptr)},
                          {"collision_checks", r.collision_checks}});
     }

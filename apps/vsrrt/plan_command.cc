@@ -109,6 +109,7 @@ int RunPlan(const PlanOptions& o) {
   const std::string cfg = o.config.empty() ? "config" : o.config;
   const auto section = [&](const char* name) { return config.IsMap() ? config[name] : YAML::Node(); };
   CollisionModelParams collision = ParseCollisionModelParams(section("collision"), cfg + ": collision");
+  std::optional<CollisionModelParams> exact_fallback;  // MoveIt problems: the geometry if the spheres refuse
   PlannerParams params = ParsePlannerParams(section("planner"), cfg + ": planner");
   const TimingParams timing = ParseTimingParams(section("timing"), cfg + ": timing");
   const bool time_in_config = section("planner") && section("planner")["time_limit_s"];
@@ -161,18 +162,26 @@ int RunPlan(const PlanOptions& o) {
     const MoveItScene ms = LoadMoveItScene(o.moveit_scene, o.padding);
     const MoveItRequest mr = LoadMoveItRequest(o.moveit_request);
     obstacles = ms.obstacles;
-    // As MoveIt would: the scene's ACM applies, no robot padding and the exact link geometry
-    // (MoveItCollisionParams) for the fields the config does not set.
+    // As MoveIt would: the scene's ACM applies, no robot padding. Unless the config says how hits are
+    // confirmed: first the spheres alone (MoveItSphereParams: conservative, checked in SIMD lanes), and
+    // MoveIt's exact link geometry (MoveItCollisionParams) when their excess refuses the start or the goal.
     for (const auto& p : AllowedLinksIn(ms, *model)) collision.allowed_links.push_back(p);
     const auto collision_set = [&](const char* field) { return section("collision") && section("collision")[field]; };
     const CollisionModelParams moveit_collision = MoveItCollisionParams();
     if (!collision_set("link_padding")) collision.link_padding = moveit_collision.link_padding;
     if (!collision_set("self_padding")) collision.self_padding = moveit_collision.self_padding;
-    if (!collision_set("exact_confirmation")) collision.exact_confirmation = moveit_collision.exact_confirmation;
+    if (!collision_set("exact_confirmation") && !collision_set("exact_static_links")) {
+      exact_fallback = collision;
+      exact_fallback->exact_confirmation = moveit_collision.exact_confirmation;
+      collision.exact_confirmation = MoveItSphereParams().exact_confirmation;
+      collision.exact_static_links = MoveItSphereParams().exact_static_links;
+    } else if (!collision_set("exact_confirmation")) {
+      collision.exact_confirmation = moveit_collision.exact_confirmation;
+    }
     request = ToPlanRequest(mr, *model, ms.robot_state, &ignored);
     // The fastest planner here unless told otherwise (requests name MoveIt configurations, e.g. BKPIECEGood,
     // whose settings are not in the request; the name is kept in plan.json's inputs).
-    if (o.planner.empty() && !(section("planner") && section("planner")["planner"])) params.planner = "BalancedRRTConnect";
+    if (o.planner.empty() && !(section("planner") && section("planner")["planner"])) params.planner = "FastRRTConnect";
     if (o.time <= 0 && !time_in_config && mr.allowed_planning_time > 0)
       params.time_limit_s = mr.allowed_planning_time;
     // OMPL's default range (a fifth of the space's extent: 4 rad for two arms) makes long extensions that
@@ -211,15 +220,25 @@ int RunPlan(const PlanOptions& o) {
   // ---- Plan, time, check ----
   if (request.group.empty())
     Throw("no planning group: give --group (the robot's groups: {})", fmt::join(PlanningGroupNames(description.srdf, *model), ", "));
-  PlanningScene scene(description, collision);
-  scene.SetObstacles(obstacles);
-  const PlanResult result = Plan(scene, request, params);
+  auto scene = std::make_unique<PlanningScene>(description, collision);
+  scene->SetObstacles(obstacles);
+  PlanResult result = Plan(*scene, request, params);
+  if (exact_fallback &&
+      (result.status == PlanStatus::kStartInCollision || result.status == PlanStatus::kGoalInCollision)) {
+    const std::string refused = result.message;
+    collision = *exact_fallback;
+    scene = std::make_unique<PlanningScene>(description, collision);
+    scene->SetObstacles(obstacles);
+    result = Plan(*scene, request, params);
+    const std::string note = "the spheres refused it (" + refused + "); planned on MoveIt's exact geometry";
+    result.message = result.message.empty() ? note : result.message + "; " + note;
+  }
   nlohmann::json record = ToJson(result, *model);
   Trajectory trajectory;
   if (result.ok()) {
     std::vector<int> stops;
     trajectory = TimeParameterizeCollisionFree(
-        scene.collision_model(), result.path, timing, [&](const VectorX& q) { return scene.IsCollisionFree(q); }, &stops);
+        scene->collision_model(), result.path, timing, [&](const VectorX& q) { return scene->IsCollisionFree(q); }, &stops);
     record["duration_s"] = trajectory.duration();
     record["trajectory_stops"] = stops;
   } else {
@@ -285,9 +304,10 @@ const int kRegistered = RegisterCommand({
                      "config's planning_group)");
       sub.add_option("--tip-link", o->tip_link, "Link of a pose goal (default: the wrist camera in a scene, else the group's tip)");
       sub.add_option("--planner", o->planner,
-                     "OMPL planner: RRT, RRTstar, RRTConnect, InformedRRTstar, BITstar, PRMstar, ..., or BalancedRRTConnect "
-                     "(RRT-Connect growing the smaller tree: goals in tight pockets, e.g. the MoveIt hard problem); "
-                     "default RRTConnect or the MoveIt request's planner_id");
+                     "OMPL planner: RRT, RRTstar, RRTConnect, InformedRRTstar, BITstar, PRMstar, ..., BalancedRRTConnect "
+                     "(RRT-Connect growing the smaller tree: goals in tight pockets, e.g. the MoveIt hard problem), or "
+                     "FastRRTConnect (the same without OMPL, on the SIMD checker; the fastest); default RRTConnect, "
+                     "FastRRTConnect for MoveIt problems");
       sub.add_option("--time", o->time, "Time limit [s] (default 1, or the MoveIt request's allowed_planning_time)");
       sub.add_option("--seed", o->seed,
                      "Seed of OMPL and IK (default 0; a run is reproducible from it); in the scene mode also draws "
@@ -314,8 +334,11 @@ const int kRegistered = RegisterCommand({
           "2 on bad input (nothing written).\n"
           "The robot: --robot CONFIG (default configs/robots/baxter.yaml), or any arm from its files with\n"
           "--urdf F --srdf F [--package-path DIR]: the group comes from the MoveIt request's group_name (or\n"
-          "--group), collision meshes through package:// URIs. MoveIt problems are checked as MoveIt checks\n"
-          "them: no padding, every sphere hit confirmed on the exact URDF shapes; BalancedRRTConnect, range 0.5.\n"
+          "--group), collision meshes through package:// URIs. MoveIt problems: no padding, the scene's ACM,\n"
+          "FastRRTConnect, range 0.5, on the sphere covers (conservative, checked in SIMD lanes); when their\n"
+          "excess refuses the start or the goal, again on MoveIt's exact geometry (every sphere hit confirmed\n"
+          "on the URDF shapes; plan.json's message says so). collision: {exact_confirmation: all} in --config\n"
+          "plans on the exact geometry from the start.\n"
           "Examples (the recorded MotionBenchMaker problems in ../shared/data):\n"
           "  vsrrt plan --urdf ../shared/data/baxter/baxter.urdf --srdf ../shared/data/baxter/baxter.srdf \\\n"
           "    --moveit-scene S.yaml --moveit-request R.yaml --out out/mbm\n"

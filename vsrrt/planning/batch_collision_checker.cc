@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 #include <fmt/format.h>
 
@@ -17,11 +18,18 @@ using internal::BatchModel;
 using internal::BatchPrimitive;
 using internal::Transform12;
 
+// In float, entries below 1e-9 in magnitude (cos(pi/2) of URDF rpy values) exactly 0, near-unit ones 1,
+// so that the kernel skips them.
 Transform12 ToFloat(const RigidTransform& X) {
+  const auto snap = [](double v) {
+    if (std::abs(v) < 1e-9) return 0.0f;
+    if (std::abs(std::abs(v) - 1) < 1e-9) return v > 0 ? 1.0f : -1.0f;
+    return static_cast<float>(v);
+  };
   Transform12 t;
   for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) t.r[3 * r + c] = static_cast<float>(X.R(r, c));
-    t.r[9 + r] = static_cast<float>(X.p[r]);
+    for (int c = 0; c < 3; ++c) t.r[3 * r + c] = snap(X.R(r, c));
+    t.r[9 + r] = snap(X.p[r]);
   }
   return t;
 }
@@ -41,6 +49,11 @@ BatchPrimitive ToBatch(const CollisionObject& o) {
   if (o.type == ShapeType::kCylinder) p.half[0] = static_cast<float>(o.size[0]), p.half[1] = static_cast<float>(o.size[1] / 2);
   if (o.type == ShapeType::kSphere) p.half[0] = static_cast<float>(o.size[0]);
   p.padding = static_cast<float>(o.padding);
+  // Bounding sphere about p_WO (each primitive is centred on its frame), rounded up.
+  const double bound = o.type == ShapeType::kBox        ? (o.size / 2).norm()
+                       : o.type == ShapeType::kCylinder ? std::hypot(o.size[0], o.size[1] / 2)
+                                                        : o.size[0];
+  p.bound_radius = static_cast<float>(bound * (1 + 1e-6) + 1e-6);
   return p;
 }
 
@@ -99,6 +112,42 @@ void AddMovingBodies(const GroupCollisionChecker& group, BatchModel* out) {
   }
 }
 
+// A tree node over clusters[begin, end) (reordered: split at the median of the longest axis), its leaves'
+// clusters appended to out->fixed_clusters; returns its index.
+int AddNode(std::vector<BatchCluster>& clusters, int begin, int end, BatchModel* out) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  const auto center = [](const BatchCluster& c) { return Eigen::Vector3d(c.center[0], c.center[1], c.center[2]); };
+  for (int i = begin; i < end; ++i) {
+    lo = lo.cwiseMin(center(clusters[i]) - Eigen::Vector3d::Constant(clusters[i].radius));
+    hi = hi.cwiseMax(center(clusters[i]) + Eigen::Vector3d::Constant(clusters[i].radius));
+  }
+  internal::BatchNode node;
+  const Eigen::Vector3d mid = (lo + hi) / 2;
+  double radius = 0;
+  for (int i = begin; i < end; ++i) radius = std::max(radius, (center(clusters[i]) - mid).norm() + clusters[i].radius);
+  ToFloat(mid, node.center);
+  node.radius = static_cast<float>(radius * (1 + 1e-6) + 1e-6);  // rounded up: still bounds after float
+  const int index = static_cast<int>(out->fixed_nodes.size());
+  out->fixed_nodes.push_back(node);
+  constexpr int kLeafClusters = 4;
+  if (end - begin <= kLeafClusters) {
+    out->fixed_nodes[index].cluster_begin = static_cast<int>(out->fixed_clusters.size());
+    out->fixed_clusters.insert(out->fixed_clusters.end(), clusters.begin() + begin, clusters.begin() + end);
+    out->fixed_nodes[index].cluster_end = static_cast<int>(out->fixed_clusters.size());
+    return index;
+  }
+  int axis = 0;
+  (hi - lo).maxCoeff(&axis);
+  const int half = (begin + end) / 2;
+  std::nth_element(clusters.begin() + begin, clusters.begin() + half, clusters.begin() + end,
+                   [axis](const BatchCluster& a, const BatchCluster& b) { return a.center[axis] < b.center[axis]; });
+  const int left = AddNode(clusters, begin, half, out);
+  const int right = AddNode(clusters, half, end, out);
+  out->fixed_nodes[index].left = left;
+  out->fixed_nodes[index].right = right;
+  return index;
+}
+
 // Spheres (body frames), clusters, and the fixed bodies' spheres in the world.
 void AddSpheres(const GroupCollisionChecker& group, BatchModel* out) {
   const RobotCollisionModel& m = group.collision_model();
@@ -122,12 +171,9 @@ void AddSpheres(const GroupCollisionChecker& group, BatchModel* out) {
     const RigidBody& body = m.bodies()[b];
     if (group.is_moving(static_cast<int>(b)) || body.bound_radius < 0) continue;
     const RigidTransform& X = group.FixedBodyPose(static_cast<int>(b));
-    internal::BatchFixedBody& f = out->fixed_bodies[b];
-    f.cluster_begin = static_cast<int>(out->fixed_clusters.size());
-    for (int c = body.cluster_begin; c < body.cluster_end; ++c) out->fixed_clusters.push_back(ToBatch(m.clusters()[c], X));
-    f.cluster_end = static_cast<int>(out->fixed_clusters.size());
-    ToFloat(X * body.bound_center_B, f.center);
-    f.radius = static_cast<float>(body.bound_radius);
+    std::vector<BatchCluster> clusters;
+    for (int c = body.cluster_begin; c < body.cluster_end; ++c) clusters.push_back(ToBatch(m.clusters()[c], X));
+    out->fixed_bodies[b].root = AddNode(clusters, 0, static_cast<int>(clusters.size()), out);
   }
 }
 
@@ -184,11 +230,15 @@ BatchCollisionChecker::BatchCollisionChecker(const PlanningScene& scene, std::ve
   AddMovingBodies(*group_, model_.get());
   AddSpheres(*group_, model_.get());
   AddPrimitives(scene, model_.get());
+  if (const char* target = std::getenv("VSRRT_SIMD_TARGET")) internal::UseBatchTargetNamed(target);
   lanes_ = static_cast<int>(internal::BatchLanes());
   scratch_ = std::make_unique<internal::BatchScratch>();
   scratch_->transforms.assign(model_->bodies.size() * 12 * lanes_, 0.f);
   scratch_->centers.assign(model_->sx.size() * 3 * lanes_, 0.f);
   scratch_->cluster_stamp.assign(model_->clusters.size(), 0);
+  scratch_->bounds.assign(model_->bodies.size() * 3 * lanes_, 0.f);
+  scratch_->cluster_centers.assign(model_->clusters.size() * 3 * lanes_, 0.f);
+  scratch_->cluster_center_stamp.assign(model_->clusters.size(), 0);
   scratch_->q.assign(static_cast<std::size_t>(model_->dim) * lanes_, 0.f);
   t_.resize(lanes_);
 }

@@ -66,6 +66,12 @@ GroupCollisionChecker::GroupCollisionChecker(const PlanningScene& scene, std::ve
     r_self_.push_back(s.radius + m.params().self_padding);
   }
   for (int k : active_) lever_.push_back(m.lever_arm(k));
+  for (const auto& chain : m.joint_chains()) {
+    std::vector<int> rows;
+    for (std::size_t i = 0; i < active_.size(); ++i)
+      if (std::find(chain.begin(), chain.end(), active_[i]) != chain.end()) rows.push_back(static_cast<int>(i));
+    if (!rows.empty()) chains_.push_back(rows);
+  }
 
   // Confirmation of sphere hits on the exact shapes: which links, and the memo of one query.
   const int nl = static_cast<int>(m.robot().links().size());
@@ -324,9 +330,13 @@ CollisionReport GroupCollisionChecker::Check(const VectorX& q_active, std::size_
 }
 
 double GroupCollisionChecker::MotionBound(const double* a, const double* b) const {
-  double d = 0;
-  for (std::size_t i = 0; i < active_.size(); ++i) d += std::abs(b[i] - a[i]) * lever_[i];
-  return d;
+  double bound = 0;
+  for (const auto& chain : chains_) {
+    double d = 0;
+    for (int i : chain) d += std::abs(b[i] - a[i]) * lever_[i];
+    bound = std::max(bound, d);
+  }
+  return bound;
 }
 
 int GroupCollisionChecker::MotionSteps(const double* a, const double* b, double resolution) const {

@@ -46,7 +46,8 @@ class GroupCollisionChecker {
   /// All contacts at q_active, the fixed part's included (up to `max_contacts`).
   CollisionReport Check(const VectorX& q_active, std::size_t max_contacts = 32) const;
 
-  /// Upper bound [m] on how far any robot point moves along a -> b (joint deltas times lever arms).
+  /// Upper bound [m] on how far any robot point moves along a -> b: the largest, over the bodies, sum of
+  /// the joint deltas above the body times their lever arms (RobotCollisionModel::MotionBound).
   double MotionBound(const double* a, const double* b) const;
   /// Number of sub-motions a -> b is cut into so that each moves every point at most `resolution` [m].
   int MotionSteps(const double* a, const double* b, double resolution) const;
@@ -100,6 +101,7 @@ class GroupCollisionChecker {
   std::vector<PairTask> pairs_;               // self pairs with at least one moving body
   std::vector<double> r_obstacle_, r_self_;  // per sphere, padded radii
   std::vector<double> lever_;                // per active joint
+  std::vector<std::vector<int>> chains_;     // active rows above each leaf body (RobotCollisionModel::joint_chains)
   CollisionReport fixed_report_;
   std::unique_ptr<FclLinkShapes> exact_;     // null: no confirmation
   std::vector<std::uint8_t> confirm_link_;   // per link: its hits are confirmed

@@ -140,6 +140,21 @@ nlohmann::json ToJson(const CollisionModelParams& p) {
 
 namespace {
 
+// The sets no other set contains (each sorted).
+std::vector<std::vector<int>> MaximalSets(std::vector<std::vector<int>> sets) {
+  for (auto& s : sets) std::sort(s.begin(), s.end());
+  std::sort(sets.begin(), sets.end(), [](const auto& a, const auto& b) { return a.size() > b.size() || (a.size() == b.size() && a < b); });
+  sets.erase(std::unique(sets.begin(), sets.end()), sets.end());
+  std::vector<std::vector<int>> out;
+  for (const auto& s : sets) {
+    const bool contained = std::any_of(out.begin(), out.end(), [&](const auto& o) {
+      return std::includes(o.begin(), o.end(), s.begin(), s.end());
+    });
+    if (!contained && !s.empty()) out.push_back(s);
+  }
+  return out;
+}
+
 // Rotation about a unit axis by angle q (Rodrigues), with the common z-axis case fast.
 inline Eigen::Matrix3d AxisRotation(const Vector3& axis, double q) {
   const double c = std::cos(q), s = std::sin(q);
@@ -395,6 +410,15 @@ void RobotCollisionModel::BuildLeverArms() {
   lever_arm_.assign(num_joints(), 0.0);
   for (int b = 0; b < nb; ++b)
     if (bodies_[b].joint >= 0) lever_arm_[bodies_[b].joint] = bodies_[b].prismatic ? 1.0 : reach[b];
+  std::vector<std::vector<int>> chains;
+  for (int b = 0; b < nb; ++b) {
+    if (bodies_[b].bound_radius < 0) continue;
+    std::vector<int> chain;
+    for (int c = b; c >= 0; c = bodies_[c].parent)
+      if (bodies_[c].joint >= 0) chain.push_back(bodies_[c].joint);
+    chains.push_back(chain);
+  }
+  joint_chains_ = MaximalSets(std::move(chains));
 }
 
 RigidTransform RigidBody::Motion(double q) const {
@@ -430,10 +454,15 @@ Pose RobotCollisionModel::LinkPose(const VectorX& q, int link) const {
 }
 
 double RobotCollisionModel::MotionBound(const VectorX& q0, const VectorX& q1) const {
-  double d = 0;
-  for (int k = 0; k < num_joints(); ++k) d += std::abs(q1[k] - q0[k]) * lever_arm_[k];
-  return d;
+  double bound = 0;
+  for (const auto& chain : joint_chains_) {
+    double d = 0;
+    for (int k : chain) d += std::abs(q1[k] - q0[k]) * lever_arm_[k];
+    bound = std::max(bound, d);
+  }
+  return bound;
 }
+
 
 VectorX RobotCollisionModel::HomeConfiguration() const {
   VectorX q = VectorX::Zero(num_joints());

@@ -183,9 +183,12 @@ class RobotCollisionModel {
   /// (prismatic joints below counted at their longest travel). 1 for a prismatic joint k: its points move
   /// as far as it slides [m per m].
   double lever_arm(int joint) const { return lever_arm_[joint]; }
-  /// Upper bound [m] of how far any robot point moves along the straight joint-space motion q0 -> q1:
-  /// sum over joints of |q1 - q0| * lever_arm.
+  /// Upper bound [m] of how far any robot point moves along the straight joint-space motion q0 -> q1: a
+  /// point of body b moves at most the sum over the joints above b of |q1 - q0| * lever_arm, so the bound is
+  /// the largest such sum over the bodies (two arms on one torso: the larger arm's sum, not both).
   double MotionBound(const VectorX& q0, const VectorX& q1) const;
+  /// The joints above each body with spheres, keeping only sets no other set contains (a tree's leaves).
+  const std::vector<std::vector<int>>& joint_chains() const { return joint_chains_; }
 
   /// True when movable joint k lies on the path from the root to body b (so q[k] moves b).
   bool moves(int joint, int body) const { return moved_by_[body * num_joints() + joint] != 0; }
@@ -218,6 +221,7 @@ class RobotCollisionModel {
   std::vector<AllowedReason> acm_;
   std::vector<std::uint8_t> link_allowed_, link_masked_;
   std::vector<double> lever_arm_;
+  std::vector<std::vector<int>> joint_chains_;
   std::vector<std::uint8_t> moved_by_;
 };
 

@@ -10,6 +10,8 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include <string>
+
 #include "vsrrt/planning/internal/batch_kernel.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -104,6 +106,7 @@ class Kernel {
     ++s_.stamp;
     if (s_.stamp == 0) {  // wrapped: stale stamps could match
       std::fill(s_.cluster_stamp.begin(), s_.cluster_stamp.end(), 0u);
+      std::fill(s_.cluster_center_stamp.begin(), s_.cluster_center_stamp.end(), 0u);
       s_.stamp = 1;
     }
     Kinematics();
@@ -134,18 +137,29 @@ class Kernel {
         LoadTransform(b.parent_slot, P);
         const float* J = b.X_PJ.r;
         for (int r = 0; r < 3; ++r) {
-          for (int c = 0; c < 3; ++c)
-            RJ[3 * r + c] = Dot3(P[3 * r], P[3 * r + 1], P[3 * r + 2], hn::Set(d_, J[c]), hn::Set(d_, J[3 + c]),
-                                 hn::Set(d_, J[6 + c]));
-          RJ[9 + r] = hn::Add(Dot3(P[3 * r], P[3 * r + 1], P[3 * r + 2], hn::Set(d_, J[9]), hn::Set(d_, J[10]),
-                                   hn::Set(d_, J[11])),
-                              P[9 + r]);
+          for (int c = 0; c < 3; ++c) RJ[3 * r + c] = SparseDot(P + 3 * r, J[c], J[3 + c], J[6 + c], hn::Zero(d_));
+          RJ[9 + r] = SparseDot(P + 3 * r, J[9], J[10], J[11], P[9 + r]);
         }
       }
       Turn(b, RJ);
       float* out = TransformPtr(static_cast<int>(slot));
       for (int i = 0; i < 12; ++i) hn::StoreU(RJ[i], d_, out + i * n_);
+      if (b.bound_radius >= 0) Store(Apply(d_, RJ, b.bound_center), s_.bounds.data() + slot * 3 * n_);
     }
+  }
+
+  // acc + p[0] j0 + p[1] j1 + p[2] j2, skipping zero terms and multiplications by one: joint frames
+  // are mostly axis-aligned (their zeros are exact: BatchCollisionChecker rounds |v| < 1e-9 to 0).
+  // The same skips on every target, so the lanes' results stay the same everywhere.
+  V SparseDot(const V* p, float j0, float j1, float j2, V acc) const {
+    const float j[3] = {j0, j1, j2};
+    for (int k = 0; k < 3; ++k) {
+      if (j[k] == 0.0f) continue;
+      if (j[k] == 1.0f) acc = hn::Add(acc, p[k]);
+      else if (j[k] == -1.0f) acc = hn::Sub(acc, p[k]);
+      else acc = hn::Add(acc, hn::Mul(p[k], hn::Set(d_, j[k])));
+    }
+    return acc;
   }
 
   // Applies the joint's motion to X_WJ (in place).
@@ -195,16 +209,26 @@ class Kernel {
     const BatchCluster& cl = m_.clusters[cluster];
     for (int t = cl.sphere_begin; t < cl.sphere_end; ++t) {
       const float p[3] = {m_.sx[t], m_.sy[t], m_.sz[t]};
-      const V3 c = Apply(d_, X, p);
-      float* out = s_.centers.data() + static_cast<std::size_t>(t) * 3 * n_;
-      hn::StoreU(c.x, d_, out);
-      hn::StoreU(c.y, d_, out + n_);
-      hn::StoreU(c.z, d_, out + 2 * n_);
+      Store(Apply(d_, X, p), s_.centers.data() + static_cast<std::size_t>(t) * 3 * n_);
     }
   }
-  V3 Center(int sphere) const {
-    const float* p = s_.centers.data() + static_cast<std::size_t>(sphere) * 3 * n_;
-    return {Ld(p), Ld(p + n_), Ld(p + 2 * n_)};
+  V3 Center(int sphere) const { return Load3(s_.centers.data() + static_cast<std::size_t>(sphere) * 3 * n_); }
+  // World centre of a moving body's bounding sphere.
+  V3 Bound(int slot) const { return Load3(s_.bounds.data() + static_cast<std::size_t>(slot) * 3 * n_); }
+  // World centre of a moving cluster's bounding sphere (computed once per call).
+  V3 ClusterCenter(int cluster, const V* X) {
+    float* p = s_.cluster_centers.data() + static_cast<std::size_t>(cluster) * 3 * n_;
+    if (s_.cluster_center_stamp[cluster] != s_.stamp) {
+      s_.cluster_center_stamp[cluster] = s_.stamp;
+      Store(Apply(d_, X, m_.clusters[cluster].center), p);
+    }
+    return Load3(p);
+  }
+  V3 Load3(const float* p) const { return {Ld(p), Ld(p + n_), Ld(p + 2 * n_)}; }
+  void Store(const V3& v, float* p) const {
+    hn::StoreU(v.x, d_, p);
+    hn::StoreU(v.y, d_, p + n_);
+    hn::StoreU(v.z, d_, p + 2 * n_);
   }
 
   void Add(M m) { hit_ = hn::Or(hit_, m); }
@@ -225,14 +249,17 @@ class Kernel {
       if (b.bound_radius < 0 || m_.obstacles.empty()) continue;
       V X[12];
       LoadTransform(static_cast<int>(slot), X);
-      const V3 bc = Apply(d_, X, b.bound_center);
+      const V3 bc = Bound(static_cast<int>(slot));
       const bool several = b.cluster_end - b.cluster_begin > 1;
+      const V rb = hn::Add(hn::Set(d_, b.bound_radius), pad);
       for (const BatchPrimitive& o : m_.obstacles) {
-        if (hn::AllFalse(d_, Hits(d_, o, bc, hn::Add(hn::Set(d_, b.bound_radius), pad)))) continue;
+        // The obstacle's bounding sphere first (cheaper than the exact test), then the exact test.
+        if (hn::AllFalse(d_, SpheresHit(bc, rb, Broadcast(d_, o.p_WO), hn::Set(d_, o.bound_radius + o.padding)))) continue;
+        if (hn::AllFalse(d_, Hits(d_, o, bc, rb))) continue;
         for (int c = b.cluster_begin; c < b.cluster_end; ++c) {
           const BatchCluster& cl = m_.clusters[c];
           if (several &&
-              hn::AllFalse(d_, Hits(d_, o, Apply(d_, X, cl.center), hn::Add(hn::Set(d_, cl.radius), pad))))
+              hn::AllFalse(d_, Hits(d_, o, ClusterCenter(c, X), hn::Add(hn::Set(d_, cl.radius), pad))))
             continue;
           EnsureCenters(c, X);
           for (int t = cl.sphere_begin; t < cl.sphere_end; ++t) Add(Hits(d_, o, Center(t), hn::Set(d_, m_.r_obstacle[t])));
@@ -251,53 +278,55 @@ class Kernel {
     const V pad = hn::Set(d_, m_.self_padding + m_.margin);
     for (const BatchPair& p : m_.pairs) {
       const BatchBody& A = m_.bodies[p.a];
-      V XA[12];
-      LoadTransform(p.a, XA);
-      const V3 ca = Apply(d_, XA, A.bound_center);
+      const V3 ca = Bound(p.a);
       const V ra = hn::Add(hn::Set(d_, A.bound_radius), pad);
       if (p.b_static) {
-        PairWithStatics(p, XA, ca, ra, pad);
+        PairWithStatics(p, ca, ra, pad);
       } else if (p.b_slot >= 0) {
-        PairWithMoving(p, XA, ca, ra, pad);
+        PairWithMoving(p, ca, ra, pad);
       } else {
-        PairWithFixed(p, XA, ca, ra, pad);
+        PairWithFixed(p, ca, ra, pad);
       }
       if (first_hit && Any()) return;
     }
   }
 
-  void PairWithStatics(const BatchPair& p, const V* XA, const V3& ca, V ra, V pad) {
+  void PairWithStatics(const BatchPair& p, const V3& ca, V ra, V pad) {
     const BatchBody& A = m_.bodies[p.a];
+    V XA[12];
+    bool loaded = false;
     for (int i = m_.statics_begin[p.b_body]; i < m_.statics_end[p.b_body]; ++i) {
       const BatchPrimitive& prim = m_.statics[i];
       if (hn::AllFalse(d_, Hits(d_, prim, ca, ra))) continue;
+      if (!loaded) LoadTransform(p.a, XA), loaded = true;
       for (int c = A.cluster_begin; c < A.cluster_end; ++c) {
         const BatchCluster& cl = m_.clusters[c];
         if (Allowed(p.masked, cl.link, prim.link)) continue;
-        if (hn::AllFalse(d_, Hits(d_, prim, Apply(d_, XA, cl.center), hn::Add(hn::Set(d_, cl.radius), pad)))) continue;
+        if (hn::AllFalse(d_, Hits(d_, prim, ClusterCenter(c, XA), hn::Add(hn::Set(d_, cl.radius), pad)))) continue;
         EnsureCenters(c, XA);
         for (int t = cl.sphere_begin; t < cl.sphere_end; ++t) Add(Hits(d_, prim, Center(t), hn::Set(d_, m_.r_self[t])));
       }
     }
   }
 
-  void PairWithMoving(const BatchPair& p, const V* XA, const V3& ca, V ra, V pad) {
+  void PairWithMoving(const BatchPair& p, const V3& ca, V ra, V pad) {
     const BatchBody& A = m_.bodies[p.a];
     const BatchBody& B = m_.bodies[p.b_slot];
-    V XB[12];
-    LoadTransform(p.b_slot, XB);
-    const V3 cb = Apply(d_, XB, B.bound_center);
+    const V3 cb = Bound(p.b_slot);
     const V rb = hn::Add(hn::Set(d_, B.bound_radius), pad);
     if (hn::AllFalse(d_, SpheresHit(ca, ra, cb, rb))) return;
+    V XA[12], XB[12];
+    LoadTransform(p.a, XA);
+    LoadTransform(p.b_slot, XB);
     for (int c = A.cluster_begin; c < A.cluster_end; ++c) {
       const BatchCluster& cla = m_.clusters[c];
-      const V3 pa = Apply(d_, XA, cla.center);
+      const V3 pa = ClusterCenter(c, XA);
       const V rca = hn::Add(hn::Set(d_, cla.radius), pad);
       if (hn::AllFalse(d_, SpheresHit(pa, rca, cb, rb))) continue;
       for (int e = B.cluster_begin; e < B.cluster_end; ++e) {
         const BatchCluster& clb = m_.clusters[e];
         if (Allowed(p.masked, cla.link, clb.link)) continue;
-        if (hn::AllFalse(d_, SpheresHit(pa, rca, Apply(d_, XB, clb.center), hn::Add(hn::Set(d_, clb.radius), pad))))
+        if (hn::AllFalse(d_, SpheresHit(pa, rca, ClusterCenter(e, XB), hn::Add(hn::Set(d_, clb.radius), pad))))
           continue;
         EnsureCenters(c, XA);
         EnsureCenters(e, XB);
@@ -311,33 +340,50 @@ class Kernel {
     }
   }
 
-  void PairWithFixed(const BatchPair& p, const V* XA, const V3& ca, V ra, V pad) {
+  void PairWithFixed(const BatchPair& p, const V3& ca, V ra, V pad) {
     const BatchBody& A = m_.bodies[p.a];
-    const BatchFixedBody& B = m_.fixed_bodies[p.b_body];
-    const V3 cb = Broadcast(d_, B.center);
-    const V rb = hn::Add(hn::Set(d_, B.radius), pad);
-    if (hn::AllFalse(d_, SpheresHit(ca, ra, cb, rb))) return;
+    const int root = m_.fixed_bodies[p.b_body].root;
+    if (!HitsNode(root, ca, ra, pad)) return;
+    V XA[12];
+    LoadTransform(p.a, XA);
+    int stack[64];
     for (int c = A.cluster_begin; c < A.cluster_end; ++c) {
       const BatchCluster& cla = m_.clusters[c];
-      const V3 pa = Apply(d_, XA, cla.center);
+      const V3 pa = ClusterCenter(c, XA);
       const V rca = hn::Add(hn::Set(d_, cla.radius), pad);
-      if (hn::AllFalse(d_, SpheresHit(pa, rca, cb, rb))) continue;
-      for (int e = B.cluster_begin; e < B.cluster_end; ++e) {
-        const BatchCluster& clb = m_.fixed_clusters[e];
-        if (Allowed(p.masked, cla.link, clb.link)) continue;
-        if (hn::AllFalse(d_, SpheresHit(pa, rca, Broadcast(d_, clb.center), hn::Add(hn::Set(d_, clb.radius), pad))))
+      int top = 0;
+      stack[top++] = root;
+      while (top > 0) {
+        const BatchNode& node = m_.fixed_nodes[stack[--top]];
+        if (!HitsNode(static_cast<int>(&node - m_.fixed_nodes.data()), pa, rca, pad)) continue;
+        if (node.left >= 0) {
+          stack[top++] = node.left;
+          stack[top++] = node.right;
           continue;
-        EnsureCenters(c, XA);
-        for (int s = cla.sphere_begin; s < cla.sphere_end; ++s) {
-          const V3 ps = Center(s);
-          const V rs = hn::Set(d_, m_.r_self[s]);
-          for (int u = clb.sphere_begin; u < clb.sphere_end; ++u) {
-            const float pu[3] = {m_.fx[u], m_.fy[u], m_.fz[u]};
-            Add(SpheresHit(ps, rs, Broadcast(d_, pu), hn::Set(d_, m_.f_r_self[u])));
+        }
+        for (int e = node.cluster_begin; e < node.cluster_end; ++e) {
+          const BatchCluster& clb = m_.fixed_clusters[e];
+          if (Allowed(p.masked, cla.link, clb.link)) continue;
+          if (hn::AllFalse(d_, SpheresHit(pa, rca, Broadcast(d_, clb.center), hn::Add(hn::Set(d_, clb.radius), pad))))
+            continue;
+          EnsureCenters(c, XA);
+          for (int s = cla.sphere_begin; s < cla.sphere_end; ++s) {
+            const V3 ps = Center(s);
+            const V rs = hn::Set(d_, m_.r_self[s]);
+            for (int u = clb.sphere_begin; u < clb.sphere_end; ++u) {
+              const float pu[3] = {m_.fx[u], m_.fy[u], m_.fz[u]};
+              Add(SpheresHit(ps, rs, Broadcast(d_, pu), hn::Set(d_, m_.f_r_self[u])));
+            }
           }
         }
       }
     }
+  }
+
+  // Some lane's sphere (centre c, radius r padded) meets the node's padded bounding sphere.
+  bool HitsNode(int node, const V3& c, V r, V pad) const {
+    const BatchNode& n = m_.fixed_nodes[node];
+    return !hn::AllFalse(d_, SpheresHit(c, r, Broadcast(d_, n.center), hn::Add(hn::Set(d_, n.radius), pad)));
   }
 
   const BatchModel& m_;
@@ -372,6 +418,10 @@ std::vector<std::int64_t> BatchTargets() {
   return out;
 }
 void UseBatchTargetForTest(std::int64_t target) { hwy::SetSupportedTargetsForTest(target); }
+void UseBatchTargetNamed(const char* name) {
+  for (std::int64_t t : BatchTargets())
+    if (std::string(hwy::TargetName(t)) == name) UseBatchTargetForTest(t);
+}
 std::uint64_t CollidingLanes(const BatchModel& model, BatchScratch* scratch, bool first_hit) {
   return HWY_DYNAMIC_DISPATCH(CollidingLanesImpl)(model, scratch, first_hit);
 }

@@ -57,11 +57,18 @@ struct BatchPrimitive {
   int body = -1;       ///< Static link primitives: the body.
 };
 
-/// A body that does not move, met by self-collision pairs: its clusters and spheres in the world.
+/// A node of a fixed body's tree of bounding spheres over its clusters (a static mesh covered by
+/// thousands of spheres is met in a few tests, not one per cluster).
+struct BatchNode {
+  float center[3] = {0, 0, 0};  ///< Bounding sphere of the node's spheres, world [m].
+  float radius = 0;             ///< Unpadded.
+  int left = -1, right = -1;    ///< Children (BatchModel::fixed_nodes); -1: a leaf.
+  int cluster_begin = 0, cluster_end = 0;  ///< A leaf's clusters: BatchModel::fixed_clusters[begin, end).
+};
+
+/// A body that does not move, met by self-collision pairs: its tree of clusters and spheres in the world.
 struct BatchFixedBody {
-  int cluster_begin = 0, cluster_end = 0;  ///< BatchModel::fixed_clusters[begin, end).
-  float center[3] = {0, 0, 0};             ///< Bounding sphere in the world.
-  float radius = -1;
+  int root = -1;  ///< BatchModel::fixed_nodes index; -1: no spheres.
 };
 
 /// A self-collision pair with at least one moving body; `a` is a moving slot.
@@ -89,7 +96,8 @@ struct BatchModel {
   std::vector<int> statics_begin, statics_end;  ///< Per body index: its range in `statics`.
   // Bodies that do not move, by body index: their clusters and spheres in the world.
   std::vector<BatchFixedBody> fixed_bodies;
-  std::vector<BatchCluster> fixed_clusters;                 ///< Centres in the world.
+  std::vector<BatchNode> fixed_nodes;
+  std::vector<BatchCluster> fixed_clusters;                 ///< Centres in the world, in leaf order.
   std::vector<float> fx, fy, fz, f_r_self;                  ///< Fixed spheres in the world.
   std::vector<int> f_link;
   int num_links = 0;
@@ -100,7 +108,10 @@ struct BatchModel {
 struct BatchScratch {
   std::vector<float> transforms;   ///< [slot][12][lanes]
   std::vector<float> centers;      ///< [sphere][3][lanes]
-  std::vector<std::uint32_t> cluster_stamp;
+  std::vector<std::uint32_t> cluster_stamp;  ///< Spheres of the cluster posed in this call.
+  std::vector<float> bounds;       ///< [slot][3][lanes]: world centre of each moving body's bounding sphere
+  std::vector<float> cluster_centers;  ///< [cluster][3][lanes]
+  std::vector<std::uint32_t> cluster_center_stamp;
   std::uint32_t stamp = 0;
   std::vector<float> q;            ///< [dim][lanes] input
 };
@@ -113,6 +124,9 @@ const char* BatchTargetName();
 std::vector<std::int64_t> BatchTargets();
 /// Makes the kernel dispatch to `target` (one of BatchTargets()), or back to the best with 0. For tests.
 void UseBatchTargetForTest(std::int64_t target);
+/// As UseBatchTargetForTest, by name ("AVX3", "AVX2", "SSE4", "SSSE3", "EMU128" or "SCALAR"; other names:
+/// no change). BatchCollisionChecker calls it with $VSRRT_SIMD_TARGET, for benchmarks of the widths.
+void UseBatchTargetNamed(const char* name);
 /// Bit i set when lane i's configuration (scratch.q, row-major [dim][BatchLanes()]) collides; with
 /// `first_hit`, returns as soon as some lane collides (the mask then may not have every colliding lane).
 std::uint64_t CollidingLanes(const BatchModel& model, BatchScratch* scratch, bool first_hit);

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include "vsrrt/common/error.h"
+#include "vsrrt/common/test/expect_error.h"
+#include "vsrrt/planning/batch_collision_checker.h"
+#include "vsrrt/planning/internal/batch_kernel.h"
 #include "vsrrt/planning/test/planning_fixture.h"
 #include "vsrrt/robot/inverse_kinematics.h"
 #include "vsrrt/robot/kinematic_chain.h"
@@ -85,12 +88,12 @@ TEST_P(EveryPlanner, ReachesAPoseAboveTheTarget) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Planners, EveryPlanner,
-                         ::testing::Values("RRT", "RRTstar", "RRTConnect", "BalancedRRTConnect", "InformedRRTstar",
-                                           "BITstar", "PRMstar"));
+                         ::testing::Values("RRT", "RRTstar", "RRTConnect", "BalancedRRTConnect", "FastRRTConnect",
+                                           "InformedRRTstar", "BITstar", "PRMstar"));
 
 TEST(Plan, SameSeedSamePath) {
   const PlanningScene scene = TabletopScene();
-  for (const std::string planner : {"RRTConnect", "BalancedRRTConnect", "RRT"}) {
+  for (const std::string planner : {"RRTConnect", "BalancedRRTConnect", "FastRRTConnect", "RRT"}) {
     PlannerParams params;
     params.planner = planner;
     params.seed = 42;
@@ -103,6 +106,46 @@ TEST(Plan, SameSeedSamePath) {
     ASSERT_EQ(a.path.size(), b.path.size());
     for (std::size_t i = 0; i < a.path.size(); ++i) EXPECT_EQ(a.path[i], b.path[i]) << planner;
   }
+}
+
+// The kernel's verdicts are the same on every SIMD target, so FastRRTConnect's path is too.
+TEST(Plan, FastRrtConnectSamePathOnEverySimdTarget) {
+  PlanningScene scene = TabletopScene();
+  // A wall between the neutral hand and the goal: no straight motion, the trees must grow.
+  scene.AddObstacle(MakeBox("wall", Vector3(0.4, 0.02, 0.4), MakePose(Vector3(0.66, 0.45, 0.2))));
+  ASSERT_EQ(BatchCollisionChecker::WhyNotVectorized(scene), "");
+  PlannerParams params;
+  params.planner = "FastRRTConnect";
+  params.seed = 7;
+  std::vector<PlanResult> results;
+  for (std::int64_t target : internal::BatchTargets()) {
+    internal::UseBatchTargetForTest(target);
+    results.push_back(Plan(scene, PoseRequest(GoalAboveTarget()), params));
+    ASSERT_TRUE(results.back().ok()) << results.back().message;
+  }
+  internal::UseBatchTargetForTest(0);
+  ASSERT_GE(results.size(), 2u);
+  EXPECT_GT(results[0].raw_path.size(), 2u);
+  ExpectValidPath(scene, results[0]);
+  for (std::size_t t = 1; t < results.size(); ++t) {
+    EXPECT_EQ(results[t].raw_path, results[0].raw_path) << "target " << t;
+    EXPECT_EQ(results[t].path, results[0].path) << "target " << t;
+  }
+}
+
+TEST(Plan, FastRrtConnectParameters) {
+  const PlanningScene scene = TabletopScene();
+  PlannerParams params;
+  params.planner = "FastRRTConnect";
+  params.planner_params = {{"larger_tree_period", "10"}, {"range", "0.3"}};
+  EXPECT_TRUE(Plan(scene, PoseRequest(GoalAboveTarget()), params).ok());
+  params.planner_params = {{"goal_bias", "0.1"}};
+  EXPECT_THROW_WITH(Plan(scene, PoseRequest(GoalAboveTarget()), params), "has no parameter 'goal_bias'");
+  params.planner_params = {{"range", "-1"}};
+  EXPECT_THROW_WITH(Plan(scene, PoseRequest(GoalAboveTarget()), params), "does not accept the value '-1'");
+  params.planner_params = {};
+  params.collision_backend = CollisionBackend::kFclPrimitives;
+  EXPECT_THROW_WITH(Plan(scene, PoseRequest(GoalAboveTarget()), params), "sphere checker only");
 }
 
 // Joint values of a collision-free IK solution of `arm` for the camera pose X_WC (all arms at Neutral otherwise).

@@ -162,7 +162,7 @@ TEST(MoveItIo, MotionBenchMakerBaxterProblems) {
                 to_string(result.status).c_str(), 1e3 * result.planning_time_s, result.path.size(), result.path_length_rad);
     if (level == "hard") {
       // OMPL's RRTConnect starves the goal tree of this problem (its goal is in a pocket; see
-      // MotionBenchMakerHardWithBalancedRrtConnect): only a clean outcome is asked. An approximate path
+      // BalancedPlanners.SolveTheMotionBenchMakerHardProblem): only a clean outcome is asked. An approximate path
       // begins at the start.
       EXPECT_TRUE(result.ok() || result.status == PlanStatus::kApproximateOnly || result.status == PlanStatus::kTimeout)
           << result.message;
@@ -182,7 +182,9 @@ TEST(MoveItIo, MotionBenchMakerBaxterProblems) {
 // RRTConnect alternates its trees: the goal tree, whose extensions nearly all fail, stays at a few dozen
 // states while the start tree grows to ~50,000 and the trees never meet (approximate only after 60 s).
 // Growing the smaller tree each iteration solves it in about a second.
-TEST(MoveItIo, MotionBenchMakerHardWithBalancedRrtConnect) {
+class BalancedPlanners : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BalancedPlanners, SolveTheMotionBenchMakerHardProblem) {
   const std::string dir = test::MbmDir();
   if (dir.empty()) GTEST_SKIP() << "shared data folder " << VSRRT_SHARED_DATA_DIR << "/mbm-baxter is missing";
   const MoveItScene ms = LoadMoveItScene(dir + "/hard_scene0007.yaml");
@@ -194,14 +196,14 @@ TEST(MoveItIo, MotionBenchMakerHardWithBalancedRrtConnect) {
   scene.SetObstacles(ms.obstacles);
   const PlanRequest request = ToPlanRequest(mr, scene.robot(), ms.robot_state);
   PlannerParams params;
-  params.planner = "BalancedRRTConnect";
+  params.planner = GetParam();
   params.time_limit_s = 60;  // a bound far above the ~0.5 s it needs; the test is about solving, not speed
   params.range = 0.25;
   params.motion_resolution_m = 0.03;
   params.seed = 1;
   const PlanResult result = Plan(scene, request, params);
   ASSERT_TRUE(result.ok()) << to_string(result.status) << ": " << result.message;
-  EXPECT_EQ(result.planner, "BalancedRRTConnect");
+  EXPECT_EQ(result.planner, GetParam());
   ASSERT_EQ(result.joints.size(), 14u);
   EXPECT_TRUE(result.path.front().isApprox(request.start, 1e-12));
   const RobotModel& robot = scene.robot();
@@ -212,6 +214,9 @@ TEST(MoveItIo, MotionBenchMakerHardWithBalancedRrtConnect) {
   for (std::size_t i = 1; i < result.path.size(); ++i)
     ASSERT_TRUE(scene.IsMotionFree(result.path[i - 1], result.path[i], 0.03)) << "segment " << i;
 }
+
+// OMPL's BalancedRRTConnect, and FastRRTConnect (the same balanced trees without OMPL, on the SIMD checker).
+INSTANTIATE_TEST_SUITE_P(MoveItIo, BalancedPlanners, ::testing::Values("BalancedRRTConnect", "FastRRTConnect"));
 
 // OMPL 1.5's RRTConnect can hand back a branch of its goal tree as its approximate solution (it begins at
 // the goal and ends `range` from it). At range 0.1 on the hard problem it does; Plan() must not report

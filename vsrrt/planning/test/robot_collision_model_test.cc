@@ -87,23 +87,37 @@ TEST(RobotCollisionModel, MotionBoundIsConservative) {
   const RobotModel& robot = m.robot();
   std::mt19937_64 rng(7);
   std::vector<RigidTransform> X0, X1;
+  double ratio = 0;  // mean of bound / (sum over all joints)
   for (int trial = 0; trial < 200; ++trial) {
     const VectorX q0 = test::RandomConfiguration(robot, rng);
     // Short motions: the bound applies to the straight joint-space segment.
     const VectorX q1 = q0 + 0.2 * (test::RandomConfiguration(robot, rng) - q0);
     const double bound = m.MotionBound(q0, q1);
-    double moved = 0;
+    // The path length of every sphere centre and of the farthest point of its surface (the centre's
+    // path plus the radius times the rotation angle, bounded by summing the steps' motions).
+    std::vector<double> moved(m.spheres().size(), 0.0);
     const int n = 20;
     for (int k = 1; k <= n; ++k) {
       m.BodyPoses(VectorX(q0 + (q1 - q0) * (k - 1.0) / n).data(), &X0);
       m.BodyPoses(VectorX(q0 + (q1 - q0) * (static_cast<double>(k) / n)).data(), &X1);
-      double step = 0;
-      for (const auto& s : m.spheres()) step = std::max(step, (X1[s.body] * s.p_BS - X0[s.body] * s.p_BS).norm());
-      moved += step;  // summed over the steps: still below the bound for every sphere
+      for (std::size_t i = 0; i < m.spheres().size(); ++i) {
+        const CollisionSphere& s = m.spheres()[i];
+        const double turn = Eigen::AngleAxisd(X0[s.body].R.transpose() * X1[s.body].R).angle();
+        moved[i] += (X1[s.body] * s.p_BS - X0[s.body] * s.p_BS).norm() + s.radius * turn;
+      }
     }
-    EXPECT_LE(moved, bound + 1e-12);
+    const double most = *std::max_element(moved.begin(), moved.end());
+    EXPECT_LE(most, bound + 1e-12);
+    // Both arms move: the bound is one arm's (the larger), about half the sum over all 14 joints.
+    double sum = 0;
+    for (int k = 0; k < m.num_joints(); ++k) sum += std::abs(q1[k] - q0[k]) * m.lever_arm(k);
+    EXPECT_LE(bound, sum + 1e-12);
+    ratio += bound / sum / 200;
+    EXPECT_GT(most, 0.1 * bound);  // and not loose by an order of magnitude
   }
+  EXPECT_LT(ratio, 0.8) << "two arms: the bound is one arm's sum";
   for (int k = 0; k < m.num_joints(); ++k) EXPECT_GT(m.lever_arm(k), 0.2);
+  EXPECT_GE(m.joint_chains().size(), 2u);  // the two arms at least
 }
 
 TEST(RobotCollisionModel, AcmAllowsAdjacentAndKeepsArmsChecked) {
