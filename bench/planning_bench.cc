@@ -327,6 +327,11 @@ std::string Arg(int argc, char** argv, const std::string& key, const std::string
   return fallback;
 }
 
+// FastRRTConnect runs on the sphere checker only (its FCL baseline is OMPL's RRTConnect's).
+bool RunsOn(const std::string& planner, const std::string& backend) {
+  return planner != "FastRRTConnect" || backend == "spheres";
+}
+
 int RunReach(int argc, char** argv) {
   const int seeds = std::stoi(Arg(argc, argv, "seeds", "100"));
   const double time_limit = std::stod(Arg(argc, argv, "time", "1.0"));
@@ -348,6 +353,7 @@ int RunReach(int argc, char** argv) {
     request.goal_pose = problem.goal;
     for (const auto& backend : backends) {
       for (const auto& planner : planners) {
+        if (!RunsOn(planner, backend)) continue;
         PlannerParams params = ParsePlannerParams(YAML::Load(fmt::format("{{collision_backend: {}}}", backend)), "bench");
         params.planner = planner;
         params.time_limit_s = time_limit;
@@ -369,6 +375,7 @@ int RunReach(int argc, char** argv) {
   std::vector<std::pair<std::string, std::vector<Run>>> log;
   for (const auto& backend : backends)
     for (const auto& planner : planners) {
+      if (!RunsOn(planner, backend)) continue;
       const std::string key = planner + "/" + backend;
       const auto& rs = runs[key];
       std::vector<double> t, raw, simp, ee, checks;

@@ -55,7 +55,7 @@ void AddMissionRunOptions(CLI::App& sub, MissionRunOptions* o, bool out_required
                  "Mission parameters: YAML with sections perception, collision, planner, timing, servo, execution, "
                  "success (see vsrrt/pipeline/mission.h), or a run.json to repeat its run; the flags below override it")
       ->check(CLI::ExistingFile);
-  sub.add_option("--planner", o->planner, "OMPL planner: RRTConnect (default), RRT, RRTstar, InformedRRTstar, BalancedRRTConnect, ...");
+  sub.add_option("--planner", o->planner, "Planner: FastRRTConnect (default; RRT-Connect with balanced trees on the SIMD checker), or OMPL's RRTConnect, RRT, RRTstar, InformedRRTstar, BalancedRRTConnect, ...");
   sub.add_option("--planning-time", o->planning_time, "Planner time limit [s] (default 1; RRT* uses all of it)");
   sub.add_option("--detector", o->detector, "Servo keypoint detector: surf (default), sift, orb, akaze, brisk");
   sub.add_option("--ratio", o->ratio, "Lowe's ratio test threshold in (0, 1] (default 0.5)");

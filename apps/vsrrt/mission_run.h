@@ -13,7 +13,7 @@ namespace vsrrt::app {
 struct MissionRunOptions {
   SceneOptions scene;
   std::string config;    ///< Mission parameters (YAML, MissionParams::FromYaml); flags override it.
-  std::string planner;   ///< OMPL planner name (default RRTConnect).
+  std::string planner;   ///< Planner name (default FastRRTConnect).
   double planning_time = 0;  ///< Planner time limit [s] (0: the config's / 1 s).
   std::string detector;  ///< Keypoint detector (default surf).
   double ratio = 0;      ///< Lowe's ratio (0: the config's / 0.5).

@@ -306,8 +306,7 @@ const int kRegistered = RegisterCommand({
       sub.add_option("--planner", o->planner,
                      "OMPL planner: RRT, RRTstar, RRTConnect, InformedRRTstar, BITstar, PRMstar, ..., BalancedRRTConnect "
                      "(RRT-Connect growing the smaller tree: goals in tight pockets, e.g. the MoveIt hard problem), or "
-                     "FastRRTConnect (the same without OMPL, on the SIMD checker; the fastest); default RRTConnect, "
-                     "FastRRTConnect for MoveIt problems");
+                     "FastRRTConnect (the same without OMPL, on the SIMD checker; the fastest and the default)");
       sub.add_option("--time", o->time, "Time limit [s] (default 1, or the MoveIt request's allowed_planning_time)");
       sub.add_option("--seed", o->seed,
                      "Seed of OMPL and IK (default 0; a run is reproducible from it); in the scene mode also draws "

@@ -250,9 +250,12 @@ MissionResult RunMission(Simulator& sim, const MissionRobot& robot, const Missio
     });
 
   // Planning: the detected boxes replace the scene's obstacles; the goal pose through the nominal IK.
+  const auto t_scene = Clock::now();
   PlanningScene planning_scene(description, params.collision);
+  const double scene_build_s = SecondsSince(t_scene);
   if (ok)
     ok = stages.Run(MissionStage::kPlanning, [&] {
+      const auto t_plan = Clock::now();
       planning_scene.SetObstacles(result.obstacles);
       PlanRequest request;
       request.group = robot.planning_group;
@@ -266,6 +269,7 @@ MissionResult RunMission(Simulator& sim, const MissionRobot& robot, const Missio
         result.trajectory = TimeParameterizeCollisionFree(
             planning_scene.collision_model(), plan.path, params.timing,
             [&](const VectorX& q) { return planning_scene.IsCollisionFree(q); }, &result.trajectory_stops);
+      result.planning_stage_time_s = scene_build_s + SecondsSince(t_plan);
       result.path_image = DrawPlannedPath(p.image.rgb, p.intrinsics, p.X_WC_true, *model, request.tip_link,
                                           request.start, scene.goal_X_WC, result.trajectory,
                                           params.timing.control_rate_hz);
@@ -370,6 +374,7 @@ nlohmann::json MissionRunJson(const MissionResult& r, const MissionParams& param
       r.perception ? nlohmann::json(r.perception->segmentation.objects.size()) : nlohmann::json(nullptr);
   j["planner"] = params.planner.planner;
   j["planning_time_s"] = plan ? nlohmann::json(plan->planning_time_s) : nlohmann::json(nullptr);
+  j["planning_stage_time_s"] = OrNull(r.planning_stage_time_s);
   j["path_length_rad"] = plan && plan->ok() ? nlohmann::json(plan->path_length_rad) : nlohmann::json(nullptr);
   j["trajectory_duration_s"] = r.trajectory.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.trajectory.duration());
   const bool executed = std::isfinite(r.open_loop_position_error_mm);

@@ -123,6 +123,9 @@ struct MissionResult {
   std::optional<PlanResult> plan;            ///< Set once planning ran.
   Trajectory trajectory;                     ///< The timed path (empty unless planning succeeded).
   std::vector<int> trajectory_stops;         ///< Waypoints where the trajectory had to stop (blends collided).
+  /// The planning stage's computation: the planning scene built (collision model, obstacles), IK, planning,
+  /// simplification and time parameterization; not the path picture [s].
+  double planning_stage_time_s = NAN;
 
   double execution_time_s = 0;               ///< Simulated time of execution: trajectory + settling [s].
   double max_tracking_error_rad = 0;         ///< Largest |q - q_cmd| while following the trajectory [rad].

@@ -32,9 +32,11 @@ enum class CollisionBackend {
 /// "spheres", "fcl_spheres", "fcl_primitives".
 std::string to_string(CollisionBackend backend);
 
-/// Planner settings. Defaults: RRT-Connect, 1 s, seed 0, 2 cm motion resolution, simplification on.
+/// Planner settings. Defaults: RRT-Connect (FastRRTConnect: balanced trees on the SIMD checker, the fastest),
+/// 1 s, seed 0, 2 cm motion resolution, simplification on.
 struct PlannerParams {
-  std::string planner = "RRTConnect";  ///< OMPL name (see PlannerNames()); a MoveIt "...kConfigDefault" suffix is ignored.
+  /// FastRRTConnect or an OMPL name (see PlannerNames()); a MoveIt "...kConfigDefault" suffix is ignored.
+  std::string planner = "FastRRTConnect";
   double time_limit_s = 1.0;           ///< Budget of the planner's solve() [s] (asymptotically optimal planners use it all).
   std::int64_t seed = 0;               ///< In [0, 2^32 - 2]; OMPL's seed generator gets seed + 1. -1: leave OMPL unseeded.
   double range = 0;                    ///< Max extension [rad] of tree planners; 0 keeps OMPL's default.
