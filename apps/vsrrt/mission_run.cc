@@ -64,14 +64,23 @@ void AddMissionRunOptions(CLI::App& sub, MissionRunOptions* o, bool out_required
   sub.add_flag("--no-report", o->no_report, "Do not write report.html");
 }
 
-int RunMissionAndWrite(const MissionRunOptions& o, const std::string& command) {
+MissionProgressCallback MakeProgressDisplay(bool enabled) {
+  auto display = std::make_shared<ProgressDisplay>(enabled);
+  return [display](const MissionProgress& p) { (*display)(p); };
+}
+
+MissionInputs PrepareMissionInputs(const MissionRunOptions& o, const std::string& command) {
   // The robot (its config, checked against its URDF and SRDF), then the parameters: the robot's, the
   // config file over them, then the flags; all checked before anything runs.
-  const RobotConfig robot = ResolveRobotConfig(o.scene);
-  const RobotDescription description = LoadRobotConfigDescription(robot);
-  for (const std::string& w : description.srdf.warnings) fmt::print(stderr, "vsrrt {}: {}: {}\n", command, description.srdf_path, w);
-  MissionParams params = o.config.empty() ? MissionParams::FromYaml(robot.mission, robot.file + ": mission")
-                                          : MissionParams::FromFile(o.config, robot.mission);
+  MissionInputs in;
+  in.robot = ResolveRobotConfig(o.scene);
+  in.description = LoadRobotConfigDescription(in.robot);
+  const RobotConfig& robot = in.robot;
+  for (const std::string& w : in.description.srdf.warnings)
+    fmt::print(stderr, "vsrrt {}: {}: {}\n", command, in.description.srdf_path, w);
+  MissionParams& params = in.params;
+  params = o.config.empty() ? MissionParams::FromYaml(robot.mission, robot.file + ": mission")
+                            : MissionParams::FromFile(o.config, robot.mission);
   if (!o.planner.empty()) params.planner.planner = o.planner;
   if (o.planning_time != 0) params.planner.time_limit_s = o.planning_time;
   if (!o.detector.empty()) params.servo.servo.features.detector = o.detector;
@@ -92,21 +101,32 @@ int RunMissionAndWrite(const MissionRunOptions& o, const std::string& command) {
       Throw("unknown planner '{}' (known: {})", bare, list);
     }
   }
-  const Scene scene = ResolveScene(o.scene, robot);
-  const std::string scene_name = o.scene.scene_file.empty() ? scene.name : o.scene.scene_file;
+  in.scene = ResolveScene(o.scene, robot);
+  in.scene_name = o.scene.scene_file.empty() ? in.scene.name : o.scene.scene_file;
+  return in;
+}
 
-  Simulator sim(scene);
-  ProgressDisplay display(!o.quiet);
+int RunMissionAndWrite(const MissionRunOptions& o, const std::string& command) {
+  const MissionInputs in = PrepareMissionInputs(o, command);
+  Simulator sim(in.scene);
   if (!o.quiet)
-    fmt::print(stderr, "vsrrt {}: robot {}, scene '{}' ({}), planner {}, detector {} at ratio {}\n", command, robot.name,
-               scene.name, scene.source, params.planner.planner, params.servo.servo.features.detector,
-               params.servo.servo.matching.ratio);
-  const MissionResult result =
-      RunMission(sim, MissionRobot{description.srdf, robot.planning_group}, params, [&](const MissionProgress& p) { display(p); });
-  nlohmann::json run = MissionRunJson(result, params, o.scene.seed, scene_name);
-  run["robot"] = ToJson(robot);
+    fmt::print(stderr, "vsrrt {}: robot {}, scene '{}' ({}), planner {}, detector {} at ratio {}\n", command,
+               in.robot.name, in.scene.name, in.scene.source, in.params.planner.planner,
+               in.params.servo.servo.features.detector, in.params.servo.servo.matching.ratio);
+  const MissionResult result = RunMission(sim, MissionRobot{in.description.srdf, in.robot.planning_group}, in.params,
+                                          MakeProgressDisplay(!o.quiet));
+  return WriteMissionOutputs(result, in, o);
+}
+
+int WriteMissionOutputs(const MissionResult& result, const MissionInputs& in, const MissionRunOptions& o,
+                        const nlohmann::json& extra) {
+  const MissionParams& params = in.params;
+  const Scene& scene = in.scene;
+  nlohmann::json run = MissionRunJson(result, params, o.scene.seed, in.scene_name);
+  run["robot"] = ToJson(in.robot);
   run["scene_source"] = scene.source;
   run["target"] = scene.target;
+  for (const auto& [key, value] : extra.items()) run[key] = value;
 
   // Images in memory first, then the files; run.json last (it says the run is complete).
   std::map<std::string, ImageU8> images;

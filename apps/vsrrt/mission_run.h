@@ -4,8 +4,11 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "apps/vsrrt/scene_options.h"
+#include "vsrrt/pipeline/mission.h"
+#include "vsrrt/pipeline/robot_config.h"
 
 namespace vsrrt::app {
 
@@ -24,6 +27,29 @@ struct MissionRunOptions {
 
 /// Adds the mission options (--scene, --seed, --config, --planner, ...) to `sub`.
 void AddMissionRunOptions(CLI::App& sub, MissionRunOptions* options, bool out_required);
+
+/// Everything a mission run is given, checked before anything runs.
+struct MissionInputs {
+  RobotConfig robot;              ///< The robot config (--robot).
+  RobotDescription description;   ///< Its URDF and SRDF, checked against the config.
+  MissionParams params;           ///< The robot's parameters, --config over them, then the flags.
+  Scene scene;                    ///< --scene / --seed over the robot's base scene.
+  std::string scene_name;         ///< The scene file, or the scene's name.
+};
+
+/// Resolves the robot, the parameters (with the flags) and the scene of `options`; prints the SRDF's
+/// warnings on stderr. @throws vsrrt::Error on bad input, naming the file, field or value.
+MissionInputs PrepareMissionInputs(const MissionRunOptions& options, const std::string& command);
+
+/// The progress display on stderr (one line per stage, the servo's images in place); a no-op when
+/// `enabled` is false.
+MissionProgressCallback MakeProgressDisplay(bool enabled);
+
+/// Writes run.json (MissionRunJson plus robot, scene_source, target and the fields of `extra`),
+/// report.html and its images into options.scene.out, run.json last; prints the one-line summary
+/// (stdout). Returns the exit code: 0 success, 1 a stage failed.
+int WriteMissionOutputs(const MissionResult& result, const MissionInputs& inputs, const MissionRunOptions& options,
+                        const nlohmann::json& extra = nlohmann::json::object());
 
 /// Runs the mission and writes run.json, report.html and its images into options.scene.out; prints the
 /// progress (stderr) and the one-line summary (stdout). Returns the exit code: 0 success, 1 a stage failed.

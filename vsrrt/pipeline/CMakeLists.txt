@@ -24,7 +24,7 @@ target_link_libraries(vsrrt_pipeline PUBLIC vsrrt_perception)
 vsrrt_add_test(pipeline_perception_test SOURCES test/perception_simulation_test.cc LIBS vsrrt_pipeline)
 
 # The whole mission: calibration -> perception -> planning (OMPL) -> open-loop execution -> servo -> scoring.
-target_sources(vsrrt_pipeline PRIVATE mission.cc path_drawing.cc obstacle_depth.cc robot_config.cc)
+target_sources(vsrrt_pipeline PRIVATE mission.cc path_drawing.cc obstacle_depth.cc robot_config.cc simulated_robot.cc)
 target_link_libraries(vsrrt_pipeline PUBLIC vsrrt_planning)
 
 # Batch summary (vsrrt batch): run.json records -> success counts, failures by stage, percentiles, targets.

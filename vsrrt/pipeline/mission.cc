@@ -11,6 +11,7 @@
 #include "vsrrt/perception/segmentation_drawing.h"
 #include "vsrrt/pipeline/obstacle_depth.h"
 #include "vsrrt/pipeline/path_drawing.h"
+#include "vsrrt/pipeline/simulated_robot.h"
 #include "vsrrt/planning/collision_object.h"
 #include "vsrrt/planning/planning_scene.h"
 
@@ -63,6 +64,7 @@ class StageRunner {
     p.elapsed_s = SecondsSince(t0_);
     p.message = message;
     p.servo = servo;
+    p.result = result_;
     progress_(p);
   }
   double elapsed() const { return SecondsSince(t0_); }
@@ -207,43 +209,45 @@ std::vector<CollisionObject> ToCollisionObjects(const std::vector<Obstacle>& obs
   return out;
 }
 
-MissionResult RunMission(Simulator& sim, const MissionRobot& robot, const MissionParams& params,
+MissionResult RunMission(RobotInterface& robot, const MissionRobot& mission_robot, const MissionParams& params,
                          const MissionProgressCallback& progress) {
   params.Validate();
   const auto t0 = Clock::now();
-  const Scene& scene = sim.scene();
+  const ArmTask& task = robot.task();
   MissionResult result;
   StageRunner stages(&result, progress);
-  RobotDescription description = DescriptionOf(std::make_shared<const RobotModel>(sim.nominal_robot()));
-  description.srdf = robot.srdf;
-  description.srdf_path = robot.srdf.source.empty() ? "srdf" : robot.srdf.source;
+  RobotDescription description = DescriptionOf(std::make_shared<const RobotModel>(robot.nominal_robot()));
+  description.srdf = mission_robot.srdf;
+  description.srdf_path = mission_robot.srdf.source.empty() ? "srdf" : mission_robot.srdf.source;
   const std::shared_ptr<const RobotModel> model = description.model;
-  result.q_start = sim.JointPositions();
-  result.overview = sim.RenderOverview();
+  result.q_start = robot.JointPositions();
+  result.overview = robot.Overview();
   ServoSimulationResult servo;
   bool ok = true;
 
-  // Calibration: the reference image with the true robot at the goal; then back to the start.
+  // Calibration: the reference image at the goal (in simulation the true robot is placed there; a real
+  // robot's operator taught it); the arm is back at its start.
   ok = stages.Run(MissionStage::kCalibration, [&] {
-    result.goal = SolveGoalInBothModels(sim);
-    TakeReferenceAtGoal(sim, result.goal.q_true, params.servo, &servo);
-    sim.SetJointPositions(result.q_start);
-    sim.Step(10);
+    robot.TakeServoReference(params.servo, &servo, &result.goal);
+    const std::size_t keypoints = servo.reference.features.keypoints.size();
+    if (!std::isfinite(servo.reference_position_error_mm)) return fmt::format("reference received, {} keypoints", keypoints);
     return fmt::format("reference taken {:.2f} mm from the goal, {} keypoints", servo.reference_position_error_mm,
-                       servo.reference.features.keypoints.size());
+                       keypoints);
   });
 
   // Perception: the pedestal camera's view of the table with the arm at its start.
   if (ok)
     ok = stages.Run(MissionStage::kPerception, [&] {
       Segmenter segmenter(params.segmentation);
-      result.perception = SegmentInSimulation(sim, segmenter, params.scoring);
+      result.perception = SegmentPedestalFrame(robot.CapturePedestalFrame(), segmenter, *model, params.scoring);
       const PerceptionSimulationResult& p = *result.perception;
       result.segmentation_image =
           DrawSegmentation(p.cloud, p.segmentation, DrawingCamera{p.intrinsics, p.X_WC_reported});
       if (!p.segmentation.ok())
         Throw("{}: {}", to_string(p.segmentation.status), p.segmentation.message);
       result.obstacles = ToCollisionObjects(p.segmentation.obstacles);
+      if (!p.scored)
+        return fmt::format("{} obstacles (table + {} objects)", result.obstacles.size(), p.segmentation.objects.size());
       return fmt::format("{} obstacles (table + {} objects), {}/{} true objects matched, mean IoU {:.3f}",
                          result.obstacles.size(), p.segmentation.objects.size(), p.metrics.objects_matched,
                          p.metrics.objects_total, p.metrics.mean_iou);
@@ -255,10 +259,10 @@ MissionResult RunMission(Simulator& sim, const MissionRobot& robot, const Missio
     ok = stages.Run(MissionStage::kPlanning, [&] {
       planning_scene.SetObstacles(result.obstacles);
       PlanRequest request;
-      request.group = robot.planning_group;
-      request.tip_link = scene.robot.arm_chain_tip;
-      request.start = sim.JointPositions();
-      request.goal_pose = scene.goal_X_WC;
+      request.group = mission_robot.planning_group;
+      request.tip_link = task.camera_link;
+      request.start = robot.JointPositions();
+      request.goal_pose = task.goal_X_WC;
       result.plan = Plan(planning_scene, request, params.planner);
       const PlanResult& plan = *result.plan;
       const PerceptionSimulationResult& p = *result.perception;
@@ -267,7 +271,7 @@ MissionResult RunMission(Simulator& sim, const MissionRobot& robot, const Missio
             planning_scene.collision_model(), plan.path, params.timing,
             [&](const VectorX& q) { return planning_scene.IsCollisionFree(q); }, &result.trajectory_stops);
       result.path_image = DrawPlannedPath(p.image.rgb, p.intrinsics, p.X_WC_true, *model, request.tip_link,
-                                          request.start, scene.goal_X_WC, result.trajectory,
+                                          request.start, task.goal_X_WC, result.trajectory,
                                           params.timing.control_rate_hz);
       if (!plan.ok()) Throw("{}: {}", to_string(plan.status), plan.message);
       return fmt::format("{} in {:.1f} ms, {} waypoints, {:.3f} rad, {:.2f} s trajectory", plan.planner,
@@ -275,26 +279,32 @@ MissionResult RunMission(Simulator& sim, const MissionRobot& robot, const Missio
                          result.trajectory.duration());
     });
 
-  // Execution: the trajectory at the controller rate on the true robot, then rest and score.
+  // Execution: the trajectory streamed at the robot's command rate, then rest and score.
   if (ok)
     ok = stages.Run(MissionStage::kExecution, [&] {
-      sim.ResetCollisionMonitor();
-      const double t_start = sim.time();
-      const int steps_per_sample = std::max(1, int(std::lround(1.0 / (params.timing.control_rate_hz * sim.timestep()))));
-      const double dt = steps_per_sample * sim.timestep();
+      robot.ResetContacts();
+      const double t_start = robot.time();
+      const double dt = robot.CommandPeriod(params.timing.control_rate_hz);
       for (double t = 0;; t += dt) {
-        sim.CommandJointPositions(result.trajectory.Evaluate(t).q);
-        sim.Step(steps_per_sample);
-        result.max_tracking_error_rad = std::max(result.max_tracking_error_rad, sim.TrackingError());
+        robot.CommandJointPositions(result.trajectory.Evaluate(t).q);
+        robot.WaitCommandPeriod(dt);
+        result.max_tracking_error_rad = std::max(result.max_tracking_error_rad, robot.TrackingError());
         if (t >= result.trajectory.duration()) break;
       }
-      sim.SettleAt(sim.CommandedJointPositions(), params.execution_settle_time);
-      result.execution_time_s = sim.time() - t_start;
-      result.X_open_loop = sim.TrueEndEffectorPose();
-      result.open_loop_position_error_mm = 1e3 * PositionError(result.X_open_loop, scene.goal_X_WC);
-      result.open_loop_orientation_error_deg = kRadToDeg * OrientationError(result.X_open_loop, scene.goal_X_WC);
-      result.execution_contacts = sim.collision_monitor().num_contacts();
-      result.execution_contact_summary = sim.collision_monitor().Summary();
+      robot.SettleAt(robot.CommandedJointPositions(), params.execution_settle_time);
+      result.executed = true;
+      result.execution_time_s = robot.time() - t_start;
+      const std::optional<Pose> X_open_loop = robot.TrueCameraPose();
+      const std::optional<ContactTally> contacts = robot.Contacts();
+      result.ground_truth = X_open_loop && contacts;
+      if (!result.ground_truth)
+        return fmt::format("trajectory done after {:.2f} s (tracking error <= {:.1f} mrad); no ground truth",
+                           result.execution_time_s, 1e3 * result.max_tracking_error_rad);
+      result.X_open_loop = *X_open_loop;
+      result.open_loop_position_error_mm = 1e3 * PositionError(result.X_open_loop, task.goal_X_WC);
+      result.open_loop_orientation_error_deg = kRadToDeg * OrientationError(result.X_open_loop, task.goal_X_WC);
+      result.execution_contacts = contacts->records;
+      result.execution_contact_summary = contacts->summary;
       result.collisions = result.execution_contacts;
       return fmt::format("landed {:.1f} mm, {:.2f} deg off the goal after {:.2f} s (tracking error <= {:.1f} mrad), {}",
                          result.open_loop_position_error_mm, result.open_loop_orientation_error_deg,
@@ -315,27 +325,32 @@ MissionResult RunMission(Simulator& sim, const MissionRobot& robot, const Missio
       if (params.servo_depth_from_perception) {
         // What a real robot knows: where the camera was when it took the reference, and the boxes.
         servo.reference.depth =
-            DepthFromBoxes(servo.reference.intrinsics, scene.goal_X_WC, result.perception->segmentation.obstacles);
+            DepthFromBoxes(servo.reference.intrinsics, task.goal_X_WC, result.perception->segmentation.obstacles);
         servo_params.servo.depth_source = DepthSource::kReferenceDepth;
       }
-      ServoClosedLoop(sim, servo_params, &servo, params.guard_servo_steps ? guard : ServoStepGuard{},
+      ServoClosedLoop(robot, servo_params, &servo, params.guard_servo_steps ? guard : ServoStepGuard{},
                       [&](const ServoIterationRecord& r) { stages.Emit(MissionStage::kServo, false, true, "", &r); });
       result.collisions += servo.robot_contacts;
       result.final_position_error_mm = servo.final_position_error_mm;
       result.final_orientation_error_deg = servo.final_orientation_error_deg;
-      const std::string summary = fmt::format("{} after {} images: {:.2f} mm, {:.3f} deg from the goal",
-                                              servo.status_name(), servo.iterations, servo.final_position_error_mm,
-                                              servo.final_orientation_error_deg);
+      const std::string summary =
+          std::isfinite(servo.final_position_error_mm)
+              ? fmt::format("{} after {} images: {:.2f} mm, {:.3f} deg from the goal", servo.status_name(),
+                            servo.iterations, servo.final_position_error_mm, servo.final_orientation_error_deg)
+              : fmt::format("{} after {} images: image error {:.2f} px", servo.status_name(), servo.iterations,
+                            servo.history.empty() ? NAN : servo.history.back().mean_error_px);
       if (!servo.refused_step.empty()) Throw("step_refused after {} images: {}", servo.iterations, servo.refused_step);
+      if (!servo.camera_lost.empty()) Throw("camera_lost: {}", servo.camera_lost);
       if (!servo.converged()) Throw("{}", summary);
       return summary;
     });
     result.servo = std::move(servo);
   }
 
-  // Scoring: the goal reached within the tolerances, nothing touched.
+  // Scoring: the goal reached within the tolerances, nothing touched (when the truth is known).
   if (ok)
     stages.Run(MissionStage::kScoring, [&] {
+      if (!result.ground_truth) return std::string("no ground truth: the servo converged, the pose error is not known");
       if (result.final_position_error_mm > params.success_position_mm ||
           result.final_orientation_error_deg > params.success_orientation_deg)
         Throw("final error {:.2f} mm, {:.3f} deg exceeds {} mm, {} deg", result.final_position_error_mm,
@@ -350,9 +365,15 @@ MissionResult RunMission(Simulator& sim, const MissionRobot& robot, const Missio
     result.success = true;
     result.status = "success";
   }
-  result.overview_final = sim.RenderOverview();
+  result.overview_final = robot.Overview();
   result.wall_time_s = SecondsSince(t0);
   return result;
+}
+
+MissionResult RunMission(Simulator& sim, const MissionRobot& robot, const MissionParams& params,
+                         const MissionProgressCallback& progress) {
+  SimulatedRobot simulated(sim);
+  return RunMission(simulated, robot, params, progress);
 }
 
 nlohmann::json MissionRunJson(const MissionResult& r, const MissionParams& params, std::optional<std::uint64_t> seed,
@@ -372,7 +393,7 @@ nlohmann::json MissionRunJson(const MissionResult& r, const MissionParams& param
   j["planning_time_s"] = plan ? nlohmann::json(plan->planning_time_s) : nlohmann::json(nullptr);
   j["path_length_rad"] = plan && plan->ok() ? nlohmann::json(plan->path_length_rad) : nlohmann::json(nullptr);
   j["trajectory_duration_s"] = r.trajectory.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.trajectory.duration());
-  const bool executed = std::isfinite(r.open_loop_position_error_mm);
+  const bool executed = r.executed;
   j["execution_time_s"] = executed ? nlohmann::json(r.execution_time_s) : nlohmann::json(nullptr);
   j["open_loop_position_error_mm"] = OrNull(r.open_loop_position_error_mm);
   j["open_loop_orientation_error_deg"] = OrNull(r.open_loop_orientation_error_deg);
@@ -381,7 +402,7 @@ nlohmann::json MissionRunJson(const MissionResult& r, const MissionParams& param
   j["servo_time_s"] = servo ? nlohmann::json(servo->iterations * servo->control_period) : nlohmann::json(nullptr);
   j["final_position_error_mm"] = OrNull(r.final_position_error_mm);
   j["final_orientation_error_deg"] = OrNull(r.final_orientation_error_deg);
-  j["collisions"] = r.collisions;
+  j["collisions"] = r.ground_truth ? nlohmann::json(r.collisions) : nlohmann::json(nullptr);
   j["wall_time_s"] = r.wall_time_s;
   j["parameters"] = params.ToJson();
 
@@ -436,7 +457,8 @@ nlohmann::json MissionRunJson(const MissionResult& r, const MissionParams& param
   j["execution"] = executed ? nlohmann::json{{"max_tracking_error_rad", r.max_tracking_error_rad},
                                              {"contacts", r.execution_contacts},
                                              {"contact_summary", r.execution_contact_summary},
-                                             {"open_loop_camera_pose", ToJson(r.X_open_loop)}}
+                                             {"open_loop_camera_pose", r.ground_truth ? ToJson(r.X_open_loop)
+                                                                                      : nlohmann::json(nullptr)}}
                             : nlohmann::json(nullptr);
   if (servo) {
     nlohmann::json s = servo->ToJson();

@@ -26,6 +26,7 @@
 #include "vsrrt/common/image.h"
 #include "vsrrt/perception/segmentation_params.h"
 #include "vsrrt/pipeline/perception_simulation.h"
+#include "vsrrt/pipeline/robot_interface.h"
 #include "vsrrt/pipeline/servo_simulation.h"
 #include "vsrrt/planning/motion_planner.h"
 #include "vsrrt/planning/planning_scene.h"
@@ -97,6 +98,8 @@ struct StageRecord {
   std::string message;     ///< What it found, or why it failed.
 };
 
+struct MissionResult;
+
 /// A progress event: a stage starts or ends, or a servo image was processed.
 struct MissionProgress {
   MissionStage stage = MissionStage::kCalibration;
@@ -105,6 +108,9 @@ struct MissionProgress {
   double elapsed_s = 0;          ///< Wall-clock time since the mission started [s].
   std::string message;           ///< The stage's message when it ends.
   const ServoIterationRecord* servo = nullptr;  ///< Set for servo images.
+  /// The mission's result so far (e.g. the obstacles once perception ended, the trajectory once
+  /// planning did); valid during the callback only.
+  const MissionResult* result = nullptr;
 };
 
 /// Everything a mission did, with ground truth.
@@ -124,7 +130,11 @@ struct MissionResult {
   Trajectory trajectory;                     ///< The timed path (empty unless planning succeeded).
   std::vector<int> trajectory_stops;         ///< Waypoints where the trajectory had to stop (blends collided).
 
-  double execution_time_s = 0;               ///< Simulated time of execution: trajectory + settling [s].
+  bool executed = false;                     ///< The trajectory ran to its end and the arm settled.
+  /// The robot's ground truth was known (the simulator); false on a real robot: the open-loop and final
+  /// errors are NaN, the collisions unknown, and scoring checks nothing.
+  bool ground_truth = true;
+  double execution_time_s = 0;               ///< Robot time of execution: trajectory + settling [s].
   double max_tracking_error_rad = 0;         ///< Largest |q - q_cmd| while following the trajectory [rad].
   Pose X_open_loop = Pose::Identity();       ///< True wrist camera after the open loop.
   double open_loop_position_error_mm = NAN;  ///< X_open_loop vs the goal [mm].
@@ -155,9 +165,15 @@ struct MissionRobot {
   std::string planning_group;
 };
 
-/// Runs the mission on `sim` (its state is changed) from the robot's current joint positions.
-/// Stage failures are statuses in the result, never exceptions.
+/// Runs the mission on `robot` (the simulator in process, or a robot over ROS) from its current joint
+/// positions. Stage failures are statuses in the result, never exceptions (an Error the robot throws
+/// fails the stage it happened in). Without ground truth (a real robot) the scoring stage only records
+/// that the servo converged.
 /// @throws vsrrt::Error only on invalid parameters.
+MissionResult RunMission(RobotInterface& robot, const MissionRobot& mission_robot, const MissionParams& params,
+                         const MissionProgressCallback& progress = {});
+
+/// RunMission on the simulator (SimulatedRobot; `sim`'s state is changed).
 MissionResult RunMission(Simulator& sim, const MissionRobot& robot, const MissionParams& params,
                          const MissionProgressCallback& progress = {});
 

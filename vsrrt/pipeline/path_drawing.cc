@@ -8,6 +8,14 @@
 
 namespace vsrrt {
 
+std::vector<Vector3> PlannedTipPath(const RobotModel& model, const std::string& tip_link, const Trajectory& trajectory,
+                                    double rate_hz) {
+  std::vector<Vector3> path;
+  if (trajectory.empty()) return path;
+  for (const TrajectoryPoint& sample : trajectory.Sample(rate_hz)) path.push_back(model.LinkPose(sample.q, tip_link).translation());
+  return path;
+}
+
 ImageU8 DrawPlannedPath(ImageU8 view, const CameraIntrinsics& K, const Pose& X_WC, const RobotModel& model,
                         const std::string& tip_link, const VectorX& start, const Pose& goal_X_WT,
                         const Trajectory& trajectory, double rate_hz) {
@@ -22,13 +30,11 @@ ImageU8 DrawPlannedPath(ImageU8 view, const CameraIntrinsics& K, const Pose& X_W
     return cv::Point2d((*uv).x(), (*uv).y());
   };
   const auto to_px = [](const cv::Point2d& p) { return cv::Point(cvRound(p.x * 16), cvRound(p.y * 16)); };
-  if (!trajectory.empty()) {
-    std::optional<cv::Point2d> previous;
-    for (const TrajectoryPoint& sample : trajectory.Sample(rate_hz)) {
-      const auto p = project(model.LinkPose(sample.q, tip_link).translation());
-      if (p && previous) cv::line(image, to_px(*previous), to_px(*p), cv::Scalar(255, 220, 0), 2, cv::LINE_AA, 4);
-      previous = p;
-    }
+  std::optional<cv::Point2d> previous;
+  for (const Vector3& p_W : PlannedTipPath(model, tip_link, trajectory, rate_hz)) {
+    const auto p = project(p_W);
+    if (p && previous) cv::line(image, to_px(*previous), to_px(*p), cv::Scalar(255, 220, 0), 2, cv::LINE_AA, 4);
+    previous = p;
   }
   if (const auto p = project(model.LinkPose(start, tip_link).translation()))
     cv::circle(image, to_px(*p), 6 * 16, cv::Scalar(0, 200, 0), cv::FILLED, cv::LINE_AA, 4);

@@ -2,6 +2,7 @@
 // path.png: the planned end-effector path drawn over a camera's view of the scene.
 
 #include <string>
+#include <vector>
 
 #include "vsrrt/common/camera.h"
 #include "vsrrt/common/geometry.h"
@@ -10,6 +11,11 @@
 #include "vsrrt/robot/robot_model.h"
 
 namespace vsrrt {
+
+/// The positions p_W [m] of `tip_link` (nominal FK of `model`) along `trajectory` sampled at `rate_hz`
+/// (empty for an empty trajectory). @throws vsrrt::Error as RobotModel::LinkPose.
+std::vector<Vector3> PlannedTipPath(const RobotModel& model, const std::string& tip_link, const Trajectory& trajectory,
+                                    double rate_hz);
 
 /// `view` (RGB, taken by a camera with intrinsics K at X_WC) with the path of `tip_link` (nominal FK of
 /// `model`) along `trajectory` sampled at `rate_hz` drawn as a yellow polyline, the start (green disc, at

@@ -114,46 +114,79 @@ std::optional<VectorX> ArmOverTablePositions(const Simulator& sim) {
 
 nlohmann::json PerceptionSimulationResult::MetricsJson() const {
   nlohmann::json m = metrics.ToJson();
-  m["obstacles_on_robot"] = obstacles_on_robot;
-  m["arm_points_reached"] = arm_points_reached;
+  if (!scored)
+    for (auto& [key, value] : m.items()) value = nullptr;
+  m["obstacles_on_robot"] = scored ? nlohmann::json(obstacles_on_robot) : nlohmann::json(nullptr);
+  m["arm_points_reached"] = scored ? nlohmann::json(arm_points_reached) : nlohmann::json(nullptr);
   m["objects_detected"] = segmentation.objects.size();
   m["time_ms"]["render"] = render_ms;
   m["camera_pose_reported"] = ToJson(X_WC_reported);
-  m["camera_pose_true"] = ToJson(X_WC_true);
+  m["camera_pose_true"] = scored ? ToJson(X_WC_true) : nlohmann::json(nullptr);
   m["scoring"] = options.ToJson();
   return m;
 }
 
-PerceptionSimulationResult SegmentInSimulation(Simulator& sim, Segmenter& segmenter,
-                                               const PerceptionSimulationOptions& options) {
+PedestalFrame CapturePedestalFrame(Simulator& sim) {
+  PedestalFrame f;
+  const auto t0 = Clock::now();
+  RgbdImage image = sim.RenderRgbd(SimCamera::kDepth);
+  f.capture_ms = MsSince(t0);
+  f.rgb = std::move(image.rgb);
+  f.depth = std::move(image.depth);
+  f.intrinsics = sim.Intrinsics(SimCamera::kDepth);
+  f.X_WC_reported = sim.ReportedCameraPose(SimCamera::kDepth);
+  f.q = sim.JointPositions();
+  f.truth = PedestalTruth{sim.TrueCameraPose(SimCamera::kDepth), SimulationTruthScene(sim)};
+  return f;
+}
+
+PerceptionSimulationResult SegmentPedestalFrame(PedestalFrame frame, Segmenter& segmenter, const RobotModel& model,
+                                                const PerceptionSimulationOptions& options) {
   options.Validate();
   PerceptionSimulationResult r;
   r.options = options;
-  // Render the pedestal camera.
-  const auto t0 = Clock::now();
-  r.image = sim.RenderRgbd(SimCamera::kDepth);
-  r.render_ms = MsSince(t0);
-  r.intrinsics = sim.Intrinsics(SimCamera::kDepth);
-  r.X_WC_reported = sim.ReportedCameraPose(SimCamera::kDepth);
-  r.X_WC_true = sim.TrueCameraPose(SimCamera::kDepth);
-  r.q = sim.JointPositions();
+  r.image.rgb = std::move(frame.rgb);
+  r.image.depth = std::move(frame.depth);
+  r.render_ms = frame.capture_ms;
+  r.intrinsics = frame.intrinsics;
+  r.X_WC_reported = frame.X_WC_reported;
+  r.X_WC_true = frame.truth ? frame.truth->X_WC : frame.X_WC_reported;
+  r.q = std::move(frame.q);
 
   // Segment with what the robot knows: the reported pose, the nominal model, the encoders.
-  r.segmentation = segmenter.SegmentDepth(r.image.depth, r.intrinsics, r.X_WC_reported, &sim.nominal_robot(), &r.q);
-  r.cloud = segmenter.cloud();
-  if (r.cloud.size() != r.image.depth.data.size()) {
+  const bool from_depth = !r.image.depth.empty();
+  const std::size_t pixels = from_depth ? r.image.depth.data.size() : frame.cloud_C.size();
+  if (from_depth) {
+    r.segmentation = segmenter.SegmentDepth(r.image.depth, r.intrinsics, r.X_WC_reported, &model, &r.q);
+    r.cloud = segmenter.cloud();
+  } else if (IsValidPose(r.X_WC_reported)) {
+    r.cloud = TransformCloud(frame.cloud_C, r.X_WC_reported);
+    r.segmentation = segmenter.Segment(r.cloud, model, r.q);
+  } else {
+    r.segmentation = segmenter.SegmentDepth(ImageF(r.intrinsics.width, r.intrinsics.height, 1), r.intrinsics,
+                                            r.X_WC_reported, &model, &r.q);
+  }
+  if (r.cloud.size() != pixels) {
     // SegmentDepth keeps no cloud for an invalid pose: an all-NaN cloud of the right size.
     r.cloud = PointCloud{};
-    r.cloud.width = r.image.depth.width;
-    r.cloud.height = r.image.depth.height;
-    r.cloud.points.assign(r.image.depth.data.size(), Eigen::Vector3f::Constant(std::nanf("")));
+    r.cloud.width = from_depth ? r.image.depth.width : frame.cloud_C.width;
+    r.cloud.height = from_depth ? r.image.depth.height : frame.cloud_C.height;
+    r.cloud.points.assign(pixels, Eigen::Vector3f::Constant(std::nanf("")));
   }
-  AttachRgb(r.image.rgb, &r.cloud);
+  if (from_depth || frame.cloud_C.rgb.empty())
+    AttachRgb(r.image.rgb, &r.cloud);
+  else
+    r.cloud.rgb = frame.cloud_C.rgb;
+  if (!frame.truth) {
+    r.scored = false;
+    return r;
+  }
 
   // Ground truth of the same pixels, back-projected with the TRUE pose (a calibration error moves the
   // reported cloud, not the things seen); the boxes are scored against where the points really are.
-  r.truth_scene = SimulationTruthScene(sim);
-  r.cloud_true = PointCloudFromDepth(r.image.depth, r.intrinsics, r.X_WC_true);
+  r.truth_scene = std::move(frame.truth->scene);
+  r.cloud_true = from_depth ? PointCloudFromDepth(r.image.depth, r.intrinsics, r.X_WC_true)
+                            : TransformCloud(frame.cloud_C, r.X_WC_true);
   r.truth = GroundTruthForCloud(r.truth_scene, r.cloud_true, options.truth_margin);
   r.metrics = ScoreSegmentation(r.cloud_true, r.segmentation, r.truth, options.score);
   for (std::size_t i = 0; i < r.cloud.size(); ++i) {
@@ -163,6 +196,12 @@ PerceptionSimulationResult SegmentInSimulation(Simulator& sim, Segmenter& segmen
   }
   r.obstacles_on_robot = CountObstaclesOnRobot(r.segmentation.obstacles, r.truth_scene, options.robot_sample_spacing);
   return r;
+}
+
+PerceptionSimulationResult SegmentInSimulation(Simulator& sim, Segmenter& segmenter,
+                                               const PerceptionSimulationOptions& options) {
+  options.Validate();
+  return SegmentPedestalFrame(CapturePedestalFrame(sim), segmenter, sim.nominal_robot(), options);
 }
 
 }  // namespace vsrrt

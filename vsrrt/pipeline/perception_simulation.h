@@ -17,6 +17,7 @@
 #include "vsrrt/perception/segmentation_metrics.h"
 #include "vsrrt/perception/segmenter.h"
 #include "vsrrt/perception/synthetic_scene.h"
+#include "vsrrt/pipeline/robot_interface.h"
 #include "vsrrt/sim/simulator.h"
 
 namespace vsrrt {
@@ -52,10 +53,10 @@ std::optional<VectorX> ArmOverTablePositions(const Simulator& sim);
 
 /// One perception run in simulation.
 struct PerceptionSimulationResult {
-  RgbdImage image;                       ///< The pedestal camera's render.
+  RgbdImage image;                       ///< The pedestal camera's render (rgb only, or empty, from a cloud).
   CameraIntrinsics intrinsics;
   Pose X_WC_reported = Pose::Identity(); ///< Handed to perception (with the calibration error).
-  Pose X_WC_true = Pose::Identity();     ///< MuJoCo's optical frame.
+  Pose X_WC_true = Pose::Identity();     ///< MuJoCo's optical frame (X_WC_reported when the truth is unknown).
   VectorX q;                             ///< Encoder joint positions used by the self-filter [rad].
   PointCloud cloud;                      ///< The world-frame cloud perception built (reported pose), with rgb.
   PointCloud cloud_true;                 ///< The same pixels back-projected with the true pose (scored).
@@ -69,11 +70,25 @@ struct PerceptionSimulationResult {
   int arm_points_reached = 0;
   double render_ms = 0;                  ///< Wall-clock time of the render [ms] (reports only).
   PerceptionSimulationOptions options;   ///< How it was scored.
+  bool scored = true;                    ///< The frame came with its ground truth (else no metrics).
 
   /// metrics.ToJson() plus obstacles_on_robot, arm_points_reached, objects_detected, the render time
-  /// (time_ms.render), the camera poses and the scoring options.
+  /// (time_ms.render), the camera poses and the scoring options; without ground truth only
+  /// objects_detected, the render time and the reported camera pose (the rest null).
   nlohmann::json MetricsJson() const;
 };
+
+/// The pedestal camera's view in `sim` now: the render (metric depth, the scene's noise model), the
+/// intrinsics, the reported and true poses, the encoder q and the truth scene (SimulationTruthScene).
+PedestalFrame CapturePedestalFrame(Simulator& sim);
+
+/// Segments a pedestal frame with what the robot knows (the reported pose, the nominal `model` at the
+/// frame's encoder q: the self-filter) and, when the frame has its truth, scores it (see the file
+/// comment). A frame's depth image goes through Segmenter::SegmentDepth, its cloud (camera frame)
+/// through TransformCloud and Segmenter::Segment: the same points either way.
+/// @throws vsrrt::Error on invalid options, or as Segmenter::SegmentDepth and ScoreSegmentation.
+PerceptionSimulationResult SegmentPedestalFrame(PedestalFrame frame, Segmenter& segmenter, const RobotModel& model,
+                                                const PerceptionSimulationOptions& options = {});
 
 /// Renders `sim`'s pedestal camera, segments the view with `segmenter` (nominal model, encoder q,
 /// reported camera pose) and scores it against the simulator's truth (see the file comment).

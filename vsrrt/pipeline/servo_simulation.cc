@@ -8,6 +8,7 @@
 #include "vsrrt/common/error.h"
 #include "vsrrt/common/file_io.h"
 #include "vsrrt/pipeline/robot_pixels.h"
+#include "vsrrt/pipeline/simulated_robot.h"
 #include "vsrrt/robot/inverse_kinematics.h"
 #include "vsrrt/robot/kinematic_chain.h"
 #include "vsrrt/servo/masked_feature_extractor.h"
@@ -134,6 +135,7 @@ nlohmann::json ServoSimulationResult::ToJson() const {
   return {{"status", status_name()},
           {"controller_status", to_string(status)},
           {"refused_step", refused_step},
+          {"camera_lost", camera_lost},
           {"converged", converged()},
           {"iterations", iterations},
           {"control_period_s", control_period},
@@ -177,7 +179,9 @@ std::optional<VectorX> SolveGoal(const RobotModel& robot, const std::string& bas
 }
 
 std::string ServoSimulationResult::status_name() const {
-  return refused_step.empty() ? to_string(status) : "step_refused";
+  if (!refused_step.empty()) return "step_refused";
+  if (!camera_lost.empty()) return "camera_lost";
+  return to_string(status);
 }
 
 GoalSolutions SolveGoalInBothModels(const Simulator& sim) {
@@ -214,47 +218,61 @@ void TakeReferenceAtGoal(Simulator& sim, const VectorX& q_true_goal, const Servo
   result->reference_position_error_mm = 1e3 * PositionError(result->X_reference, scene.goal_X_WC);
 }
 
-void ServoClosedLoop(Simulator& sim, const ServoSimulationParams& params, ServoSimulationResult* result_ptr,
+void ServoClosedLoop(RobotInterface& robot, const ServoSimulationParams& params, ServoSimulationResult* result_ptr,
                      const ServoStepGuard& guard, const ServoProgress& progress) {
   params.Validate();
   ServoSimulationResult& result = *result_ptr;
   if (result.reference.image.empty()) Throw("servo: the closed loop needs a reference (TakeReferenceAtGoal)");
-  const Scene& scene = sim.scene();
-  const KinematicChain nominal(sim.nominal_robot(), scene.robot.arm_chain_base, scene.robot.arm_chain_tip);
-  result.X_goal = scene.goal_X_WC;
+  const ArmTask& task = robot.task();
+  const KinematicChain nominal(robot.nominal_robot(), task.base_link, task.camera_link);
+  // Errors of a true camera pose against the goal; NaN when the truth is unknown.
+  const auto position_mm = [&](const std::optional<Pose>& X) {
+    return X ? 1e3 * PositionError(*X, task.goal_X_WC) : NAN;
+  };
+  const auto orientation_deg = [&](const std::optional<Pose>& X) {
+    return X ? kRadToDeg * OrientationError(*X, task.goal_X_WC) : NAN;
+  };
+  result.X_goal = task.goal_X_WC;
   result.arm_joints = nominal.joint_names();
-  result.X_start = sim.TrueEndEffectorPose();
-  result.q_start = nominal.FromModelPositions(sim.JointPositions());
-  result.initial_position_error_mm = 1e3 * PositionError(result.X_start, scene.goal_X_WC);
-  result.initial_orientation_error_deg = kRadToDeg * OrientationError(result.X_start, scene.goal_X_WC);
+  const std::optional<Pose> X_start = robot.TrueCameraPose();
+  result.X_start = X_start.value_or(Pose::Identity());
+  result.q_start = nominal.FromModelPositions(robot.JointPositions());
+  result.initial_position_error_mm = position_mm(X_start);
+  result.initial_orientation_error_deg = orientation_deg(X_start);
 
-  // The controller runs at a whole number of physics steps per image.
+  // The controller runs at the period of the robot's images (whole physics steps in simulation).
   ServoParams servo = params.servo;
-  result.physics_steps_per_period = std::max(1, int(std::lround(servo.control_period / sim.timestep())));
-  servo.control_period = result.physics_steps_per_period * sim.timestep();
+  const WristStream stream = robot.StartWristImages(servo.control_period);
+  result.physics_steps_per_period = stream.physics_steps;
+  servo.control_period = stream.period;
   result.control_period = servo.control_period;
   IbvsController controller(result.reference, nominal, servo);
-  controller.Reset(nominal.FromModelPositions(sim.CommandedJointPositions()));
+  controller.Reset(nominal.FromModelPositions(robot.CommandedJointPositions()));
 
-  // Closed loop.
-  sim.ResetCollisionMonitor();
-  const double t0 = sim.time();
+  // Closed loop: one command per image.
+  robot.ResetContacts();
+  const double t0 = robot.time();
   FrameKeeper keeper(params.max_frames_kept);
   result.within_joint_limits = true;
   result.refused_step.clear();
+  result.camera_lost.clear();
   result.history.clear();
   result.min_joint_limit_distance = LimitDistance(nominal, result.q_start);
   for (;;) {
-    const ImageU8 image = sim.RenderRgb(SimCamera::kWrist);
-    const VectorX q = nominal.FromModelPositions(sim.JointPositions());
-    const Pose X = sim.TrueEndEffectorPose();
+    const std::optional<WristImage> frame = robot.NextWristImage();
+    if (!frame) {
+      result.camera_lost = fmt::format("no wrist image within the camera's timeout after {} images",
+                                       controller.iterations());
+      break;
+    }
+    const VectorX q = nominal.FromModelPositions(frame->q);
     const auto clock = std::chrono::steady_clock::now();
-    const ServoStep step = controller.Step(image, q);
+    const ServoStep step = controller.Step(frame->image, q);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - clock).count();
 
     ServoIterationRecord r;
     r.iteration = step.iteration;
-    r.time = sim.time() - t0;
+    r.time = frame->time - t0;
     r.status = step.status;
     r.live_keypoints = step.live_keypoints;
     r.matches = step.matches;
@@ -262,42 +280,49 @@ void ServoClosedLoop(Simulator& sim, const ServoSimulationParams& params, ServoS
     r.mean_error_px = step.mean_error_px;
     r.normalized_error = step.normalized_error;
     r.max_error_px = step.max_error_px;
-    r.position_error_mm = 1e3 * PositionError(X, scene.goal_X_WC);
-    r.orientation_error_deg = kRadToDeg * OrientationError(X, scene.goal_X_WC);
+    r.position_error_mm = position_mm(frame->X_true);
+    r.orientation_error_deg = orientation_deg(frame->X_true);
     r.camera_twist = step.camera_twist;
     r.velocity_scale = step.motion.velocity_scale;
     r.joint_limited = step.motion.joint_limited;
     r.controller_ms = ms;
     result.history.push_back(r);
     if (progress) progress(r);
-    keeper.Offer(step.iteration, image, step);
+    keeper.Offer(step.iteration, frame->image, step);
     result.min_joint_limit_distance = std::min(result.min_joint_limit_distance, LimitDistance(nominal, q));
     if (!nominal.WithinLimits(q, kLimitTolerance) || !nominal.WithinLimits(step.q_command)) result.within_joint_limits = false;
     if (step.finished) break;
 
     // The step is checked before it is taken; a refused one ends the run with the arm holding still.
-    const VectorX q_from = sim.CommandedJointPositions();
+    const VectorX q_from = robot.CommandedJointPositions();
     const VectorX q_to = WithArm(nominal, q_from, step.q_command);
     if (guard) {
       result.refused_step = guard(q_from, q_to);
       if (!result.refused_step.empty()) break;
     }
-    sim.CommandJointPositions(q_to);
-    sim.Step(result.physics_steps_per_period);
+    robot.CommandJointPositions(q_to);
   }
   result.status = controller.status();
   result.iterations = controller.iterations();
   result.frames = keeper.Take();
 
   // Score at rest.
-  if (params.final_settle_time > 0) sim.SettleAt(sim.CommandedJointPositions(), params.final_settle_time);
-  result.X_final = sim.TrueEndEffectorPose();
-  result.q_final = nominal.FromModelPositions(sim.JointPositions());
+  if (params.final_settle_time > 0) robot.SettleAt(robot.CommandedJointPositions(), params.final_settle_time);
+  const std::optional<Pose> X_final = robot.TrueCameraPose();
+  result.X_final = X_final.value_or(Pose::Identity());
+  result.q_final = nominal.FromModelPositions(robot.JointPositions());
   if (!nominal.WithinLimits(result.q_final, kLimitTolerance)) result.within_joint_limits = false;
-  result.final_position_error_mm = 1e3 * PositionError(result.X_final, scene.goal_X_WC);
-  result.final_orientation_error_deg = kRadToDeg * OrientationError(result.X_final, scene.goal_X_WC);
-  result.robot_contacts = sim.collision_monitor().num_contacts();
-  result.contact_summary = sim.collision_monitor().Summary();
+  result.final_position_error_mm = position_mm(X_final);
+  result.final_orientation_error_deg = orientation_deg(X_final);
+  const std::optional<ContactTally> contacts = robot.Contacts();
+  result.robot_contacts = contacts ? contacts->records : 0;
+  result.contact_summary = contacts ? contacts->summary : "";
+}
+
+void ServoClosedLoop(Simulator& sim, const ServoSimulationParams& params, ServoSimulationResult* result,
+                     const ServoStepGuard& guard, const ServoProgress& progress) {
+  SimulatedRobot robot(sim);
+  ServoClosedLoop(robot, params, result, guard, progress);
 }
 
 ServoSimulationResult RunServoInSimulation(Simulator& sim, const ServoSimulationParams& params) {

@@ -19,6 +19,7 @@
 #include "vsrrt/common/image.h"
 #include "vsrrt/servo/ibvs_controller.h"
 #include "vsrrt/servo/servo_params.h"
+#include "vsrrt/pipeline/robot_interface.h"
 #include "vsrrt/servo/servo_reference.h"
 #include "vsrrt/sim/simulator.h"
 
@@ -96,11 +97,16 @@ struct ServoSimulationResult {
   /// Why a commanded step was refused by the step guard (see ServoClosedLoop); empty when none was.
   /// The run stops there, the arm holding its last accepted command.
   std::string refused_step;
+  /// Why the wrist camera was lost (no fresh image in time, see RobotInterface::NextWristImage); empty
+  /// when it was not. The run stops there, the arm holding its last command.
+  std::string camera_lost;
   std::vector<ServoIterationRecord> history;  ///< One per image.
   std::vector<ServoFrame> frames;             ///< Kept live images, by iteration (first and last included).
   ServoReference reference;                   ///< The reference (image, mask, depth, features).
-  bool converged() const { return status == ServoStatus::kConverged && refused_step.empty(); }  ///< Converged, nothing refused.
-  /// to_string(status), or "step_refused" when the step guard refused a step.
+  /// Converged, nothing refused, the camera never lost.
+  bool converged() const { return status == ServoStatus::kConverged && refused_step.empty() && camera_lost.empty(); }
+  /// to_string(status), "step_refused" when the step guard refused a step, "camera_lost" when the
+  /// camera stopped.
   std::string status_name() const;
   /// {status, iterations, the errors, per-iteration arrays error_px / normalized_error / matches / inliers /
   /// position_error_mm / orientation_error_deg, joints, contacts, ...} (no images).
@@ -137,10 +143,16 @@ using ServoStepGuard = std::function<std::string(const VectorX& q_from, const Ve
 using ServoProgress = std::function<void(const ServoIterationRecord&)>;
 
 /// The closed loop from wherever the arm is now (result->reference must be set, see TakeReferenceAtGoal):
-/// scores the start (X_start, q_start, initial errors), resets the collision monitor, then renders ->
-/// IbvsController -> command -> physics until the controller stops or `guard` (when set) refuses a step
-/// (result->refused_step; the arm holds), then rests final_settle_time and scores the end.
+/// scores the start (X_start, q_start, initial errors; NaN without ground truth), resets the contact
+/// count, then wrist image -> IbvsController -> command, one command per image, until the controller
+/// stops, `guard` (when set) refuses a step (result->refused_step) or the camera is lost
+/// (result->camera_lost; in both the arm holds), then rests final_settle_time and scores the end.
 /// @throws vsrrt::Error on invalid parameters or a result without a reference.
+void ServoClosedLoop(RobotInterface& robot, const ServoSimulationParams& params, ServoSimulationResult* result,
+                     const ServoStepGuard& guard = {}, const ServoProgress& progress = {});
+
+/// ServoClosedLoop on the simulator (SimulatedRobot): images rendered, the physics stepped by one
+/// control period (whole physics steps) after each command.
 void ServoClosedLoop(Simulator& sim, const ServoSimulationParams& params, ServoSimulationResult* result,
                      const ServoStepGuard& guard = {}, const ServoProgress& progress = {});
 

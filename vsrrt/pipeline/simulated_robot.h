@@ -1,0 +1,55 @@
+#pragma once
+// The MuJoCo simulation as the mission's robot (RobotInterface): commands go to the simulator's joint
+// servos, waiting is stepping the physics, the cameras are rendered, and the ground truth is the
+// simulator's own (the TRUE robot's camera pose, the collision monitor). The calibration takes the
+// servo's reference with the TRUE robot placed at the goal, then puts it back.
+
+#include "vsrrt/pipeline/robot_interface.h"
+#include "vsrrt/sim/simulator.h"
+
+namespace vsrrt {
+
+/// A Simulator behind the RobotInterface. `sim` must outlive it; its state is changed.
+class SimulatedRobot : public RobotInterface {
+ public:
+  /// The task from sim.scene(): robot.arm_chain_base .. arm_chain_tip, goal_X_WC.
+  explicit SimulatedRobot(Simulator& sim);
+
+  Simulator& sim() { return sim_; }  ///< The simulator it drives.
+
+  const RobotModel& nominal_robot() const override;
+  const ArmTask& task() const override;
+  double time() override;
+  VectorX JointPositions() override;
+  VectorX CommandedJointPositions() override;
+  void CommandJointPositions(const VectorX& q) override;
+  double TrackingError() override;
+  /// 1 / rate_hz rounded to whole physics steps (at least one).
+  double CommandPeriod(double rate_hz) override;
+  /// Steps the physics by the period of the last CommandPeriod call.
+  void WaitCommandPeriod(double period) override;
+  bool SettleAt(const VectorX& q, double max_time, double* elapsed = nullptr) override;
+  PedestalFrame CapturePedestalFrame() override;
+  /// `period` rounded to whole physics steps (at least one).
+  WristStream StartWristImages(double period) override;
+  /// Renders the wrist camera, after stepping the physics by one image period (not for the first).
+  std::optional<WristImage> NextWristImage() override;
+  CameraIntrinsics WristIntrinsics() override;
+  ImageU8 Overview() override;
+  /// SolveGoalInBothModels, TakeReferenceAtGoal with the TRUE robot, then back to the joints it had
+  /// (teleported, 10 physics steps).
+  void TakeServoReference(const ServoSimulationParams& params, ServoSimulationResult* servo,
+                          GoalSolutions* goal) override;
+  std::optional<Pose> TrueCameraPose() override;
+  void ResetContacts() override;
+  std::optional<ContactTally> Contacts() override;
+
+ private:
+  Simulator& sim_;
+  ArmTask task_;
+  int command_steps_ = 1;  // physics steps per command period
+  int image_steps_ = 1;    // physics steps per wrist image
+  bool image_taken_ = false;
+};
+
+}  // namespace vsrrt
