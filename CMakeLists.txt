@@ -63,3 +63,9 @@ if(TARGET vsrrt_sim)
   add_subdirectory(apps/vsrrt)
 endif()
 add_subdirectory(bench)
+
+# The ROS 1 layer (ros/, docs/ROS.md): built when Debian's ROS 1 packages are found; -DVSRRT_ROS=OFF skips it.
+option(VSRRT_ROS "Build the ROS 1 layer (ros/) when its packages are installed" ON)
+if(VSRRT_ROS AND TARGET vsrrt)
+  add_subdirectory(ros)
+endif()

@@ -1,0 +1,80 @@
+#include "ros/perception_node.h"
+
+#include <mutex>
+
+#include <ros/ros.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "ros/ros_conversions.h"
+#include "vsrrt/common/error.h"
+#include "vsrrt/pipeline/perception_simulation.h"
+
+namespace vsrrt::ros1 {
+
+PerceptionNodeOptions PerceptionNodeOptions::FromParams(const ros::NodeHandle& p) {
+  PerceptionNodeOptions o;
+  p.param("cloud_topic", o.cloud, o.cloud);
+  p.param("joint_states_topic", o.joint_states, o.joint_states);
+  p.param("world_frame", o.world_frame, o.world_frame);
+  p.param("obstacles_topic", o.obstacles, o.obstacles);
+  return o;
+}
+
+void RunPerceptionNode(std::shared_ptr<const RobotModel> model, const SegmentationParams& params,
+                       const PerceptionNodeOptions& options) {
+  Segmenter segmenter(params);
+  const std::vector<std::string> names = model->movable_joint_names();
+  ros::NodeHandle node;
+  tf2_ros::Buffer tf;
+  tf2_ros::TransformListener listener(tf);
+  ros::Publisher obstacles_pub = node.advertise<visualization_msgs::MarkerArray>(options.obstacles, 10);
+  std::mutex mutex;
+  std::optional<VectorX> q;  // the latest joint state (the arm is at rest while the camera looks)
+  const auto on_joints = [&](const sensor_msgs::JointStateConstPtr& msg) {
+    try {
+      const VectorX latest = JointPositionsFromState(*msg, names, options.joint_states);
+      std::lock_guard<std::mutex> lock(mutex);
+      q = latest;
+    } catch (const Error& e) {
+      ROS_WARN_THROTTLE(5, "%s", e.what());
+    }
+  };
+  const auto on_cloud = [&](const sensor_msgs::PointCloud2ConstPtr& msg) {
+    std::optional<VectorX> joints;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      joints = q;
+    }
+    if (!joints) {
+      ROS_WARN("%s: cloud skipped, no joint state on %s yet", options.cloud.c_str(), options.joint_states.c_str());
+      return;
+    }
+    try {
+      const Pose X_WC = FromTransformMsg(
+          tf.lookupTransform(options.world_frame, msg->header.frame_id, ros::Time(0), ros::Duration(1.0)).transform, "tf");
+      PedestalFrame frame = ToPedestalFrame(*msg, CameraIntrinsics{}, X_WC, *joints, options.cloud);
+      const PerceptionSimulationResult r = SegmentPedestalFrame(std::move(frame), segmenter, *model);
+      if (!r.segmentation.ok()) {
+        ROS_WARN("%s: %s: %s", options.cloud.c_str(), to_string(r.segmentation.status).c_str(),
+                 r.segmentation.message.c_str());
+        return;
+      }
+      std_msgs::Header header;
+      header.stamp = msg->header.stamp;
+      header.frame_id = options.world_frame;
+      obstacles_pub.publish(ObstacleMarkers(r.segmentation.obstacles, header));
+    } catch (const std::exception& e) {
+      ROS_WARN("%s: cloud skipped: %s", options.cloud.c_str(), e.what());
+    }
+  };
+  const auto hints = ros::TransportHints().tcpNoDelay();
+  ros::Subscriber joints_sub = node.subscribe<sensor_msgs::JointState>(
+      options.joint_states, 10, boost::function<void(const sensor_msgs::JointStateConstPtr&)>(on_joints),
+      ros::VoidConstPtr(), hints);
+  ros::Subscriber cloud_sub = node.subscribe<sensor_msgs::PointCloud2>(
+      options.cloud, 2, boost::function<void(const sensor_msgs::PointCloud2ConstPtr&)>(on_cloud), ros::VoidConstPtr(), hints);
+  ros::spin();
+}
+
+}  // namespace vsrrt::ros1
