@@ -1,9 +1,12 @@
 #include "ros/node_init.h"
 
 #include <chrono>
+#include <mutex>
 #include <thread>
 
+#include <fmt/format.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Log.h>
 
 #include "vsrrt/common/error.h"
 
@@ -26,6 +29,21 @@ void InitRosNode(const std::vector<std::string>& ros_args, const std::string& de
       Throw("no ROS master at {} within {} s (start roscore, or set ROS_MASTER_URI)", ros::master::getURI(), master_timeout);
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
+}
+
+void LogToRos(LogLevel level, const std::string& message) {
+  static std::mutex mutex;
+  std::lock_guard<std::mutex> lock(mutex);
+  static ros::Publisher rosout = ros::NodeHandle().advertise<rosgraph_msgs::Log>("/rosout", 100);
+  rosgraph_msgs::Log msg;
+  msg.header.stamp = ros::Time::now();
+  msg.level = level == LogLevel::kError ? rosgraph_msgs::Log::ERROR : rosgraph_msgs::Log::WARN;
+  msg.name = ros::this_node::getName();
+  msg.msg = message;
+  ros::this_node::getAdvertisedTopics(msg.topics);
+  rosout.publish(msg);
+  fmt::print(stderr, "[{}] [{:.6f}]: {}\n", level == LogLevel::kError ? "ERROR" : " WARN", msg.header.stamp.toSec(),
+             message);
 }
 
 }  // namespace vsrrt::ros1

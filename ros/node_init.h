@@ -14,4 +14,13 @@ namespace vsrrt::ros1 {
 /// when it does not answer in time.
 void InitRosNode(const std::vector<std::string>& ros_args, const std::string& default_name, double master_timeout);
 
+/// Severity of a LogToRos message (rosgraph_msgs/Log's levels).
+enum class LogLevel { kWarn, kError };
+
+/// A ROS log message of this node: on stderr and on /rosout (rosgraph_msgs/Log, which roscore's rosout
+/// aggregates on /rosout_agg). Used instead of ROS_WARN / ROS_ERROR, which print nothing inside the
+/// vsrrt program on Debian 12 (rosconsole's log4cxx backend drops them there; a bare roscpp program
+/// prints them). Call after InitRosNode.
+void LogToRos(LogLevel level, const std::string& message);
+
 }  // namespace vsrrt::ros1

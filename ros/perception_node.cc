@@ -2,10 +2,12 @@
 
 #include <mutex>
 
+#include <fmt/format.h>
 #include <ros/ros.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include "ros/node_init.h"
 #include "ros/ros_conversions.h"
 #include "vsrrt/common/error.h"
 #include "vsrrt/pipeline/perception_simulation.h"
@@ -37,7 +39,7 @@ void RunPerceptionNode(std::shared_ptr<const RobotModel> model, const Segmentati
       std::lock_guard<std::mutex> lock(mutex);
       q = latest;
     } catch (const Error& e) {
-      ROS_WARN_THROTTLE(5, "%s", e.what());
+      LogToRos(LogLevel::kWarn, e.what());
     }
   };
   const auto on_cloud = [&](const sensor_msgs::PointCloud2ConstPtr& msg) {
@@ -47,7 +49,7 @@ void RunPerceptionNode(std::shared_ptr<const RobotModel> model, const Segmentati
       joints = q;
     }
     if (!joints) {
-      ROS_WARN("%s: cloud skipped, no joint state on %s yet", options.cloud.c_str(), options.joint_states.c_str());
+      LogToRos(LogLevel::kWarn, fmt::format("{}: cloud skipped, no joint state on {} yet", options.cloud, options.joint_states));
       return;
     }
     try {
@@ -56,8 +58,8 @@ void RunPerceptionNode(std::shared_ptr<const RobotModel> model, const Segmentati
       PedestalFrame frame = ToPedestalFrame(*msg, CameraIntrinsics{}, X_WC, *joints, options.cloud);
       const PerceptionSimulationResult r = SegmentPedestalFrame(std::move(frame), segmenter, *model);
       if (!r.segmentation.ok()) {
-        ROS_WARN("%s: %s: %s", options.cloud.c_str(), to_string(r.segmentation.status).c_str(),
-                 r.segmentation.message.c_str());
+        LogToRos(LogLevel::kWarn,
+                 fmt::format("{}: {}: {}", options.cloud, to_string(r.segmentation.status), r.segmentation.message));
         return;
       }
       std_msgs::Header header;
@@ -65,7 +67,7 @@ void RunPerceptionNode(std::shared_ptr<const RobotModel> model, const Segmentati
       header.frame_id = options.world_frame;
       obstacles_pub.publish(ObstacleMarkers(r.segmentation.obstacles, header));
     } catch (const std::exception& e) {
-      ROS_WARN("%s: cloud skipped: %s", options.cloud.c_str(), e.what());
+      LogToRos(LogLevel::kWarn, fmt::format("{}: cloud skipped: {}", options.cloud, e.what()));
     }
   };
   const auto hints = ros::TransportHints().tcpNoDelay();

@@ -13,6 +13,9 @@ namespace vsrrt::ros1 {
 void ServeSimulator(const Scene& scene, const ServoSimulationParams& reference_params, const NodeStart& start,
                     bool quiet) {
   InitRosNode(start.ros_args, "vsrrt_sim", start.master_timeout);
+  // First, before the scene loads: a node that starts now (the mission) reads it at its start and
+  // follows /clock.
+  if (!ros::param::has("/use_sim_time")) ros::param::set("/use_sim_time", true);
   const SimServerOptions options = SimServerOptions::FromParams(ros::NodeHandle("~"));
   Simulator sim(scene);
   SimServer server(sim, reference_params, options);

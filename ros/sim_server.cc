@@ -15,6 +15,7 @@
 #include <vsrrt_msgs/ServoReference.h>
 
 #include "ros/joint_command_check.h"
+#include "ros/node_init.h"
 #include "ros/ros_conversions.h"
 #include "vsrrt/common/error.h"
 #include "vsrrt/perception/point_cloud.h"
@@ -145,7 +146,7 @@ struct SimServer::Impl {
     }
     if (!reason.empty()) {
       ++rejected;
-      ROS_ERROR("%s: JointCommand rejected, not applied: %s", l.topic.c_str(), reason.c_str());
+      LogToRos(LogLevel::kError, fmt::format("{}: JointCommand rejected, not applied: {}", l.topic, reason));
       return;
     }
     ++applied;
@@ -263,7 +264,6 @@ SimServer::SimServer(Simulator& sim, const ServoSimulationParams& reference_para
   options.Validate();
   Impl& s = *impl_;
   s.hand_frame = sim.scene().robot.arm_chain_tip;
-  if (!ros::param::has("/use_sim_time")) ros::param::set("/use_sim_time", true);
   s.Advertise();
   s.MakeLimbs();
   s.PublishReference(reference_params);

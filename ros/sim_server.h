@@ -55,7 +55,7 @@ struct SimServerOptions {
 class SimServer {
  public:
   /// Takes the reference (TakeServoReference of SimulatedRobot), advertises everything and publishes the
-  /// latched topics; sets /use_sim_time to true when it is not set.
+  /// latched topics (ServeSimulator sets /use_sim_time first).
   /// @throws vsrrt::Error when the goal is out of reach or the options are invalid.
   SimServer(Simulator& sim, const ServoSimulationParams& reference_params, const SimServerOptions& options);
   ~SimServer();

@@ -520,28 +520,34 @@ PedestalFrame TopicRobot::CapturePedestalFrame() {
   const auto t0 = WallClock::now();
   std::unique_lock<std::mutex> lock(s.mutex);
   const ros::Time since = s.last_command_stamp;
-  if (!s.cloud || s.cloud->header.stamp < since) {
+  // The truth scene of a cloud comes right after it; the first cloud after subscribing may come without
+  // one (the scene's subscription was not connected yet): then the next cloud is taken.
+  const auto scene_of = [&](const sensor_msgs::PointCloud2ConstPtr& cloud) -> visualization_msgs::MarkerArrayConstPtr {
+    for (const auto& m : s.scenes)
+      if (!m->markers.empty() && m->markers.front().header.stamp == cloud->header.stamp) return m;
+    return nullptr;
+  };
+  const auto ready = [&] {
+    return s.cloud && s.cloud->header.stamp >= since && (!o.ground_truth || scene_of(s.cloud) != nullptr);
+  };
+  if (!ready()) {
     lock.unlock();
     s.SubscribeCloud();
     lock.lock();
-    if (!s.WaitFor(lock, o.topic_timeout, [&] { return s.cloud && s.cloud->header.stamp >= since; }))
-      Throw("no cloud on {} stamped after {:.3f} s within {} s", o.cloud, since.toSec(), o.topic_timeout);
+    if (!s.WaitFor(lock, o.topic_timeout, ready)) {
+      if (!s.cloud || s.cloud->header.stamp < since)
+        Throw("no cloud on {} stamped after {:.3f} s within {} s", o.cloud, since.toSec(), o.topic_timeout);
+      Throw("no truth scene on {} for the clouds within {} s", s.Truth("pedestal_scene"), o.topic_timeout);
+    }
   }
   const sensor_msgs::PointCloud2ConstPtr cloud = s.cloud;
   const sensor_msgs::CameraInfoConstPtr info = s.cloud_info;
   VectorX q = s.JointsAt(cloud->header.stamp);
   std::optional<PedestalTruth> truth;
   if (o.ground_truth) {
-    const auto scene_of_cloud = [&]() -> visualization_msgs::MarkerArrayConstPtr {
-      for (const auto& m : s.scenes)
-        if (!m->markers.empty() && m->markers.front().header.stamp == cloud->header.stamp) return m;
-      return nullptr;
-    };
-    if (!s.WaitFor(lock, 2.0, [&] { return scene_of_cloud() != nullptr; }))
-      Throw("no truth scene on {} for the cloud stamped {:.3f} s", s.Truth("pedestal_scene"), cloud->header.stamp.toSec());
     if (!s.depth_pose_truth) Throw("no truth on {}", s.Truth("depth_camera_pose"));
     truth = PedestalTruth{FromPoseMsg(s.depth_pose_truth->pose, s.Truth("depth_camera_pose")),
-                          TruthSceneFromMarkers(*scene_of_cloud())};
+                          TruthSceneFromMarkers(*scene_of(cloud))};
   }
   lock.unlock();
   s.UnsubscribeCloud();
