@@ -6,6 +6,7 @@
 #include <vsrrt_msgs/MissionStatus.h>
 
 #include "ros/ros_conversions.h"
+#include "ros/ros_params.h"
 #include "vsrrt/common/error.h"
 #include "vsrrt/pipeline/path_drawing.h"
 
@@ -79,8 +80,8 @@ class MissionPublisher {
 MissionNodeOptions MissionNodeOptions::FromParams(const ros::NodeHandle& private_node) {
   MissionNodeOptions o;
   o.robot = TopicRobotOptions::FromParams(private_node);
-  private_node.param("status_topic", o.status_topic, o.status_topic);
-  private_node.param("markers_topic", o.markers_topic, o.markers_topic);
+  ReadParam(private_node, "status_topic", &o.status_topic);
+  ReadParam(private_node, "markers_topic", &o.markers_topic);
   return o;
 }
 

@@ -9,6 +9,7 @@
 
 #include "ros/node_init.h"
 #include "ros/ros_conversions.h"
+#include "ros/ros_params.h"
 #include "vsrrt/common/error.h"
 #include "vsrrt/pipeline/perception_simulation.h"
 
@@ -16,10 +17,10 @@ namespace vsrrt::ros1 {
 
 PerceptionNodeOptions PerceptionNodeOptions::FromParams(const ros::NodeHandle& p) {
   PerceptionNodeOptions o;
-  p.param("cloud_topic", o.cloud, o.cloud);
-  p.param("joint_states_topic", o.joint_states, o.joint_states);
-  p.param("world_frame", o.world_frame, o.world_frame);
-  p.param("obstacles_topic", o.obstacles, o.obstacles);
+  ReadParam(p, "cloud_topic", &o.cloud);
+  ReadParam(p, "joint_states_topic", &o.joint_states);
+  ReadParam(p, "world_frame", &o.world_frame);
+  ReadParam(p, "obstacles_topic", &o.obstacles);
   return o;
 }
 

@@ -2,6 +2,7 @@
 #include <memory>
 
 #include "apps/vsrrt/command.h"
+#include "apps/vsrrt/mission_run.h"
 #include "apps/vsrrt/scene_options.h"
 #include "ros/ros_nodes.h"
 #include "vsrrt/pipeline/mission.h"
@@ -18,8 +19,7 @@ struct RosPerceptionOptions {
 
 int RunRosPerception(const RosPerceptionOptions& o, const std::vector<std::string>& ros_args) {
   const RobotConfig robot = ResolveRobotConfig(o.scene);
-  const MissionParams params = o.config.empty() ? MissionParams::FromYaml(robot.mission, robot.file + ": mission")
-                                                : MissionParams::FromFile(o.config, robot.mission);
+  const MissionParams params = RobotMissionParams(robot, o.config);
   const auto model = std::make_shared<const RobotModel>(LoadRobotModel(RobotBaseScene(robot).robot.Source()));
   ros1::RunPerceptionNodeMain(model, params.segmentation, {ros_args, o.master_timeout});
   return kExitOk;

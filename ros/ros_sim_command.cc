@@ -2,6 +2,7 @@
 #include <memory>
 
 #include "apps/vsrrt/command.h"
+#include "apps/vsrrt/mission_run.h"
 #include "apps/vsrrt/scene_options.h"
 #include "ros/ros_nodes.h"
 #include "vsrrt/pipeline/mission.h"
@@ -19,8 +20,7 @@ struct RosSimOptions {
 int RunRosSim(const RosSimOptions& o, const std::vector<std::string>& ros_args) {
   // Everything checked before ROS starts.
   const RobotConfig robot = ResolveRobotConfig(o.scene);
-  const MissionParams params = o.config.empty() ? MissionParams::FromYaml(robot.mission, robot.file + ": mission")
-                                                : MissionParams::FromFile(o.config, robot.mission);
+  const MissionParams params = RobotMissionParams(robot, o.config);
   ros1::ServeSimulator(ResolveScene(o.scene, robot), params.servo, {ros_args, o.master_timeout}, o.quiet);
   return kExitOk;
 }

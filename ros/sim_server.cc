@@ -17,6 +17,7 @@
 #include "ros/joint_command_check.h"
 #include "ros/node_init.h"
 #include "ros/ros_conversions.h"
+#include "ros/ros_params.h"
 #include "vsrrt/common/error.h"
 #include "vsrrt/perception/point_cloud.h"
 #include "vsrrt/pipeline/perception_simulation.h"
@@ -26,14 +27,6 @@ namespace vsrrt::ros1 {
 namespace {
 
 using WallClock = std::chrono::steady_clock;
-
-template <typename T>
-void ReadParam(const ros::NodeHandle& node, const std::string& name, T* value) {
-  if (!node.hasParam(name)) return;
-  T v;
-  if (!node.getParam(name, v)) Throw("parameter {} has the wrong type", node.resolveName(name));
-  *value = v;
-}
 
 // A periodic event in simulated time: due once per period, never more often.
 class Schedule {
@@ -89,14 +82,11 @@ SimServerOptions SimServerOptions::FromParams(const ros::NodeHandle& p) {
 }
 
 void SimServerOptions::Validate() const {
-  const auto positive = [](double v, const char* name) {
-    if (!std::isfinite(v) || v <= 0) Throw("~{} = {} must be > 0", name, v);
-  };
-  positive(joint_state_rate, "joint_state_rate");
-  positive(hand_camera_rate, "hand_camera_rate");
-  positive(pedestal_rate, "pedestal_rate");
-  positive(overview_rate, "overview_rate");
-  positive(real_time_factor, "real_time_factor");
+  RequirePositive(joint_state_rate, "joint_state_rate");
+  RequirePositive(hand_camera_rate, "hand_camera_rate");
+  RequirePositive(pedestal_rate, "pedestal_rate");
+  RequirePositive(overview_rate, "overview_rate");
+  RequirePositive(real_time_factor, "real_time_factor");
   if (world_frame.empty() || pedestal_frame.empty()) Throw("~world_frame and ~pedestal_frame must not be empty");
 }
 

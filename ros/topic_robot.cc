@@ -19,6 +19,7 @@
 #include <vsrrt_msgs/ServoReference.h>
 
 #include "ros/ros_conversions.h"
+#include "ros/ros_params.h"
 #include "vsrrt/common/error.h"
 #include "vsrrt/pipeline/servo_simulation.h"
 #include "vsrrt/robot/kinematic_chain.h"
@@ -29,15 +30,6 @@ namespace {
 
 using WallClock = std::chrono::steady_clock;
 double WallSince(WallClock::time_point t0) { return std::chrono::duration<double>(WallClock::now() - t0).count(); }
-
-// A private parameter over its default; a parameter of the wrong type is an error, not ignored.
-template <typename T>
-void ReadParam(const ros::NodeHandle& node, const std::string& name, T* value) {
-  if (!node.hasParam(name)) return;
-  T v;
-  if (!node.getParam(name, v)) Throw("parameter {} has the wrong type", node.resolveName(name));
-  *value = v;
-}
 
 
 }  // namespace
@@ -67,15 +59,12 @@ TopicRobotOptions TopicRobotOptions::FromParams(const ros::NodeHandle& p) {
 }
 
 void TopicRobotOptions::Validate() const {
-  const auto positive = [](double v, const char* name) {
-    if (!std::isfinite(v) || v <= 0) Throw("~{} = {} must be > 0", name, v);
-  };
-  positive(command_rate_hz, "command_rate");
-  positive(max_image_age, "max_image_age");
-  positive(camera_timeout, "camera_timeout");
-  positive(topic_timeout, "topic_timeout");
-  positive(settle_position_tolerance, "settle_position_tolerance");
-  positive(settle_velocity_tolerance, "settle_velocity_tolerance");
+  RequirePositive(command_rate_hz, "command_rate");
+  RequirePositive(max_image_age, "max_image_age");
+  RequirePositive(camera_timeout, "camera_timeout");
+  RequirePositive(topic_timeout, "topic_timeout");
+  RequirePositive(settle_position_tolerance, "settle_position_tolerance");
+  RequirePositive(settle_velocity_tolerance, "settle_velocity_tolerance");
   for (const auto& [name, topic] : {std::pair{"joint_states_topic", &joint_states}, {"joint_command_topic", &joint_command},
                                     {"hand_camera_image_topic", &hand_camera_image}, {"cloud_topic", &cloud},
                                     {"world_frame", &world_frame}})

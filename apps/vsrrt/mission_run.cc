@@ -72,6 +72,11 @@ MissionProgressCallback MakeProgressDisplay(bool enabled) {
   return [display](const MissionProgress& p) { (*display)(p); };
 }
 
+MissionParams RobotMissionParams(const RobotConfig& robot, const std::string& config) {
+  return config.empty() ? MissionParams::FromYaml(robot.mission, robot.file + ": mission")
+                        : MissionParams::FromFile(config, robot.mission);
+}
+
 MissionInputs PrepareMissionInputs(const MissionRunOptions& o, const std::string& command) {
   // The robot (its config, checked against its URDF and SRDF), then the parameters: the robot's, the
   // config file over them, then the flags; all checked before anything runs.
@@ -82,8 +87,7 @@ MissionInputs PrepareMissionInputs(const MissionRunOptions& o, const std::string
   for (const std::string& w : in.description.srdf.warnings)
     fmt::print(stderr, "vsrrt {}: {}: {}\n", command, in.description.srdf_path, w);
   MissionParams& params = in.params;
-  params = o.config.empty() ? MissionParams::FromYaml(robot.mission, robot.file + ": mission")
-                            : MissionParams::FromFile(o.config, robot.mission);
+  params = RobotMissionParams(robot, o.config);
   if (!o.planner.empty()) params.planner.planner = o.planner;
   if (o.planning_time != 0) params.planner.time_limit_s = o.planning_time;
   if (!o.detector.empty()) params.servo.servo.features.detector = o.detector;

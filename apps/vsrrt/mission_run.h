@@ -38,6 +38,10 @@ struct MissionInputs {
   std::string scene_name;         ///< The scene file, or the scene's name.
 };
 
+/// The robot's mission parameters (its config's `mission` sections), with `config` (a YAML file or a
+/// run.json; empty: none) over them. @throws vsrrt::Error naming the file and field.
+MissionParams RobotMissionParams(const RobotConfig& robot, const std::string& config);
+
 /// Resolves the robot, the parameters (with the flags) and the scene of `options`; prints the SRDF's
 /// warnings on stderr. @throws vsrrt::Error on bad input, naming the file, field or value.
 MissionInputs PrepareMissionInputs(const MissionRunOptions& options, const std::string& command);
