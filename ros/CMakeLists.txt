@@ -75,7 +75,7 @@ add_custom_target(vsrrt_ros_messages DEPENDS ${msg_headers})
 # The ROS package the launch files name (`$(find vsrrt_ros)`): package.xml, launch/, rviz/, the vsrrt
 # program and the project's models and configs.
 file(MAKE_DIRECTORY ${VSRRT_ROS_PACKAGES}/vsrrt_ros)
-foreach(item package.xml)
+foreach(item package.xml launch rviz)
   file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${item} ${VSRRT_ROS_PACKAGES}/vsrrt_ros/${item} SYMBOLIC)
 endforeach()
 foreach(item models configs scenes)
@@ -109,3 +109,38 @@ target_link_libraries(vsrrt_ros
 # The subcommands join the vsrrt program (each registers itself, see apps/vsrrt/command.h).
 target_sources(vsrrt PRIVATE ros_sim_command.cc ros_mission_command.cc ros_perception_command.cc)
 target_link_libraries(vsrrt PRIVATE vsrrt_ros)
+
+# Tests: each starts its own roscore on a free loopback port and stops it by its pid (ros_harness.h).
+add_library(vsrrt_ros_harness test/ros_harness.cc)
+target_link_libraries(vsrrt_ros_harness PUBLIC vsrrt_ros vsrrt_common)
+target_compile_definitions(vsrrt_ros_harness PUBLIC
+  VSRRT_PROGRAM="$<TARGET_FILE:vsrrt>" VSRRT_ROSCORE="${VSRRT_ROSCORE}" VSRRT_ROSBAG="${VSRRT_ROSBAG}"
+  VSRRT_ROS_PACKAGES="${VSRRT_ROS_PACKAGES}" VSRRT_ROS_PYTHON="${VSRRT_ROS_PYTHON}"
+  VSRRT_SHARED_DATA_DIR="${VSRRT_SHARED_DATA_DIR}" VSRRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(vsrrt_ros_harness vsrrt)
+
+# Conversions, the command check, the messages' MD5 (no roscore needed).
+vsrrt_add_test(ros_unit_test
+  SOURCES test/ros_conversions_test.cc test/joint_command_check_test.cc test/message_md5_test.cc
+  LIBS vsrrt_ros_harness)
+# Against a real roscore: the mission on seeds 0-4, the rosbag replay, the faults.
+vsrrt_add_test(ros_system_test
+  SOURCES test/ros_mission_test.cc test/ros_bag_test.cc test/ros_fault_test.cc
+  LIBS vsrrt_ros_harness ${VSRRT_ROSBAG_LIB} ${VSRRT_ROSBAG_STORAGE_LIB})
+
+# Debian 12's rosbag/bag.h includes pluginlib, packaged in ROS 2's layout (and without a .pc): its headers
+# and theirs are one folder deeper.
+foreach(dir pluginlib class_loader rcutils rcpputils ament_index_cpp)
+  target_include_directories(ros_system_test SYSTEM PRIVATE /usr/include/${dir})
+endforeach()
+# They include ROS message headers: C++17 as the layer.
+set_target_properties(vsrrt_ros_harness ros_unit_test ros_system_test PROPERTIES CXX_STANDARD 17)
+
+# The launch files parse and their nodes resolve (roslaunch --args, no master needed).
+foreach(launch sim_mission mission)
+  add_test(NAME ros_launch.${launch}
+    COMMAND roslaunch --args vsrrt_mission vsrrt_ros ${launch}.launch out:=${CMAKE_CURRENT_BINARY_DIR}/launch_check)
+  set_tests_properties(ros_launch.${launch} PROPERTIES
+    ENVIRONMENT "ROS_PACKAGE_PATH=${VSRRT_ROS_PACKAGES}:/usr/share;ROS_HOME=${CMAKE_CURRENT_BINARY_DIR}/ros_home"
+    PASS_REGULAR_EXPRESSION "vsrrt ros-mission")
+endforeach()

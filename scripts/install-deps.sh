@@ -16,6 +16,12 @@ packages=(
   libmujoco-dev libqhull-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libgles-dev libosmesa6-dev
   # perception, planning, servo
   libpcl-dev libompl-dev libvisp-dev libopencv-dev libopencv-contrib-dev
+  # the ROS 1 layer (ros/, docs/ROS.md; CMake skips it when these are missing or with -DVSRRT_ROS=OFF):
+  # roscore, roscpp, rosbag, tf2, cv_bridge, the message types, gencpp and the robot_state_publisher node
+  ros-core-dev libroscpp-dev librostest-dev librosbag-dev python3-rosbag libtf2-ros-dev libtf2-msgs-dev
+  libcv-bridge-dev libpcl-conversions-dev libsensor-msgs-dev libgeometry-msgs-dev libtrajectory-msgs-dev
+  libvisualization-msgs-dev libros-rosgraph-msgs-dev ros-message-generation python3-genmsg python3-gencpp
+  librobot-state-publisher-dev ros-robot-state-publisher python3-roslaunch
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # helper scripts (scripts/*.sh read the JSON outputs)
