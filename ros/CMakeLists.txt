@@ -10,7 +10,9 @@ find_library(VSRRT_CV_BRIDGE_LIB cv_bridge)
 find_library(VSRRT_ROSBAG_LIB rosbag)
 find_library(VSRRT_ROSBAG_STORAGE_LIB rosbag_storage)
 find_program(VSRRT_ROSCORE roscore)
-find_program(VSRRT_ROSBAG rosbag)
+# rosbag's C++ recorder and player (the rosbag python wrapper fails to forward Ctrl-C on Debian 12).
+find_program(VSRRT_ROSBAG_RECORD record PATHS /usr/lib/rosbag NO_DEFAULT_PATH)
+find_program(VSRRT_ROSBAG_PLAY play PATHS /usr/lib/rosbag NO_DEFAULT_PATH)
 set(VSRRT_GENCPP_SCRIPT /usr/lib/gencpp/gen_cpp.py)
 set(VSRRT_GENCPP_TEMPLATES /usr/share/gencpp)
 # The interpreter with genmsg and gencpp (Debian's python3, not a virtualenv's).
@@ -24,7 +26,7 @@ foreach(python /usr/bin/python3 ${Python3_EXECUTABLE})
   endif()
 endforeach()
 set(missing "")
-foreach(need VSRRT_ROSCPP_FOUND VSRRT_CV_BRIDGE_LIB VSRRT_ROSBAG_LIB VSRRT_ROSBAG_STORAGE_LIB VSRRT_ROSCORE VSRRT_ROSBAG
+foreach(need VSRRT_ROSCPP_FOUND VSRRT_CV_BRIDGE_LIB VSRRT_ROSBAG_LIB VSRRT_ROSBAG_STORAGE_LIB VSRRT_ROSCORE VSRRT_ROSBAG_RECORD VSRRT_ROSBAG_PLAY
              VSRRT_ROS_PYTHON)
   if(NOT ${need})
     list(APPEND missing ${need})
@@ -114,7 +116,7 @@ target_link_libraries(vsrrt PRIVATE vsrrt_ros)
 add_library(vsrrt_ros_harness test/ros_harness.cc)
 target_link_libraries(vsrrt_ros_harness PUBLIC vsrrt_ros vsrrt_common)
 target_compile_definitions(vsrrt_ros_harness PUBLIC
-  VSRRT_PROGRAM="$<TARGET_FILE:vsrrt>" VSRRT_ROSCORE="${VSRRT_ROSCORE}" VSRRT_ROSBAG="${VSRRT_ROSBAG}"
+  VSRRT_PROGRAM="$<TARGET_FILE:vsrrt>" VSRRT_ROSCORE="${VSRRT_ROSCORE}" VSRRT_ROSBAG_RECORD="${VSRRT_ROSBAG_RECORD}" VSRRT_ROSBAG_PLAY="${VSRRT_ROSBAG_PLAY}"
   VSRRT_ROS_PACKAGES="${VSRRT_ROS_PACKAGES}" VSRRT_ROS_PYTHON="${VSRRT_ROS_PYTHON}"
   VSRRT_SHARED_DATA_DIR="${VSRRT_SHARED_DATA_DIR}" VSRRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(vsrrt_ros_harness vsrrt)
@@ -144,3 +146,8 @@ foreach(launch sim_mission mission)
     ENVIRONMENT "ROS_PACKAGE_PATH=${VSRRT_ROS_PACKAGES}:/usr/share;ROS_HOME=${CMAKE_CURRENT_BINARY_DIR}/ros_home"
     PASS_REGULAR_EXPRESSION "vsrrt ros-mission")
 endforeach()
+
+# The ROS layer's figures (docs/BENCHMARKS.md, "ROS"): latency, servo rate, wall-time ratio, CPU per node.
+add_executable(ros_bench bench/ros_bench.cc)
+target_link_libraries(ros_bench PRIVATE vsrrt_ros_harness)
+set_target_properties(ros_bench PROPERTIES CXX_STANDARD 17)

@@ -1,4 +1,4 @@
-// A rosbag recorded from vsrrt ros-sim (cloud, images, joint states, tf) replays, on another master,
+// A rosbag recorded from vsrrt ros-sim (cloud, images, joint states, tf) replays, with the simulator gone,
 // into vsrrt ros-perception, and every cloud gives the same obstacles as in-process perception on the
 // same frame (the bag's cloud, its tf pose and joints through the library, no ROS in between).
 #include <atomic>
@@ -65,20 +65,17 @@ TEST(RosBag, RecordedFromTheSimulatorReplaysIntoTheSameObstaclesAsInProcessPerce
   InitTestNode(master, "bag_test");
   ros::NodeHandle node;
   {
-    // Record a few frames of the simulator (seed 3) with rosbag record, stopped by Ctrl-C as a user does.
+    // Record a few frames of the simulator (seed 3) with rosbag's recorder, stopped by Ctrl-C as a user does.
     const auto sim = StartSimulator(master, {"--seed", "3", "--quiet"}, dir + "/ros_sim.log");
-    ChildProcess record({VSRRT_ROSBAG, "record", "-O", bag, kCloud, "/robot/joint_states", "/tf_static",
+    ChildProcess record({VSRRT_ROSBAG_RECORD, "-O", bag, kCloud, "/robot/joint_states", "/tf_static",
                          "/cameras/left_hand_camera/image", "/cameras/left_hand_camera/camera_info"},
                         master.env(), dir + "/record.log");
     std::atomic<int> clouds{0};
     ros::Subscriber counter = node.subscribe<sensor_msgs::PointCloud2>(
         kCloud, 1, [&](const sensor_msgs::PointCloud2ConstPtr&) { ++clouds; });
     ASSERT_TRUE(WaitFor([&] { return clouds >= 10; }, 120)) << sim->Log();
-    // Debian's rosbag wrapper forwards the SIGINT to its recorder and then exits on a TypeError of its
-    // own; the recorder closes the bag (renames sim.bag.active to sim.bag) a moment later.
-    record.Stop();
-    ASSERT_TRUE(WaitFor([&] { return std::filesystem::exists(bag) && !std::filesystem::exists(bag + ".active"); }, 60))
-        << record.Log();
+    EXPECT_EQ(record.Stop(), 0) << record.Log();
+    ASSERT_TRUE(std::filesystem::exists(bag)) << record.Log();
   }
   const auto expected = ObstaclesOfBag(bag);
   ASSERT_GE(expected.size(), 2u) << "the bag holds too few clouds, or no tf or joint state";
@@ -94,13 +91,13 @@ TEST(RosBag, RecordedFromTheSimulatorReplaysIntoTheSameObstaclesAsInProcessPerce
       });
   ChildProcess perception(Vsrrt({"ros-perception"}), master.env(), dir + "/ros_perception.log");
   ASSERT_TRUE(WaitFor([&] { return HasSubscriber(kCloud, "/vsrrt_perception"); }, 60)) << perception.Log();
-  ChildProcess play({VSRRT_ROSBAG, "play", "-d", "1", bag}, master.env(), dir + "/play.log");
+  ChildProcess play({VSRRT_ROSBAG_PLAY, "-d", "1", bag}, master.env(), dir + "/play.log");
   ASSERT_TRUE(play.Wait(120)) << play.Log();
   const auto count = [&] {
     std::lock_guard<std::mutex> lock(mutex);
     return received.size();
   };
-  WaitFor([&] { return count() >= expected.size(); }, 30);
+  WaitFor([&] { return count() >= expected.size(); }, 5);  // a cloud played before the link was up is not seen
   ASSERT_GE(count(), 1u) << perception.Log();
 
   std::lock_guard<std::mutex> lock(mutex);
