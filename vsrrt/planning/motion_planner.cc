@@ -610,7 +610,6 @@ PlanResult Plan(const PlanningScene& scene, const PlanRequest& request, const Pl
   result.joints = group.joints;
   result.tip_link = request.tip_link.empty() ? group.tip_link : request.tip_link;
   const int tip = model.LinkIndex(result.tip_link);
-  const int d = static_cast<int>(group.joints.size());
 
   // ---- Malformed input throws; planning outcomes are statuses ----
   if (request.start.size() != model.num_movable())
