@@ -31,6 +31,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <string>
@@ -215,19 +216,28 @@ void BM_StateCheckOursLeftArm(benchmark::State& state) {
 }
 BENCHMARK(BM_StateCheckOursLeftArm);
 
+// FCL specialized like ours: the left arm alone moves (right arm at neutral, posed once).
+std::unique_ptr<FclCollisionChecker> FclChecker(FclGeometry geometry, bool left_arm) {
+  if (!left_arm) return std::make_unique<FclCollisionChecker>(BenchScene(), geometry);
+  const auto left = MakePlanningGroup(*Baxter(), BaxterDescription().srdf, "left_arm").joints;
+  return std::make_unique<FclCollisionChecker>(BenchScene(), geometry, left, Neutral());
+}
+
 void FclStateCheck(benchmark::State& state, FclGeometry geometry, bool left_arm) {
   const auto qs = left_arm ? LeftArmConfigurations(4096) : RandomConfigurations(4096);
-  FclCollisionChecker checker(BenchScene(), geometry);
+  const auto checker = FclChecker(geometry, left_arm);
   std::size_t i = 0, free = 0;
-  for (auto _ : state) free += checker.IsFree(qs[i++ % qs.size()]);
+  for (auto _ : state) free += checker->IsFree(qs[i++ % qs.size()]);
   state.counters["free_fraction"] = static_cast<double>(free) / state.iterations();
 }
 void BM_StateCheckFclPrimitivesWholeRobot(benchmark::State& s) { FclStateCheck(s, FclGeometry::kLinkPrimitives, false); }
 void BM_StateCheckFclPrimitivesLeftArm(benchmark::State& s) { FclStateCheck(s, FclGeometry::kLinkPrimitives, true); }
 void BM_StateCheckFclSpheresWholeRobot(benchmark::State& s) { FclStateCheck(s, FclGeometry::kSpheres, false); }
+void BM_StateCheckFclSpheresLeftArm(benchmark::State& s) { FclStateCheck(s, FclGeometry::kSpheres, true); }
 BENCHMARK(BM_StateCheckFclPrimitivesWholeRobot);
 BENCHMARK(BM_StateCheckFclPrimitivesLeftArm);
 BENCHMARK(BM_StateCheckFclSpheresWholeRobot);
+BENCHMARK(BM_StateCheckFclSpheresLeftArm);
 
 // ---- The reach driver ----
 struct Run {

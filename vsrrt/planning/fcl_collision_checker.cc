@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 #include <mutex>
+#include <numeric>
 
 #include <fcl/geometry/bvh/BVH_model.h>
 
@@ -187,6 +188,7 @@ struct FclCollisionChecker::Impl {
 
   std::shared_ptr<const RobotCollisionModel> model;
   FclGeometry geometry;
+  std::vector<int> active;  // joints that vary (every movable joint for the whole robot)
   std::vector<CollisionObject> obstacles;
   std::vector<Info> infos;  // indexed by user data
   // Robot objects for the broadphase (radius/size grown by the largest offset in kSpheres mode).
@@ -196,7 +198,13 @@ struct FclCollisionChecker::Impl {
   std::vector<std::map<double, std::unique_ptr<Object>>> exact_spheres;
   // kLinkPrimitives: robot primitives grown by the self padding (the broadphase ones are grown by link padding).
   std::vector<std::unique_ptr<Object>> self_objects;
-  Manager robot_manager, world_manager;
+  // Robot objects the active joints move: posed per query, against the static tree and each other.
+  std::vector<Object*> moving;
+  std::vector<std::pair<Object*, Object*>> moving_pairs;  // the checked self pairs among them
+  // Obstacles and the robot objects that never move (posed once at q_fixed): built once, never refitted.
+  Manager static_manager;
+  CollisionReport fixed_report;  // the static tree's own contacts, found once
+  VectorX q_full;
   std::vector<RigidTransform> X_WB;
 
   // Per query.
@@ -206,6 +214,8 @@ struct FclCollisionChecker::Impl {
     bool done = false;
     CollisionReport* out;
   };
+
+  const Info& info(const Object* o) const { return infos[reinterpret_cast<std::size_t>(o->getUserData())]; }
 
   Object* NarrowSphere(int sphere, double offset, const fcl::Transform3d& X) {
     auto& by_offset = exact_spheres[sphere];
@@ -218,55 +228,59 @@ struct FclCollisionChecker::Impl {
     return it->second.get();
   }
 
+  // Whether the pair is tested at all (the ACM, and which geometry stands for static links).
+  bool Tested(const Info& ia, const Info& ib) const {
+    if (ia.is_obstacle && ib.is_obstacle) return false;
+    // Static links meet obstacles through their spheres / primitives, not their exact self-collision shapes.
+    if (ia.is_obstacle || ib.is_obstacle) return !(ia.is_obstacle ? ib : ia).is_static_primitive;
+    if (ia.body == ib.body || model->allowed(ia.body, ib.body) != AllowedReason::kChecked) return false;
+    if (model->link_allowed(ia.link, ib.link)) return false;
+    if (geometry != FclGeometry::kSpheres) return true;
+    if (model->params().exact_static_links) {
+      // Static bodies take part in self-collision through their exact primitives only.
+      if (!ia.is_static_primitive && model->bodies()[ia.body].is_static) return false;
+      if (!ib.is_static_primitive && model->bodies()[ib.body].is_static) return false;
+    }
+    return !(ia.is_static_primitive && ib.is_static_primitive);
+  }
+
+  // The narrow-phase objects of a tested self pair (padded for self-collision).
+  std::pair<Object*, Object*> SelfPair(Object* a, Object* b) {
+    const Info& ia = info(a);
+    const Info& ib = info(b);
+    const double self_padding = model->params().self_padding;
+    if (geometry == FclGeometry::kSpheres) {
+      if (ia.is_static_primitive || ib.is_static_primitive) {
+        // Sphere (r + self padding) against the primitive padded by the self padding.
+        const bool a_prim = ia.is_static_primitive;
+        return {NarrowSphere((a_prim ? ib : ia).sphere, 2 * self_padding, (a_prim ? b : a)->getTransform()),
+                a_prim ? a : b};
+      }
+      return {NarrowSphere(ia.sphere, self_padding, a->getTransform()),
+              NarrowSphere(ib.sphere, self_padding, b->getTransform())};
+    }
+    Object* ra = self_objects[reinterpret_cast<std::size_t>(a->getUserData())].get();
+    Object* rb = self_objects[reinterpret_cast<std::size_t>(b->getUserData())].get();
+    ra->setTransform(a->getTransform());
+    rb->setTransform(b->getTransform());
+    return {ra, rb};
+  }
+
+  // The narrow-phase objects of a robot-obstacle pair; the obstacle object is grown by its own padding.
+  std::pair<Object*, Object*> ObstaclePair(Object* a, Object* b) {
+    Object* robot = info(a).is_obstacle ? b : a;
+    Object* obstacle = info(a).is_obstacle ? a : b;
+    if (geometry != FclGeometry::kSpheres) return {robot, obstacle};  // grown by the link padding
+    const double offset = model->params().link_padding + info(obstacle).padding;
+    return {NarrowSphere(info(robot).sphere, offset, robot->getTransform()), obstacle};
+  }
+
   // Narrow phase of one candidate pair; returns true when they collide.
   bool Narrow(Object* a, Object* b, double* depth, bool want_depth) {
-    const Info& ia = infos[reinterpret_cast<std::size_t>(a->getUserData())];
-    const Info& ib = infos[reinterpret_cast<std::size_t>(b->getUserData())];
-    if (ia.is_obstacle && ib.is_obstacle) return false;
-    Object* ra = a;
-    Object* rb = b;
-    const CollisionModelParams& p = model->params();
-    if (!ia.is_obstacle && !ib.is_obstacle) {
-      // Self pair: filter by the ACM.
-      if (ia.body == ib.body || model->allowed(ia.body, ib.body) != AllowedReason::kChecked) return false;
-      if (model->link_allowed(ia.link, ib.link)) return false;
-      if (geometry == FclGeometry::kSpheres) {
-        if (p.exact_static_links) {
-          // Static bodies take part in self-collision through their exact primitives only.
-          if (!ia.is_static_primitive && model->bodies()[ia.body].is_static) return false;
-          if (!ib.is_static_primitive && model->bodies()[ib.body].is_static) return false;
-        }
-        if (ia.is_static_primitive && ib.is_static_primitive) return false;
-        if (ia.is_static_primitive || ib.is_static_primitive) {
-          // Sphere (r + self padding) against the primitive padded by the self padding.
-          const bool a_prim = ia.is_static_primitive;
-          ra = NarrowSphere((a_prim ? ib : ia).sphere, 2 * p.self_padding, (a_prim ? b : a)->getTransform());
-          rb = a_prim ? a : b;
-        } else {
-          ra = NarrowSphere(ia.sphere, p.self_padding, a->getTransform());
-          rb = NarrowSphere(ib.sphere, p.self_padding, b->getTransform());
-        }
-      } else {
-        ra = self_objects[reinterpret_cast<std::size_t>(a->getUserData())].get();
-        rb = self_objects[reinterpret_cast<std::size_t>(b->getUserData())].get();
-        ra->setTransform(a->getTransform());
-        rb->setTransform(b->getTransform());
-      }
-    } else {
-      // Robot vs obstacle.
-      const Info& r = ia.is_obstacle ? ib : ia;
-      const Info& o = ia.is_obstacle ? ia : ib;
-      if (r.is_static_primitive) return false;  // static links meet obstacles through their spheres/primitives
-      Object* robot = ia.is_obstacle ? b : a;
-      Object* obstacle = ia.is_obstacle ? a : b;
-      if (geometry == FclGeometry::kSpheres) {
-        ra = NarrowSphere(r.sphere, p.link_padding + o.padding, robot->getTransform());
-        rb = obstacle;
-      } else {
-        ra = robot;  // grown by the link padding; the obstacle object is grown by its own padding
-        rb = obstacle;
-      }
-    }
+    const Info& ia = info(a);
+    const Info& ib = info(b);
+    if (!Tested(ia, ib)) return false;
+    const auto [ra, rb] = ia.is_obstacle || ib.is_obstacle ? ObstaclePair(a, b) : SelfPair(a, b);
     fcl::CollisionRequestd request;
     request.enable_contact = want_depth;
     request.num_max_contacts = 1;
@@ -287,8 +301,8 @@ struct FclCollisionChecker::Impl {
       q->done = true;
       return true;
     }
-    const Info& ia = q->impl->infos[reinterpret_cast<std::size_t>(a->getUserData())];
-    const Info& ib = q->impl->infos[reinterpret_cast<std::size_t>(b->getUserData())];
+    const Info& ia = q->impl->info(a);
+    const Info& ib = q->impl->info(b);
     const auto& links = q->impl->model->robot().links();
     const Info& r = ia.is_obstacle ? ib : ia;
     const Info& o = ia.is_obstacle ? ia : ib;
@@ -306,30 +320,90 @@ struct FclCollisionChecker::Impl {
     return false;
   }
 
-  void Update(const VectorX& q) {
-    model->BodyPoses(q.data(), &X_WB);
-    for (std::size_t i = 0; i < robot_objects.size(); ++i) {
-      const Info& info = infos[reinterpret_cast<std::size_t>(robot_objects[i]->getUserData())];
-      if (model->bodies()[info.body].is_static) continue;
-      const RigidTransform X = X_WB[info.body] * info.X_BG;
-      robot_objects[i]->setTransform(X.R, X.p);
-      robot_objects[i]->computeAABB();
-    }
-    robot_manager.update();
+  void Pose(Object* obj) {
+    const Info& i = info(obj);
+    const RigidTransform X = X_WB[i.body] * i.X_BG;
+    obj->setTransform(X.R, X.p);
+    obj->computeAABB();
   }
 
+  // Splits the robot objects at q_fixed: the moving ones, their checked pairs, and the static tree.
+  void Specialize(const VectorX& q_fixed) {
+    const RobotCollisionModel& m = *model;
+    q_full = q_fixed;
+    m.BodyPoses(q_full.data(), &X_WB);
+    for (auto& obj : robot_objects) {
+      Pose(obj.get());
+      const int body = info(obj.get()).body;
+      const bool moves = std::any_of(active.begin(), active.end(), [&](int k) { return m.moves(k, body); });
+      if (moves) moving.push_back(obj.get());
+      else static_manager.registerObject(obj.get());
+    }
+    for (auto& obj : world_objects) static_manager.registerObject(obj.get());
+    static_manager.setup();
+    for (std::size_t i = 0; i < moving.size(); ++i)
+      for (std::size_t j = i + 1; j < moving.size(); ++j)
+        if (Tested(info(moving[i]), info(moving[j]))) moving_pairs.emplace_back(moving[i], moving[j]);
+    // Pairs of objects that never move: once, here.
+    Query query{this, true, false, &fixed_report};
+    static_manager.collide(&query, &Callback);
+  }
+
+  void Update(const VectorX& q) {
+    for (int k : active) q_full[k] = q[k];
+    model->BodyPoses(q_full.data(), &X_WB);
+    for (Object* obj : moving) Pose(obj);
+  }
+
+  // The moving objects against the static tree, then against each other; stops at the first hit
+  // unless reporting.
   bool Run(const VectorX& q, bool report, CollisionReport* out) {
     if (q.size() != model->num_joints())
       Throw("FclCollisionChecker: q has {} values, the robot has {} movable joints", q.size(), model->num_joints());
+    if (report) *out = fixed_report;
+    else if (fixed_report.in_collision) return out->in_collision = true;
     Update(q);
     Query query{this, report, false, out};
-    robot_manager.collide(&world_manager, &query, &Callback);
-    if (!query.done) robot_manager.collide(&query, &Callback);
+    for (Object* obj : moving) {
+      static_manager.collide(obj, &query, &Callback);
+      if (query.done) return true;
+    }
+    for (const auto& [a, b] : moving_pairs) {
+      if (a->getAABB().overlap(b->getAABB()) && Callback(a, b, &query)) return true;
+    }
     return out->in_collision;
   }
 };
 
+namespace {
+
+std::vector<int> AllJoints(int n) {
+  std::vector<int> all(n);
+  std::iota(all.begin(), all.end(), 0);
+  return all;
+}
+
+// The active joints, checked against the robot (in range, each once) and q_fixed (full, finite).
+std::vector<int> ValidActiveJoints(std::vector<int> active, const VectorX& q_fixed, int nq) {
+  if (q_fixed.size() != nq || !q_fixed.allFinite())
+    Throw("FclCollisionChecker: q_fixed must hold {} finite values, it has {}", nq, q_fixed.size());
+  std::vector<int> sorted = active;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t i = 0; i < sorted.size(); ++i) {
+    if (sorted[i] < 0 || sorted[i] >= nq) Throw("FclCollisionChecker: active joint index {} is not in [0, {})", sorted[i], nq);
+    if (i > 0 && sorted[i] == sorted[i - 1]) Throw("FclCollisionChecker: active joint index {} appears twice", sorted[i]);
+  }
+  return active;
+}
+
+}  // namespace
+
 FclCollisionChecker::FclCollisionChecker(const PlanningScene& scene, FclGeometry geometry)
+    : FclCollisionChecker(scene, geometry, AllJoints(scene.collision_model().num_joints()),
+                          VectorX::Zero(scene.collision_model().num_joints())) {}
+
+FclCollisionChecker::FclCollisionChecker(const PlanningScene& scene, FclGeometry geometry, std::vector<int> active,
+                                         const VectorX& q_fixed)
     : impl_(std::make_unique<Impl>()) {
   Impl& I = *impl_;
   I.model = scene.collision_model_ptr();
@@ -337,13 +411,13 @@ FclCollisionChecker::FclCollisionChecker(const PlanningScene& scene, FclGeometry
   I.obstacles = scene.obstacles();
   const RobotCollisionModel& m = *I.model;
   const CollisionModelParams& p = m.params();
+  I.active = ValidActiveJoints(std::move(active), q_fixed, m.num_joints());
   const auto add_info = [&](const Impl::Info& info) {
     I.infos.push_back(info);
     return reinterpret_cast<void*>(I.infos.size() - 1);
   };
   double max_obstacle_pad = 0;
   for (const auto& o : I.obstacles) max_obstacle_pad = std::max(max_obstacle_pad, o.padding);
-
   // Robot.
   if (geometry == FclGeometry::kSpheres) {
     // Broadphase spheres grown by the largest offset any narrow phase uses.
@@ -391,17 +465,6 @@ FclCollisionChecker::FclCollisionChecker(const PlanningScene& scene, FclGeometry
       }
     }
   }
-  // Pose static robot objects once (static bodies have the identity pose).
-  for (auto& obj : I.robot_objects) {
-    const Impl::Info& info = I.infos[reinterpret_cast<std::size_t>(obj->getUserData())];
-    if (m.bodies()[info.body].is_static) {
-      obj->setTransform(info.X_BG.R, info.X_BG.p);
-      obj->computeAABB();
-    }
-    I.robot_manager.registerObject(obj.get());
-  }
-  I.robot_manager.setup();
-
   // World.
   for (std::size_t i = 0; i < I.obstacles.size(); ++i) {
     const CollisionObject& o = I.obstacles[i];
@@ -415,9 +478,8 @@ FclCollisionChecker::FclCollisionChecker(const PlanningScene& scene, FclGeometry
     obj->computeAABB();
     obj->setUserData(add_info(info));
     I.world_objects.push_back(std::move(obj));
-    I.world_manager.registerObject(I.world_objects.back().get());
   }
-  I.world_manager.setup();
+  I.Specialize(q_fixed);
 }
 
 FclCollisionChecker::~FclCollisionChecker() = default;

@@ -57,19 +57,28 @@ class FclLinkShapes {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Whole-robot collision checking with FCL (broadphase: dynamic AABB trees for robot and world;
-/// self pairs filtered by the model's ACM). Copies the scene's obstacles when built. Not thread-safe.
+/// Collision checking with FCL, configured as an FCL user would for a planning group: the robot objects
+/// that no active joint moves are posed once at q_fixed and, with the obstacles, form one dynamic AABB
+/// tree that is never refitted; their pairs are checked once when built. Per query only the moving
+/// objects are posed, each queried against that tree, then the moving self pairs (pre-filtered by the
+/// model's ACM) after an AABB test; a yes/no query stops at the first contact. Copies the scene's
+/// obstacles when built. Not thread-safe.
 class FclCollisionChecker {
  public:
+  /// Whole robot: every movable joint is active.
   explicit FclCollisionChecker(const PlanningScene& scene, FclGeometry geometry = FclGeometry::kSpheres);
+  /// Specialized for the movable joints `active` (indices into the full q); the others stay at q_fixed [rad].
+  /// @throws vsrrt::Error on an invalid or repeated index, or a q_fixed of the wrong size / not finite.
+  FclCollisionChecker(const PlanningScene& scene, FclGeometry geometry, std::vector<int> active, const VectorX& q_fixed);
   ~FclCollisionChecker();
   FclCollisionChecker(const FclCollisionChecker&) = delete;
   FclCollisionChecker& operator=(const FclCollisionChecker&) = delete;
 
   FclGeometry geometry() const;
-  /// True when the full configuration q [rad] is collision-free. @throws vsrrt::Error on a wrong size.
+  /// True when the full configuration q [rad] is collision-free; only the active joints' values are
+  /// read (the others are q_fixed's). @throws vsrrt::Error on a wrong size.
   bool IsFree(const VectorX& q);
-  /// Contacts at q (one per link / other pair, depth from FCL when it reports one).
+  /// Contacts at q (one per link / other pair, depth from FCL when it reports one), the fixed part's included.
   CollisionReport Check(const VectorX& q);
 
  private:

@@ -210,10 +210,11 @@ class Backend {
  public:
   Backend(const PlanningScene& scene, const std::vector<int>& joints, const VectorX& q_start, CollisionBackend kind)
       : batch_(scene, joints, q_start), tmp_(joints.size()) {
+    // FCL specialized for the same group and fixed joints as ours (a symmetric baseline).
     if (kind == CollisionBackend::kFclSpheres)
-      fcl_ = std::make_unique<FclCollisionChecker>(scene, FclGeometry::kSpheres);
+      fcl_ = std::make_unique<FclCollisionChecker>(scene, FclGeometry::kSpheres, joints, q_start);
     else if (kind == CollisionBackend::kFclPrimitives)
-      fcl_ = std::make_unique<FclCollisionChecker>(scene, FclGeometry::kLinkPrimitives);
+      fcl_ = std::make_unique<FclCollisionChecker>(scene, FclGeometry::kLinkPrimitives, joints, q_start);
   }
   const GroupCollisionChecker& group() const { return batch_.group(); }
   const BatchCollisionChecker& batch() const { return batch_; }

@@ -14,12 +14,16 @@
 
 #include <cstdio>
 #include <random>
+#include <set>
+#include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
 #include "vsrrt/common/error.h"
 
 #include "vsrrt/planning/group_collision_checker.h"
+#include "vsrrt/planning/planning_group.h"
 #include "vsrrt/planning/test/planning_fixture.h"
 
 namespace vsrrt {
@@ -110,6 +114,55 @@ TEST(FclCollisionChecker, ReportsNameLinksAndObstacles) {
   scene.ClearObstacles();
   FclCollisionChecker fcl(scene);
   EXPECT_TRUE(fcl.IsFree(q)) << fcl.Check(q).Describe();
+}
+
+// The (link, other) pairs of a report, each pair's names in order.
+std::set<std::pair<std::string, std::string>> Pairs(const CollisionReport& report) {
+  std::set<std::pair<std::string, std::string>> pairs;
+  for (const CollisionContact& c : report.contacts) pairs.insert(std::minmax(c.link, c.other));
+  return pairs;
+}
+
+// Specializing FCL for a group (the other joints posed once, their pairs checked once) must not change a
+// verdict: the whole-robot FCL check agrees at every configuration, the inactive joints at random values.
+TEST(FclCollisionChecker, GroupSpecializedAgreesWithWholeRobot) {
+  PlanningScene scene(test::BaxterCollision());
+  scene.SetObstacles(CrossCheckObstacles());
+  const RobotModel& robot = scene.robot();
+  std::mt19937_64 rng(31);
+  int free = 0, in_collision = 0;
+  for (FclGeometry g : {FclGeometry::kSpheres, FclGeometry::kLinkPrimitives}) {
+    FclCollisionChecker whole(scene, g);
+    for (const char* group : {"left_arm", "right_arm"}) {
+      const std::vector<int> active = MakePlanningGroup(robot, test::BaxterSrdf(), group).joints;
+      for (int f = 0; f < 6; ++f) {
+        const VectorX q_fixed = test::RandomConfiguration(robot, rng);
+        FclCollisionChecker specialized(scene, g, active, q_fixed);
+        for (int i = 0; i < 300; ++i) {
+          VectorX q = q_fixed;
+          const VectorX r = test::RandomConfiguration(robot, rng);
+          for (int k : active) q[k] = r[k];
+          const bool expected = whole.IsFree(q);
+          ASSERT_EQ(specialized.IsFree(q), expected) << to_string(g) << " " << group << " fixed " << f << " trial " << i;
+          if (i % 10 == 0) {
+            ASSERT_EQ(Pairs(specialized.Check(q)), Pairs(whole.Check(q))) << to_string(g) << " " << group;
+          }
+          expected ? ++free : ++in_collision;
+        }
+      }
+    }
+  }
+  std::printf("[ group vs whole ] free %d, in collision %d\n", free, in_collision);
+  EXPECT_GT(free, 500);
+  EXPECT_GT(in_collision, 500);
+}
+
+TEST(FclCollisionChecker, GroupSpecializedRejectsBadJoints) {
+  PlanningScene scene(test::BaxterCollision());
+  const VectorX q = test::Neutral();
+  EXPECT_THROW(FclCollisionChecker(scene, FclGeometry::kSpheres, {0, 0}, q), Error);
+  EXPECT_THROW(FclCollisionChecker(scene, FclGeometry::kSpheres, {-1}, q), Error);
+  EXPECT_THROW(FclCollisionChecker(scene, FclGeometry::kSpheres, {0}, VectorX::Zero(2)), Error);
 }
 
 }  // namespace
