@@ -204,6 +204,7 @@ struct FclCollisionChecker::Impl {
   // Obstacles and the robot objects that never move (posed once at q_fixed): built once, never refitted.
   Manager static_manager;
   CollisionReport fixed_report;  // the static tree's own contacts, found once
+  std::vector<int> moving_bodies;  // parents first
   VectorX q_full;
   std::vector<RigidTransform> X_WB;
 
@@ -341,6 +342,8 @@ struct FclCollisionChecker::Impl {
     }
     for (auto& obj : world_objects) static_manager.registerObject(obj.get());
     static_manager.setup();
+    for (int b = 0; b < static_cast<int>(m.bodies().size()); ++b)
+      if (std::any_of(active.begin(), active.end(), [&](int k) { return m.moves(k, b); })) moving_bodies.push_back(b);
     for (std::size_t i = 0; i < moving.size(); ++i)
       for (std::size_t j = i + 1; j < moving.size(); ++j)
         if (Tested(info(moving[i]), info(moving[j]))) moving_pairs.emplace_back(moving[i], moving[j]);
@@ -351,7 +354,7 @@ struct FclCollisionChecker::Impl {
 
   void Update(const VectorX& q) {
     for (int k : active) q_full[k] = q[k];
-    model->BodyPoses(q_full.data(), &X_WB);
+    model->UpdateBodyPoses(q_full.data(), moving_bodies, &X_WB);
     for (Object* obj : moving) Pose(obj);
   }
 

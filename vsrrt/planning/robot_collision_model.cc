@@ -426,23 +426,32 @@ RigidTransform RigidBody::Motion(double q) const {
   return {AxisRotation(axis, q), Vector3::Zero()};
 }
 
+namespace {
+
+// X_WB of one body from its parent's pose and its joint value.
+void PoseBody(const RigidBody& body, const RigidTransform& X_WP, double q, RigidTransform* X) {
+  const Eigen::Matrix3d R_WJ = X_WP.R * body.X_PJ.R;
+  X->p = X_WP.R * body.X_PJ.p + X_WP.p;
+  if (body.prismatic) {
+    X->R = R_WJ;
+    X->p += R_WJ * body.axis * q;
+  } else {
+    X->R.noalias() = R_WJ * AxisRotation(body.axis, q);
+  }
+}
+
+}  // namespace
+
 void RobotCollisionModel::BodyPoses(const double* q, std::vector<RigidTransform>* X_WB) const {
   const std::size_t nb = bodies_.size();
   X_WB->resize(nb);
   (*X_WB)[0] = RigidTransform{};
-  for (std::size_t b = 1; b < nb; ++b) {
-    const RigidBody& body = bodies_[b];
-    const RigidTransform& X_WP = (*X_WB)[body.parent];
-    RigidTransform& X = (*X_WB)[b];
-    const Eigen::Matrix3d R_WJ = X_WP.R * body.X_PJ.R;
-    X.p = X_WP.R * body.X_PJ.p + X_WP.p;
-    if (body.prismatic) {
-      X.R = R_WJ;
-      X.p += R_WJ * body.axis * q[body.joint];
-    } else {
-      X.R.noalias() = R_WJ * AxisRotation(body.axis, q[body.joint]);
-    }
-  }
+  for (std::size_t b = 1; b < nb; ++b) PoseBody(bodies_[b], (*X_WB)[bodies_[b].parent], q[bodies_[b].joint], &(*X_WB)[b]);
+}
+
+void RobotCollisionModel::UpdateBodyPoses(const double* q, const std::vector<int>& bodies,
+                                          std::vector<RigidTransform>* X_WB) const {
+  for (int b : bodies) PoseBody(bodies_[b], (*X_WB)[bodies_[b].parent], q[bodies_[b].joint], &(*X_WB)[b]);
 }
 
 Pose RobotCollisionModel::LinkPose(const VectorX& q, int link) const {

@@ -175,6 +175,9 @@ class RobotCollisionModel {
   /// Poses X_WB of every body for a full configuration q (size num_joints()) [rad].
   /// @pre q.size() == num_joints() (not checked: the fast path).
   void BodyPoses(const double* q, std::vector<RigidTransform>* X_WB) const;
+  /// Re-poses only `bodies` (parents before children) in X_WB, the other poses kept: for the bodies a group
+  /// moves. @pre X_WB holds every body's pose (from BodyPoses) and q.size() == num_joints().
+  void UpdateBodyPoses(const double* q, const std::vector<int>& bodies, std::vector<RigidTransform>* X_WB) const;
   /// Pose of one link in the world for a full q. @throws vsrrt::Error on a wrong size.
   Pose LinkPose(const VectorX& q, int link) const;
 
