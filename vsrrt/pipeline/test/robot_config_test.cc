@@ -1,3 +1,4 @@
+#include "vsrrt/common/test/expect_error.h"
 #include "vsrrt/pipeline/robot_config.h"
 
 #include <filesystem>
@@ -15,14 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Thrown(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(nothing thrown)";
-}
+using test::Thrown;
 
 // A copy of configs/robots/baxter.yaml with one line replaced, in a folder of the test's own, its paths
 // made absolute so that it still finds the URDF and scene.

@@ -1,3 +1,4 @@
+#include "vsrrt/common/test/expect_error.h"
 #include "vsrrt/robot/robot_description.h"
 
 #include <filesystem>
@@ -14,14 +15,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Thrown(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(nothing thrown)";
-}
+using test::Thrown;
 
 RobotDescriptionSource Panda() {
   RobotDescriptionSource s;

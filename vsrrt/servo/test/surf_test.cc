@@ -356,19 +356,19 @@ TEST(SurfTest, SmallImagesAreUpsampledByDefault) {
   forced.upsample = true;
   SurfParams native;
   native.upsample_below_px = 0;
-  auto count = [](const SurfParams& p, const cv::Mat& image) {
+  auto keypoints = [](const SurfParams& p, const cv::Mat& image) {
     std::vector<cv::KeyPoint> kps;
     Surf::create(p)->detect(image, kps);
     return kps;
   };
   const cv::Mat small = Texture(320, 240, 5);
-  const std::vector<cv::KeyPoint> by_default = count(SurfParams{}, small), upsampled = count(forced, small);
+  const std::vector<cv::KeyPoint> by_default = keypoints(SurfParams{}, small), upsampled = keypoints(forced, small);
   ASSERT_EQ(by_default.size(), upsampled.size());
   for (std::size_t i = 0; i < by_default.size(); ++i) EXPECT_EQ(by_default[i].pt, upsampled[i].pt);
-  EXPECT_GT(upsampled.size(), count(native, small).size());
+  EXPECT_GT(upsampled.size(), keypoints(native, small).size());
   const cv::Mat wrist_sized = Texture(640, 400, 6);
-  EXPECT_EQ(count(SurfParams{}, wrist_sized).size(), count(native, wrist_sized).size());
-  EXPECT_LT(count(SurfParams{}, wrist_sized).size(), count(forced, wrist_sized).size());
+  EXPECT_EQ(keypoints(SurfParams{}, wrist_sized).size(), keypoints(native, wrist_sized).size());
+  EXPECT_LT(keypoints(SurfParams{}, wrist_sized).size(), keypoints(forced, wrist_sized).size());
   SurfParams bad;
   bad.upsample_below_px = -1;
   EXPECT_THROW(Surf::create(bad), Error);

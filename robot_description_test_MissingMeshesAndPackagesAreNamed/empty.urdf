@@ -1,0 +1,1 @@
+<robot name="r"><link name="base"><collision><geometry><mesh filename="empty.obj"/></geometry></collision></link></robot>

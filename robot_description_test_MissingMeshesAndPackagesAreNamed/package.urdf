@@ -1,0 +1,1 @@
+<robot name="r"><link name="base"><collision><geometry><mesh filename="package://nowhere/m.stl"/></geometry></collision></link></robot>
