@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "vsrrt/common/error.h"
+#include "vsrrt/common/test/scratch_dir.h"
 
 namespace vsrrt {
 namespace {
@@ -18,8 +19,7 @@ class ResourceUriTest : public ::testing::Test {
  protected:
   void SetUp() override {
     // One folder per test: ctest runs them in parallel processes.
-    root_ = fs::absolute(std::string("resource_uri_test_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(root_);
+    root_ = vsrrt::test::ScratchDir();
     for (const char* dir : {"first/pkg/meshes", "second/pkg/meshes", "robot/meshes"}) fs::create_directories(root_ / dir);
     Touch("first/pkg/meshes/a.stl");
     Touch("second/pkg/meshes/a.stl");

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "vsrrt/common/error.h"
+#include "vsrrt/common/test/scratch_dir.h"
 #include "vsrrt/robot/kinematic_chain.h"
 #include "vsrrt/robot/test/fixture.h"
 
@@ -90,8 +91,7 @@ TEST(RobotDescriptionTest, AddedLinksAndTheUrdfRoundTrip) {
 }
 
 TEST(RobotDescriptionTest, MissingMeshesAndPackagesAreNamed) {
-  const fs::path dir = fs::absolute(std::string("robot_description_test_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  fs::create_directories(dir);
+  const fs::path dir = vsrrt::test::ScratchDir();
   const auto urdf = [&](const std::string& name, const std::string& mesh) {
     std::ofstream(dir / name) << R"(<robot name="r"><link name="base"><collision><geometry><mesh filename=")" << mesh
                               << R"("/></geometry></collision></link></robot>)";
@@ -123,8 +123,7 @@ TEST(RobotDescriptionTest, MissingMeshesAndPackagesAreNamed) {
 
 TEST(RobotDescriptionTest, SrdfNamingWhatTheUrdfLacksIsBadInput) {
   if (test::SharedData("panda").empty()) GTEST_SKIP() << "../shared/data is missing";
-  const fs::path dir = fs::absolute(std::string("robot_description_test_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  fs::create_directories(dir);
+  const fs::path dir = vsrrt::test::ScratchDir();
   std::ofstream(dir / "bad.srdf") << R"(<robot name="panda"><group name="arm"><chain base_link="panda_link0" tip_link="tool0"/></group></robot>)";
   RobotDescriptionSource s = Panda();
   s.srdf = (dir / "bad.srdf").string();

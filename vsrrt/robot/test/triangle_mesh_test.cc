@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "vsrrt/common/error.h"
+#include "vsrrt/common/test/scratch_dir.h"
 
 namespace vsrrt {
 namespace {
@@ -59,8 +60,7 @@ std::string WriteDae(const std::string& path) {
 class TriangleMeshTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::absolute(std::string("triangle_mesh_test_") + ::testing::UnitTest::GetInstance()->current_test_info()->name()).string();
-    fs::create_directories(dir_);
+    dir_ = vsrrt::test::ScratchDir().string();
   }
   std::string dir_;
 };

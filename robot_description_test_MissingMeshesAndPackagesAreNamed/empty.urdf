@@ -1,1 +1,0 @@
-<robot name="r"><link name="base"><collision><geometry><mesh filename="empty.obj"/></geometry></collision></link></robot>

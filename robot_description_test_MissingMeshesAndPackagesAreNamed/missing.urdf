@@ -1,1 +1,0 @@
-<robot name="r"><link name="base"><collision><geometry><mesh filename="meshes/none.stl"/></geometry></collision></link></robot>

@@ -1,1 +1,0 @@
-<robot name="r"><link name="base"><collision><geometry><mesh filename="package://nowhere/m.stl"/></geometry></collision></link></robot>

@@ -1,1 +1,0 @@
-<robot name="r"><link name="base"><visual><geometry><mesh filename="gone.dae"/></geometry></visual></link></robot>
