@@ -12,7 +12,8 @@
 //                                             log format, for ompl_benchmark_statistics.py / Planner Arena)
 //                                             and DIR/tabletop_reach.json.
 //   planning_bench --mbm-dir=DIR [--urdf=F --srdf=F --package-path=D,...] [--planners=A,B] [--time=1]
-//                  [--range=0.5] [--resolution=0.03] [--mesh-excess=0.01] [--seed=0] [--limit=N] --out=FILE.json
+//                  [--range=0.5] [--resolution=0.03] [--mesh-excess=0.01] [--seed=0] [--limit=N]
+//                  [--collision=moveit|spheres] [--simplify-time=0.1 (0: off)] --out=FILE.json
 //                                             Every scene*.yaml / request*.yaml pair under DIR (any robot;
 //                                             default models/baxter): validity of start and goal in the exact
 //                                             model (FCL on the URDF shapes), then each planner; one record per
@@ -30,6 +31,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <string>
@@ -214,19 +216,28 @@ void BM_StateCheckOursLeftArm(benchmark::State& state) {
 }
 BENCHMARK(BM_StateCheckOursLeftArm);
 
+// FCL specialized like ours: the left arm alone moves (right arm at neutral, posed once).
+std::unique_ptr<FclCollisionChecker> FclChecker(FclGeometry geometry, bool left_arm) {
+  if (!left_arm) return std::make_unique<FclCollisionChecker>(BenchScene(), geometry);
+  const auto left = MakePlanningGroup(*Baxter(), BaxterDescription().srdf, "left_arm").joints;
+  return std::make_unique<FclCollisionChecker>(BenchScene(), geometry, left, Neutral());
+}
+
 void FclStateCheck(benchmark::State& state, FclGeometry geometry, bool left_arm) {
   const auto qs = left_arm ? LeftArmConfigurations(4096) : RandomConfigurations(4096);
-  FclCollisionChecker checker(BenchScene(), geometry);
+  const auto checker = FclChecker(geometry, left_arm);
   std::size_t i = 0, free = 0;
-  for (auto _ : state) free += checker.IsFree(qs[i++ % qs.size()]);
+  for (auto _ : state) free += checker->IsFree(qs[i++ % qs.size()]);
   state.counters["free_fraction"] = static_cast<double>(free) / state.iterations();
 }
 void BM_StateCheckFclPrimitivesWholeRobot(benchmark::State& s) { FclStateCheck(s, FclGeometry::kLinkPrimitives, false); }
 void BM_StateCheckFclPrimitivesLeftArm(benchmark::State& s) { FclStateCheck(s, FclGeometry::kLinkPrimitives, true); }
 void BM_StateCheckFclSpheresWholeRobot(benchmark::State& s) { FclStateCheck(s, FclGeometry::kSpheres, false); }
+void BM_StateCheckFclSpheresLeftArm(benchmark::State& s) { FclStateCheck(s, FclGeometry::kSpheres, true); }
 BENCHMARK(BM_StateCheckFclPrimitivesWholeRobot);
 BENCHMARK(BM_StateCheckFclPrimitivesLeftArm);
 BENCHMARK(BM_StateCheckFclSpheresWholeRobot);
+BENCHMARK(BM_StateCheckFclSpheresLeftArm);
 
 // ---- The reach driver ----
 struct Run {
@@ -326,6 +337,11 @@ std::string Arg(int argc, char** argv, const std::string& key, const std::string
   return fallback;
 }
 
+// FastRRTConnect runs on the sphere checker only (its FCL baseline is OMPL's RRTConnect's).
+bool RunsOn(const std::string& planner, const std::string& backend) {
+  return planner != "FastRRTConnect" || backend == "spheres";
+}
+
 int RunReach(int argc, char** argv) {
   const int seeds = std::stoi(Arg(argc, argv, "seeds", "100"));
   const double time_limit = std::stod(Arg(argc, argv, "time", "1.0"));
@@ -347,6 +363,7 @@ int RunReach(int argc, char** argv) {
     request.goal_pose = problem.goal;
     for (const auto& backend : backends) {
       for (const auto& planner : planners) {
+        if (!RunsOn(planner, backend)) continue;
         PlannerParams params = ParsePlannerParams(YAML::Load(fmt::format("{{collision_backend: {}}}", backend)), "bench");
         params.planner = planner;
         params.time_limit_s = time_limit;
@@ -368,6 +385,7 @@ int RunReach(int argc, char** argv) {
   std::vector<std::pair<std::string, std::vector<Run>>> log;
   for (const auto& backend : backends)
     for (const auto& planner : planners) {
+      if (!RunsOn(planner, backend)) continue;
       const std::string key = planner + "/" + backend;
       const auto& rs = runs[key];
       std::vector<double> t, raw, simp, ee, checks;
@@ -472,6 +490,13 @@ int RunMbm(int argc, char** argv) {
 
 
 
+// CPU time of this thread [s]: on shared cores, wall-clock time also counts the other jobs' turns.
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 // Every MoveIt problem under a folder, for any robot: validity in the exact model (FCL), then each planner.
 int RunMbmDir(int argc, char** argv) {
   const std::string dir = Arg(argc, argv, "mbm-dir", "");
@@ -482,6 +507,7 @@ int RunMbmDir(int argc, char** argv) {
   const double resolution = std::stod(Arg(argc, argv, "resolution", "0.03"));
   const std::int64_t seed = std::stoll(Arg(argc, argv, "seed", "0"));
   const std::size_t limit = std::stoul(Arg(argc, argv, "limit", "0"));
+  const double simplify_time = std::stod(Arg(argc, argv, "simplify-time", "0.1"));
   const std::string out = Arg(argc, argv, "out", "mbm.json");
   RobotDescription description = BaxterDescription();
   if (!urdf.empty()) {
@@ -491,7 +517,9 @@ int RunMbmDir(int argc, char** argv) {
     source.package_path.paths = Split(Arg(argc, argv, "package-path", ""));
     description = LoadRobotDescription(source);
   }
-  CollisionModelParams collision = MoveItCollisionParams();
+  const std::string geometry = Arg(argc, argv, "collision", "moveit");
+  if (geometry != "moveit" && geometry != "spheres") Throw("--collision={}: expected moveit or spheres", geometry);
+  CollisionModelParams collision = geometry == "spheres" ? MoveItSphereParams() : MoveItCollisionParams();
   collision.mesh_max_excess = std::stod(Arg(argc, argv, "mesh-excess", fmt::format("{}", collision.mesh_max_excess)));
   auto problems = FindMoveItProblems(dir);
   if (limit > 0 && problems.size() > limit) problems.resize(limit);
@@ -520,7 +548,11 @@ int RunMbmDir(int argc, char** argv) {
       if (!range.empty()) params.range = std::stod(range);
       params.motion_resolution_m = resolution;
       params.seed = seed;
+      params.simplify_time_s = simplify_time;
+      params.simplify = simplify_time > 0;
+      const double cpu0 = ThreadCpuSeconds();
       const PlanResult r = Plan(problem.scene, problem.request, params);
+      const double cpu_s = ThreadCpuSeconds() - cpu0;
       const bool refused = valid && (r.status == PlanStatus::kStartInCollision || r.status == PlanStatus::kGoalInCollision);
       for (Stats* st : {&per_planner[planner], &per_type[planner + " | " + type]}) {
         ++st->problems;
@@ -542,6 +574,7 @@ int RunMbmDir(int argc, char** argv) {
                          {"message", r.ok() ? "" : r.message.substr(0, 300)},
                          {"planning_time_s", r.planning_time_s},
                          {"simplify_time_s", r.simplify_time_s},
+                         {"plan_call_cpu_s", cpu_s},
                          {"path_length_rad", r.ok() ? nlohmann::json(r.path_length_rad) : nlohmann::json(nullptr)},
                          {"collision_checks", r.collision_checks}});
     }

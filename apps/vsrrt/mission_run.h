@@ -4,8 +4,11 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "apps/vsrrt/scene_options.h"
+#include "vsrrt/pipeline/mission.h"
+#include "vsrrt/pipeline/robot_config.h"
 
 namespace vsrrt::app {
 
@@ -13,7 +16,7 @@ namespace vsrrt::app {
 struct MissionRunOptions {
   SceneOptions scene;
   std::string config;    ///< Mission parameters (YAML, MissionParams::FromYaml); flags override it.
-  std::string planner;   ///< OMPL planner name (default RRTConnect).
+  std::string planner;   ///< Planner name (default FastRRTConnect).
   double planning_time = 0;  ///< Planner time limit [s] (0: the config's / 1 s).
   std::string detector;  ///< Keypoint detector (default surf).
   double ratio = 0;      ///< Lowe's ratio (0: the config's / 0.5).
@@ -25,6 +28,33 @@ struct MissionRunOptions {
 
 /// Adds the mission options (--scene, --seed, --config, --planner, ...) to `sub`.
 void AddMissionRunOptions(CLI::App& sub, MissionRunOptions* options, bool out_required);
+
+/// Everything a mission run is given, checked before anything runs.
+struct MissionInputs {
+  RobotConfig robot;              ///< The robot config (--robot).
+  RobotDescription description;   ///< Its URDF and SRDF, checked against the config.
+  MissionParams params;           ///< The robot's parameters, --config over them, then the flags.
+  Scene scene;                    ///< --scene / --seed over the robot's base scene.
+  std::string scene_name;         ///< The scene file, or the scene's name.
+};
+
+/// The robot's mission parameters (its config's `mission` sections), with `config` (a YAML file or a
+/// run.json; empty: none) over them. @throws vsrrt::Error naming the file and field.
+MissionParams RobotMissionParams(const RobotConfig& robot, const std::string& config);
+
+/// Resolves the robot, the parameters (with the flags) and the scene of `options`; prints the SRDF's
+/// warnings on stderr. @throws vsrrt::Error on bad input, naming the file, field or value.
+MissionInputs PrepareMissionInputs(const MissionRunOptions& options, const std::string& command);
+
+/// The progress display on stderr (one line per stage, the servo's images in place); a no-op when
+/// `enabled` is false.
+MissionProgressCallback MakeProgressDisplay(bool enabled);
+
+/// Writes run.json (MissionRunJson plus robot, scene_source, target and the fields of `extra`),
+/// report.html and its images into options.scene.out, run.json last; prints the one-line summary
+/// (stdout). Returns the exit code: 0 success, 1 a stage failed.
+int WriteMissionOutputs(const MissionResult& result, const MissionInputs& inputs, const MissionRunOptions& options,
+                        const nlohmann::json& extra = nlohmann::json::object());
 
 /// Runs the mission and writes run.json, report.html and its images into options.scene.out; prints the
 /// progress (stderr) and the one-line summary (stdout). Returns the exit code: 0 success, 1 a stage failed.

@@ -6,8 +6,9 @@
 #                     limit (200 MB: the points a header claims are refused before they are allocated).
 #   determinism:      seeds 0-2 through `vsrrt batch --jobs 1` and `--jobs 2`, and seed 1 through `vsrrt run`,
 #                     give the same run.json, wall-clock times aside.
-#   faults:           seed 0 without faults, with a stuck joint and a lagging, biased arm, and with an
-#                     unreachable goal (a `faults:` config section): each ends in success or a named stage
+#   faults:           seed 0 without faults, with a stuck joint and a lagging, biased arm, with an
+#                     unreachable goal and with the wrist image frozen from image 5 (a `faults:` config
+#                     section; the frozen camera must fail the servo): each ends in success or a named stage
 #                     status (exit 0 or 1, run.json written), touches nothing, and no commanded joint step
 #                     is over its velocity limit x the control period (never a jump).
 cmake_minimum_required(VERSION 3.19)  # string(JSON)
@@ -77,7 +78,7 @@ elseif(CASE STREQUAL "determinism")
   # The run.json of a seed without its wall-clock times (and the planning stage's "in N ms").
   function(record_without_times path result)
     file(READ "${path}" json)
-    foreach(key wall_time_s planning_time_s)
+    foreach(key wall_time_s planning_time_s planning_stage_time_s)
       string(JSON json REMOVE "${json}" ${key})
     endforeach()
     string(JSON json REMOVE "${json}" plan planning_time_s)
@@ -141,7 +142,8 @@ elseif(CASE STREQUAL "faults")
   set(cases
       "none!{}!^(success|servo: .*|scoring: .*)$"
       "stuck_lagging_biased!{stuck_joint: left_w1, actuator_lag_s: 0.05, actuator_bias_deg: 0.5}!^(success|servo: .*|scoring: .*)$"
-      "unreachable_goal!{unreachable_goal: true}!^calibration: ")
+      "unreachable_goal!{unreachable_goal: true}!^calibration: "
+      "frozen_wrist_image!{wrist_image_frozen_after: 5}!^servo: ")
   foreach(entry IN LISTS cases)
     string(REPLACE "!" ";" parts "${entry}")
     list(GET parts 0 name)

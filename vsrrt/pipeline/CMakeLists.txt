@@ -25,7 +25,7 @@ target_link_libraries(vsrrt_pipeline PUBLIC vsrrt_perception)
 vsrrt_add_test(pipeline_perception_test SOURCES test/perception_simulation_test.cc LIBS vsrrt_pipeline)
 
 # The whole mission: calibration -> perception -> planning (OMPL) -> open-loop execution -> servo -> scoring.
-target_sources(vsrrt_pipeline PRIVATE mission.cc path_drawing.cc obstacle_depth.cc robot_config.cc)
+target_sources(vsrrt_pipeline PRIVATE mission.cc path_drawing.cc obstacle_depth.cc robot_config.cc simulated_robot.cc)
 target_link_libraries(vsrrt_pipeline PUBLIC vsrrt_planning)
 
 # Batch summary (vsrrt batch): run.json records -> success counts, failures by stage, percentiles, targets.
@@ -38,7 +38,8 @@ target_link_libraries(vsrrt_pipeline PRIVATE opencv_imgcodecs)
 vsrrt_add_test(pipeline_report_test SOURCES test/report_test.cc LIBS vsrrt_pipeline)
 
 # The mission end to end in simulation (a few runs of a few seconds each).
-vsrrt_add_test(pipeline_mission_test SOURCES test/mission_test.cc test/robot_config_test.cc LIBS vsrrt_pipeline)
+vsrrt_add_test(pipeline_mission_test SOURCES test/mission_test.cc test/robot_config_test.cc test/simulated_robot_test.cc
+  LIBS vsrrt_pipeline)
 
 # The reference view's depth from perception's boxes (the servo's Z* without the simulator's truth).
 vsrrt_add_test(pipeline_obstacle_depth_test SOURCES test/obstacle_depth_test.cc LIBS vsrrt_pipeline)

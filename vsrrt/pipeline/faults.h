@@ -1,9 +1,10 @@
 #pragma once
 // The fault matrix (docs/RELIABILITY.md): faults injected into a simulated mission, each a field of the
-// mission config's `faults:` section. Every fault is off by default. Scene faults change what the
-// simulator is built from (ApplySceneFaults); the others act while the mission runs (RunMission): the
-// software's belief of the wrist intrinsics, a frozen wrist image, and the actuators (Simulator::
-// SetActuatorFaults) once execution starts.
+// mission config's `faults:` section. Every fault is off by default. They act where the true robot is
+// simulated, never in the software under test: scene faults change what the Simulator is built from
+// (ApplySceneFaults); the robot's own faults are SimulatedRobot's (simulated_robot.h): the wrist
+// intrinsics it reports, a frozen wrist camera, and actuators (Simulator::SetActuatorFaults) that lag, are
+// biased or stick from the first command on. A mission on a robot over ROS does not apply them.
 
 #include <array>
 #include <string>

@@ -46,7 +46,8 @@ class GroupCollisionChecker {
   /// All contacts at q_active, the fixed part's included (up to `max_contacts`).
   CollisionReport Check(const VectorX& q_active, std::size_t max_contacts = 32) const;
 
-  /// Upper bound [m] on how far any robot point moves along a -> b (joint deltas times lever arms).
+  /// Upper bound [m] on how far any robot point moves along a -> b: the largest, over the bodies, sum of
+  /// the joint deltas above the body times their lever arms (RobotCollisionModel::MotionBound).
   double MotionBound(const double* a, const double* b) const;
   /// Number of sub-motions a -> b is cut into so that each moves every point at most `resolution` [m].
   int MotionSteps(const double* a, const double* b, double resolution) const;
@@ -62,12 +63,22 @@ class GroupCollisionChecker {
   /// Number of IsFree calls so far (all entry points), for statistics.
   std::uint64_t num_checks() const { return num_checks_; }
 
- private:
+  /// A self-collision pair checked per query.
   struct PairTask {
-    int a, b;       // bodies; a has spheres
-    bool b_static;  // b is checked through its exact static primitives
-    bool masked;    // some link pairs of (a, b) are allowed
+    int a, b;       ///< Bodies; a moves and has spheres.
+    bool b_static;  ///< b is checked through its exact static primitives.
+    bool masked;    ///< Some link pairs of (a, b) are allowed.
   };
+  /// Bodies that move with the active joints, parents first.
+  const std::vector<int>& moving_bodies() const { return moving_bodies_; }
+  bool is_moving(int body) const { return is_moving_[body] != 0; }
+  /// Self-collision pairs with at least one moving body (the others are checked once: fixed_part_free()).
+  const std::vector<PairTask>& pairs() const { return pairs_; }
+  /// Pose in the world of a body that does not move.
+  const RigidTransform& FixedBodyPose(int body) const { return X_WB_[body]; }
+  const VectorX& q_fixed() const { return q_fixed_; }
+
+ private:
   template <bool kReport>
   bool Run(const std::vector<int>& obstacle_bodies, const std::vector<PairTask>& pairs, CollisionReport* report) const;
   // Exact confirmation of sphere hits (params.exact_confirmation), memoized per query.
@@ -90,6 +101,7 @@ class GroupCollisionChecker {
   std::vector<PairTask> pairs_;               // self pairs with at least one moving body
   std::vector<double> r_obstacle_, r_self_;  // per sphere, padded radii
   std::vector<double> lever_;                // per active joint
+  std::vector<std::vector<int>> chains_;     // active rows above each leaf body (RobotCollisionModel::joint_chains)
   CollisionReport fixed_report_;
   std::unique_ptr<FclLinkShapes> exact_;     // null: no confirmation
   std::vector<std::uint8_t> confirm_link_;   // per link: its hits are confirmed

@@ -117,6 +117,8 @@ struct RigidBody {
   int cluster_begin = 0, cluster_end = 0;  ///< Its per-link clusters: clusters()[cluster_begin, cluster_end).
   Vector3 bound_center_B = Vector3::Zero();  ///< Bounding sphere of its spheres (unpadded) in the body frame [m].
   double bound_radius = -1;  ///< [m]; -1 when the body has no spheres.
+  /// The body frame in the joint frame at joint value q (a rotation about `axis`, or a slide along it).
+  RigidTransform Motion(double q) const;
 };
 
 /// Why a pair of bodies is excluded from self-collision checking.
@@ -173,6 +175,9 @@ class RobotCollisionModel {
   /// Poses X_WB of every body for a full configuration q (size num_joints()) [rad].
   /// @pre q.size() == num_joints() (not checked: the fast path).
   void BodyPoses(const double* q, std::vector<RigidTransform>* X_WB) const;
+  /// Re-poses only `bodies` (parents before children) in X_WB, the other poses kept: for the bodies a group
+  /// moves. @pre X_WB holds every body's pose (from BodyPoses) and q.size() == num_joints().
+  void UpdateBodyPoses(const double* q, const std::vector<int>& bodies, std::vector<RigidTransform>* X_WB) const;
   /// Pose of one link in the world for a full q. @throws vsrrt::Error on a wrong size.
   Pose LinkPose(const VectorX& q, int link) const;
 
@@ -181,9 +186,12 @@ class RobotCollisionModel {
   /// (prismatic joints below counted at their longest travel). 1 for a prismatic joint k: its points move
   /// as far as it slides [m per m].
   double lever_arm(int joint) const { return lever_arm_[joint]; }
-  /// Upper bound [m] of how far any robot point moves along the straight joint-space motion q0 -> q1:
-  /// sum over joints of |q1 - q0| * lever_arm.
+  /// Upper bound [m] of how far any robot point moves along the straight joint-space motion q0 -> q1: a
+  /// point of body b moves at most the sum over the joints above b of |q1 - q0| * lever_arm, so the bound is
+  /// the largest such sum over the bodies (two arms on one torso: the larger arm's sum, not both).
   double MotionBound(const VectorX& q0, const VectorX& q1) const;
+  /// The joints above each body with spheres, keeping only sets no other set contains (a tree's leaves).
+  const std::vector<std::vector<int>>& joint_chains() const { return joint_chains_; }
 
   /// True when movable joint k lies on the path from the root to body b (so q[k] moves b).
   bool moves(int joint, int body) const { return moved_by_[body * num_joints() + joint] != 0; }
@@ -216,6 +224,7 @@ class RobotCollisionModel {
   std::vector<AllowedReason> acm_;
   std::vector<std::uint8_t> link_allowed_, link_masked_;
   std::vector<double> lever_arm_;
+  std::vector<std::vector<int>> joint_chains_;
   std::vector<std::uint8_t> moved_by_;
 };
 

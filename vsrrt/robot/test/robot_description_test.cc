@@ -1,3 +1,4 @@
+#include "vsrrt/common/test/expect_error.h"
 #include "vsrrt/robot/robot_description.h"
 
 #include <filesystem>
@@ -6,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "vsrrt/common/error.h"
+#include "vsrrt/common/test/scratch_dir.h"
 #include "vsrrt/robot/kinematic_chain.h"
 #include "vsrrt/robot/test/fixture.h"
 
@@ -14,14 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Thrown(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(nothing thrown)";
-}
+using test::Thrown;
 
 RobotDescriptionSource Panda() {
   RobotDescriptionSource s;
@@ -96,8 +91,7 @@ TEST(RobotDescriptionTest, AddedLinksAndTheUrdfRoundTrip) {
 }
 
 TEST(RobotDescriptionTest, MissingMeshesAndPackagesAreNamed) {
-  const fs::path dir = fs::absolute(std::string("robot_description_test_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  fs::create_directories(dir);
+  const fs::path dir = vsrrt::test::ScratchDir();
   const auto urdf = [&](const std::string& name, const std::string& mesh) {
     std::ofstream(dir / name) << R"(<robot name="r"><link name="base"><collision><geometry><mesh filename=")" << mesh
                               << R"("/></geometry></collision></link></robot>)";
@@ -129,8 +123,7 @@ TEST(RobotDescriptionTest, MissingMeshesAndPackagesAreNamed) {
 
 TEST(RobotDescriptionTest, SrdfNamingWhatTheUrdfLacksIsBadInput) {
   if (test::SharedData("panda").empty()) GTEST_SKIP() << "../shared/data is missing";
-  const fs::path dir = fs::absolute(std::string("robot_description_test_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  fs::create_directories(dir);
+  const fs::path dir = vsrrt::test::ScratchDir();
   std::ofstream(dir / "bad.srdf") << R"(<robot name="panda"><group name="arm"><chain base_link="panda_link0" tip_link="tool0"/></group></robot>)";
   RobotDescriptionSource s = Panda();
   s.srdf = (dir / "bad.srdf").string();
