@@ -44,6 +44,7 @@
 
 #include <ompl/config.h>
 
+#include "vsrrt/common/cpu_time.h"
 #include "vsrrt/common/file_io.h"
 #include "vsrrt/common/statistics.h"
 #include "vsrrt/planning/fcl_collision_checker.h"
@@ -490,13 +491,6 @@ int RunMbm(int argc, char** argv) {
 
 
 
-// CPU time of this thread [s]: on shared cores, wall-clock time also counts the other jobs' turns.
-double ThreadCpuSeconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
 // Every MoveIt problem under a folder, for any robot: validity in the exact model (FCL), then each planner.
 int RunMbmDir(int argc, char** argv) {
   const std::string dir = Arg(argc, argv, "mbm-dir", "");
@@ -575,6 +569,7 @@ int RunMbmDir(int argc, char** argv) {
                          {"planning_time_s", r.planning_time_s},
                          {"simplify_time_s", r.simplify_time_s},
                          {"plan_call_cpu_s", cpu_s},
+                         {"planning_cpu_s", r.planning_cpu_s},
                          {"path_length_rad", r.ok() ? nlohmann::json(r.path_length_rad) : nlohmann::json(nullptr)},
                          {"collision_checks", r.collision_checks}});
     }

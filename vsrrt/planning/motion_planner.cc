@@ -44,6 +44,7 @@
 #include <ompl/util/RandomNumbers.h>
 #include <spdlog/spdlog.h>
 
+#include "vsrrt/common/cpu_time.h"
 #include "vsrrt/common/error.h"
 #include "vsrrt/common/file_io.h"
 #include "vsrrt/planning/fcl_collision_checker.h"
@@ -458,9 +459,11 @@ void PlanWithOmpl(const PlanProblem& p, const PlannerFactory& factory, PlanResul
   planner->setProblemDefinition(pdef);
 
   const auto t_plan = std::chrono::steady_clock::now();
+  const double cpu_plan = ThreadCpuSeconds();
   planner->setup();
   const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(p.params.time_limit_s));
   result->planning_time_s = Seconds(t_plan);
+  result->planning_cpu_s = ThreadCpuSeconds() - cpu_plan;
 
   const auto to_full = [&](const og::PathGeometric& path) {
     std::vector<VectorX> out;
@@ -560,9 +563,11 @@ void PlanFast(const PlanProblem& p, PlanResult* result) {
   }
   const BatchCollisionChecker& checker = p.backend.batch();
   const auto t_plan = std::chrono::steady_clock::now();
+  const double cpu_plan = ThreadCpuSeconds();
   internal::FastRrtConnectResult found =
       internal::FastRrtConnect(checker, lower, upper, p.start_group, p.goals, fast);
   result->planning_time_s = Seconds(t_plan);
+  result->planning_cpu_s = ThreadCpuSeconds() - cpu_plan;
   if (!found.solved) {
     result->status = PlanStatus::kTimeout;
     result->message = fmt::format("{} found no path within {} s ({} states)", result->planner, p.params.time_limit_s,

@@ -103,6 +103,7 @@ struct PlanResult {
   bool simplified = false;             ///< True when `path` is the simplified path (it passed the re-check).
   double ik_time_s = 0;                ///< IK for a pose goal [s].
   double planning_time_s = 0;          ///< Planner setup + solve [s].
+  double planning_cpu_s = 0;           ///< This thread's CPU time over planning_time_s [s] (other load excluded).
   double simplify_time_s = 0;          ///< Simplification + re-check [s].
   double raw_path_length_rad = 0;      ///< Joint-space length of raw_path [rad].
   double path_length_rad = 0;          ///< Joint-space length of path [rad].
