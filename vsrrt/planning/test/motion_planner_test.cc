@@ -117,6 +117,9 @@ TEST(Plan, FastRrtConnectSamePathOnEverySimdTarget) {
   PlannerParams params;
   params.planner = "FastRRTConnect";
   params.seed = 7;
+  // Simplification stops at its rounds, not at its time budget (the emulated targets are slow, and a
+  // loaded machine slower still: a budget that runs out cuts the shortcuts at a different place).
+  params.simplify_time_s = 60;
   std::vector<PlanResult> results;
   for (std::int64_t target : internal::BatchTargets()) {
     internal::UseBatchTargetForTest(target);
