@@ -97,6 +97,10 @@ void AddMovingBodies(const GroupCollisionChecker& group, BatchModel* out) {
     ToFloat(body.bound_center_B, bb.bound_center);
     bb.bound_radius = static_cast<float>(body.bound_radius);
     slot_of[b] = static_cast<int>(out->bodies.size());
+    std::vector<int> chain = bb.parent_slot < 0 ? std::vector<int>{} : out->chains[bb.parent_slot];
+    chain.push_back(slot_of[b]);
+    out->chains.push_back(std::move(chain));
+    out->all_slots.push_back(slot_of[b]);
     out->bodies.push_back(bb);
   }
   for (const GroupCollisionChecker::PairTask& t : group.pairs()) {
@@ -239,6 +243,7 @@ BatchCollisionChecker::BatchCollisionChecker(const PlanningScene& scene, std::ve
   scratch_->bounds.assign(model_->bodies.size() * 3 * lanes_, 0.f);
   scratch_->cluster_centers.assign(model_->clusters.size() * 3 * lanes_, 0.f);
   scratch_->cluster_center_stamp.assign(model_->clusters.size(), 0);
+  scratch_->posed_stamp.assign(model_->bodies.size(), 0);
   scratch_->q.assign(static_cast<std::size_t>(model_->dim) * lanes_, 0.f);
   t_.resize(lanes_);
 }

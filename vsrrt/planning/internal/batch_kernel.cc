@@ -10,6 +10,7 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include <algorithm>
 #include <string>
 
 #include "vsrrt/planning/internal/batch_kernel.h"
@@ -107,10 +108,22 @@ class Kernel {
     if (s_.stamp == 0) {  // wrapped: stale stamps could match
       std::fill(s_.cluster_stamp.begin(), s_.cluster_stamp.end(), 0u);
       std::fill(s_.cluster_center_stamp.begin(), s_.cluster_center_stamp.end(), 0u);
+      std::fill(s_.posed_stamp.begin(), s_.posed_stamp.end(), 0u);
       s_.stamp = 1;
     }
-    Kinematics();
     hit_ = hn::FirstN(d_, 0);
+    // Consecutive queries tend to meet the same obstacle: the last one hit is tried first, with the
+    // kinematics of its body's chain only.
+    if (first_hit) {
+      for (int i = 0; i < kRecentHits && s_.recent[i].kind == 1; ++i) {
+        Kinematics(m_.chains[s_.recent[i].a]);
+        if (RecentHit(i)) {
+          std::rotate(s_.recent, s_.recent + i, s_.recent + i + 1);  // to the front
+          return Bits();
+        }
+      }
+    }
+    Kinematics(m_.all_slots);
     if (Obstacles(first_hit) && first_hit) return Bits();
     SelfPairs(first_hit);
     return Bits();
@@ -125,9 +138,11 @@ class Kernel {
     for (int i = 0; i < 12; ++i) out[i] = Ld(p + i * n_);
   }
 
-  // Poses of the moving bodies, parents first.
-  void Kinematics() {
-    for (std::size_t slot = 0; slot < m_.bodies.size(); ++slot) {
+  // Poses of the moving bodies in `slots` not posed yet in this query (parents first).
+  void Kinematics(const std::vector<int>& slots) {
+    for (int slot : slots) {
+      if (s_.posed_stamp[slot] == s_.stamp) continue;
+      s_.posed_stamp[slot] = s_.stamp;
       const BatchBody& b = m_.bodies[slot];
       V RJ[12];
       if (b.parent_slot < 0) {
@@ -142,9 +157,9 @@ class Kernel {
         }
       }
       Turn(b, RJ);
-      float* out = TransformPtr(static_cast<int>(slot));
+      float* out = TransformPtr(slot);
       for (int i = 0; i < 12; ++i) hn::StoreU(RJ[i], d_, out + i * n_);
-      if (b.bound_radius >= 0) Store(Apply(d_, RJ, b.bound_center), s_.bounds.data() + slot * 3 * n_);
+      if (b.bound_radius >= 0) Store(Apply(d_, RJ, b.bound_center), s_.bounds.data() + static_cast<std::size_t>(slot) * 3 * n_);
     }
   }
 
@@ -263,12 +278,36 @@ class Kernel {
             continue;
           EnsureCenters(c, X);
           for (int t = cl.sphere_begin; t < cl.sphere_end; ++t) Add(Hits(d_, o, Center(t), hn::Set(d_, m_.r_obstacle[t])));
-          if (first_hit && Any()) return true;
+          if (first_hit && Any()) {
+            Remember({1, static_cast<int>(slot), static_cast<int>(&o - m_.obstacles.data()), c});
+            return true;
+          }
         }
       }
     }
     return Any();
   }
+
+  // The spheres of the cluster that met an obstacle in the last query, against that obstacle.
+  bool RecentHit(int i) {
+    const BatchHit& h = s_.recent[i];
+    const BatchCluster& cl = m_.clusters[h.cluster];
+    const BatchPrimitive& o = m_.obstacles[h.b];
+    V X[12];
+    LoadTransform(h.a, X);
+    const V pad = hn::Set(d_, m_.link_padding + m_.margin);
+    if (hn::AllFalse(d_, Hits(d_, o, ClusterCenter(h.cluster, X), hn::Add(hn::Set(d_, cl.radius), pad)))) return false;
+    EnsureCenters(h.cluster, X);
+    for (int t = cl.sphere_begin; t < cl.sphere_end; ++t) Add(Hits(d_, o, Center(t), hn::Set(d_, m_.r_obstacle[t])));
+    return Any();
+  }
+
+  // Puts a hit at the front of the recent ones (the last falls off).
+  void Remember(const BatchHit& h) {
+    std::copy_backward(s_.recent, s_.recent + kRecentHits - 1, s_.recent + kRecentHits);
+    s_.recent[0] = h;
+  }
+
 
   bool Allowed(bool masked, int link_a, int link_b) const {
     return masked && m_.link_allowed[static_cast<std::size_t>(link_a) * m_.num_links + link_b] != 0;

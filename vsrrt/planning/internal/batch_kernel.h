@@ -84,6 +84,8 @@ struct BatchPair {
 struct BatchModel {
   int dim = 0;
   std::vector<BatchBody> bodies;
+  std::vector<int> all_slots;              ///< 0, 1, ..., bodies.size() - 1.
+  std::vector<std::vector<int>> chains;    ///< Per slot: its moving ancestors and itself, parents first.
   std::vector<BatchCluster> clusters;
   // Spheres in body frames (moving bodies) or in the world (fixed bodies), SoA.
   std::vector<float> sx, sy, sz;
@@ -104,6 +106,15 @@ struct BatchModel {
   std::vector<std::uint8_t> link_allowed;  ///< num_links x num_links.
 };
 
+/// What the last query with first_hit found first: kind 1, the spheres of `cluster` (of moving slot a) met
+/// obstacle b; 0 nothing yet.
+struct BatchHit {
+  int kind = 0, a = 0, b = 0, cluster = 0;
+};
+
+/// How many recent hits a first_hit query tries before the full check.
+constexpr int kRecentHits = 16;
+
 /// Scratch memory of one checker (one thread).
 struct BatchScratch {
   std::vector<float> transforms;   ///< [slot][12][lanes]
@@ -112,6 +123,8 @@ struct BatchScratch {
   std::vector<float> bounds;       ///< [slot][3][lanes]: world centre of each moving body's bounding sphere
   std::vector<float> cluster_centers;  ///< [cluster][3][lanes]
   std::vector<std::uint32_t> cluster_center_stamp;
+  std::vector<std::uint32_t> posed_stamp;  ///< Per moving slot: posed in this call.
+  BatchHit recent[kRecentHits];            ///< The last hits, latest first: tried first by first_hit queries.
   std::uint32_t stamp = 0;
   std::vector<float> q;            ///< [dim][lanes] input
 };
