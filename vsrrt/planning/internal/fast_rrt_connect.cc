@@ -58,9 +58,10 @@ class Planner {
   Planner(const BatchCollisionChecker& checker, const FastRrtConnectParams& params)
       : checker_(checker), p_(params), d_(checker.dim()), tmp_(d_) {}
 
-  // Extends `tree` toward q by at most range; the new state's index in *added.
-  Grow Extend(Tree* tree, const double* q, int* added) {
-    const int near = tree->Nearest(q);
+  // Extends `tree` toward q by at most range; the new state's index in *added. `near`: the tree's state
+  // nearest to q when the caller knows it, else -1.
+  Grow Extend(Tree* tree, const double* q, int* added, int near = -1) {
+    if (near < 0) near = tree->Nearest(q);
     const double* from = tree->state(near);
     double dist2 = 0;
     for (int k = 0; k < d_; ++k) dist2 += (q[k] - from[k]) * (q[k] - from[k]);
@@ -120,9 +121,11 @@ FastRrtConnectResult FastRrtConnect(const BatchCollisionChecker& checker, const 
     if (planner.Extend(&trees[grow], sample.data(), &added) == Grow::kTrapped) continue;
     std::copy(trees[grow].state(added), trees[grow].state(added) + d, target.begin());
     Tree& other = trees[1 - grow];
+    // Each step toward the target ends nearer to it than every other state of the tree (by the range it
+    // advanced): the next step starts there without a search.
     int reached = -1;
-    Grow g = Grow::kAdvanced;
-    while (g == Grow::kAdvanced) g = planner.Extend(&other, target.data(), &reached);
+    Grow g = planner.Extend(&other, target.data(), &reached);
+    while (g == Grow::kAdvanced) g = planner.Extend(&other, target.data(), &reached, reached);
     if (g != Grow::kReached) continue;
     const int in_start = grow == 0 ? added : reached, in_goal = grow == 0 ? reached : added;
     result.path = trees[0].Branch(in_start);
