@@ -246,6 +246,7 @@ BatchCollisionChecker::BatchCollisionChecker(const PlanningScene& scene, std::ve
   scratch_->posed_stamp.assign(model_->bodies.size(), 0);
   scratch_->q.assign(static_cast<std::size_t>(model_->dim) * lanes_, 0.f);
   t_.resize(lanes_);
+  lane_t_.resize(lanes_);
 }
 
 BatchCollisionChecker::~BatchCollisionChecker() = default;
@@ -258,10 +259,14 @@ bool BatchCollisionChecker::StatesFree(const double* a, const double* b, const d
   num_states_ += count;
   if (!group_->fixed_part_free()) return false;
   const int d = dim();
+  // The lanes past `count` repeat the last state; a contiguous inner loop (vectorized).
+  double* lane_t = lane_t_.data();
+  for (int j = 0; j < lanes_; ++j) lane_t[j] = t[std::min(j, count - 1)];
   float* q = scratch_->q.data();
   for (int i = 0; i < d; ++i) {
-    const double delta = b[i] - a[i];
-    for (int j = 0; j < lanes_; ++j) q[i * lanes_ + j] = static_cast<float>(a[i] + t[std::min(j, count - 1)] * delta);
+    const double a_i = a[i], delta = b[i] - a[i];
+    float* row = q + static_cast<std::size_t>(i) * lanes_;
+    for (int j = 0; j < lanes_; ++j) row[j] = static_cast<float>(a_i + lane_t[j] * delta);
   }
   return internal::CollidingLanes(*model_, scratch_.get(), /*first_hit=*/true) == 0;
 }

@@ -69,6 +69,7 @@ class BatchCollisionChecker {
   std::unique_ptr<internal::BatchScratch> scratch_;
   int lanes_ = 1;
   mutable std::vector<double> t_;
+  mutable std::vector<double> lane_t_;  // t_ (or a state's 1) padded to the lanes
   mutable std::uint64_t num_states_ = 0;
 };
 
