@@ -13,12 +13,15 @@
 //                                             and DIR/tabletop_reach.json.
 //   planning_bench --mbm-dir=DIR [--urdf=F --srdf=F --package-path=D,...] [--planners=A,B] [--time=1]
 //                  [--range=0.5] [--resolution=0.03] [--mesh-excess=0.01] [--seed=0] [--limit=N]
-//                  [--collision=moveit|spheres] [--simplify-time=0.1 (0: off)] --out=FILE.json
+//                  [--collision=moveit|spheres|spheres+exact] [--simplify-time=0.1 (0: off)] --out=FILE.json
 //                                             Every scene*.yaml / request*.yaml pair under DIR (any robot;
 //                                             default models/baxter): validity of start and goal in the exact
 //                                             model (FCL on the URDF shapes), then each planner; one record per
 //                                             problem and planner, a summary per planner and per scene type
 //                                             (valid, solved, refused, median, p95, simplification).
+//                                             spheres+exact is `vsrrt plan`'s policy: the spheres alone, and
+//                                             MoveIt's exact geometry when they refuse the start or the goal
+//                                             (its planning time added to the refused attempt's).
 //   planning_bench --mbm=DIR [--runs=10] [--time=10] [--range=0.25] [--resolution=0.03]
 //                  [--planners=BalancedRRTConnect,RRTConnect]
 //                                             The MotionBenchMaker Baxter problems in DIR (seeds 0..runs-1)
@@ -512,8 +515,10 @@ int RunMbmDir(int argc, char** argv) {
     description = LoadRobotDescription(source);
   }
   const std::string geometry = Arg(argc, argv, "collision", "moveit");
-  if (geometry != "moveit" && geometry != "spheres") Throw("--collision={}: expected moveit or spheres", geometry);
-  CollisionModelParams collision = geometry == "spheres" ? MoveItSphereParams() : MoveItCollisionParams();
+  if (geometry != "moveit" && geometry != "spheres" && geometry != "spheres+exact")
+    Throw("--collision={}: expected moveit, spheres or spheres+exact", geometry);
+  const bool exact_fallback = geometry == "spheres+exact";
+  CollisionModelParams collision = geometry == "moveit" ? MoveItCollisionParams() : MoveItSphereParams();
   collision.mesh_max_excess = std::stod(Arg(argc, argv, "mesh-excess", fmt::format("{}", collision.mesh_max_excess)));
   auto problems = FindMoveItProblems(dir);
   if (limit > 0 && problems.size() > limit) problems.resize(limit);
@@ -545,9 +550,26 @@ int RunMbmDir(int argc, char** argv) {
       params.simplify_time_s = simplify_time;
       params.simplify = simplify_time > 0;
       const double cpu0 = ThreadCpuSeconds();
-      const PlanResult r = Plan(problem.scene, problem.request, params);
-      const double cpu_s = ThreadCpuSeconds() - cpu0;
-      const bool refused = valid && (r.status == PlanStatus::kStartInCollision || r.status == PlanStatus::kGoalInCollision);
+      PlanResult r = Plan(problem.scene, problem.request, params);
+      double cpu_s = ThreadCpuSeconds() - cpu0;
+      const auto is_refused = [](const PlanResult& x) {
+        return x.status == PlanStatus::kStartInCollision || x.status == PlanStatus::kGoalInCollision;
+      };
+      bool fell_back = false;
+      if (exact_fallback && is_refused(r)) {
+        CollisionModelParams exact = MoveItCollisionParams();
+        exact.mesh_max_excess = collision.mesh_max_excess;
+        const MoveItProblem exact_problem = LoadMoveItProblem(description, scene_path, request_path, exact);
+        const double cpu1 = ThreadCpuSeconds();
+        PlanResult e = Plan(exact_problem.scene, exact_problem.request, params);
+        cpu_s += ThreadCpuSeconds() - cpu1;
+        e.planning_time_s += r.planning_time_s;
+        e.planning_cpu_s += r.planning_cpu_s;
+        e.collision_checks += r.collision_checks;
+        r = std::move(e);
+        fell_back = true;
+      }
+      const bool refused = valid && is_refused(r);
       for (Stats* st : {&per_planner[planner], &per_type[planner + " | " + type]}) {
         ++st->problems;
         st->valid += valid;
@@ -570,6 +592,7 @@ int RunMbmDir(int argc, char** argv) {
                          {"simplify_time_s", r.simplify_time_s},
                          {"plan_call_cpu_s", cpu_s},
                          {"planning_cpu_s", r.planning_cpu_s},
+                         {"exact_fallback", fell_back},
                          {"path_length_rad", r.ok() ? nlohmann::json(r.path_length_rad) : nlohmann::json(nullptr)},
                          {"collision_checks", r.collision_checks}});
     }
