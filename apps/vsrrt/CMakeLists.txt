@@ -28,6 +28,21 @@ foreach(case demo stage_failure bad_input)
   set_tests_properties(vsrrt.RunCommand.${case} PROPERTIES TIMEOUT 180)
 endforeach()
 
+# Issue 11 through the program (see reliability_test.cmake): bad input over the limits exits 2 within a
+# 200 MB data limit (none in a sanitized build: ASan reserves terabytes), and runs are deterministic.
+if(VSRRT_SANITIZE)
+  set(VSRRT_TEST_DATA_LIMIT_KB 0)
+else()
+  set(VSRRT_TEST_DATA_LIMIT_KB 204800)
+endif()
+foreach(case bad_input_limits determinism faults)
+  add_test(NAME vsrrt.Reliability.${case}
+           COMMAND ${CMAKE_COMMAND} -DVSRRT=$<TARGET_FILE:vsrrt> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/reliability_test_${case}
+                   -DCASE=${case} -DFINDINGS=${CMAKE_SOURCE_DIR}/fuzz/findings -DDATA_LIMIT_KB=${VSRRT_TEST_DATA_LIMIT_KB}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/reliability_test.cmake)
+  set_tests_properties(vsrrt.Reliability.${case} PROPERTIES TIMEOUT 300)
+endforeach()
+
 # Robots from their files: MoveIt's Panda through --urdf/--srdf and through its robot config; bad robots.
 foreach(case moveit_panda panda_stages bad_robot)
   add_test(NAME vsrrt.RobotCommand.${case}

@@ -3,6 +3,7 @@
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 
 add_library(vsrrt_pipeline
+  faults.cc
   robot_pixels.cc
   servo_simulation.cc
   servo_figures.cc
@@ -29,7 +30,7 @@ target_link_libraries(vsrrt_pipeline PUBLIC vsrrt_planning)
 
 # Batch summary (vsrrt batch): run.json records -> success counts, failures by stage, percentiles, targets.
 target_sources(vsrrt_pipeline PRIVATE batch_summary.cc)
-vsrrt_add_test(pipeline_batch_test SOURCES test/batch_summary_test.cc LIBS vsrrt_pipeline)
+vsrrt_add_test(pipeline_batch_test SOURCES test/batch_summary_test.cc test/faults_test.cc LIBS vsrrt_pipeline)
 
 # The run report (report.html): one self-contained page; its test renders it in Debian's headless Chromium.
 target_sources(vsrrt_pipeline PRIVATE report.cc)
@@ -37,7 +38,8 @@ target_link_libraries(vsrrt_pipeline PRIVATE opencv_imgcodecs)
 vsrrt_add_test(pipeline_report_test SOURCES test/report_test.cc LIBS vsrrt_pipeline)
 
 # The mission end to end in simulation (a few runs of a few seconds each).
-vsrrt_add_test(pipeline_mission_test SOURCES test/mission_test.cc test/robot_config_test.cc LIBS vsrrt_pipeline)
+vsrrt_add_test(pipeline_mission_test SOURCES test/mission_test.cc test/robot_config_test.cc test/simulated_robot_test.cc
+  LIBS vsrrt_pipeline)
 
 # The reference view's depth from perception's boxes (the servo's Z* without the simulator's truth).
 vsrrt_add_test(pipeline_obstacle_depth_test SOURCES test/obstacle_depth_test.cc LIBS vsrrt_pipeline)

@@ -119,6 +119,7 @@ const Quantity kQuantities[] = {
     {&BatchSummary::servo_iterations, "servo_iterations", "servo iterations", 0},
     {&BatchSummary::servo_time_s, "servo_time_s", "servo time (simulated) [s]", -1},
     {&BatchSummary::wall_time_s, "wall_time_s", "run wall time [s]", -1},
+    {&BatchSummary::peak_rss_mb, "peak_rss_mb", "run peak memory [MB]", 0},
 };
 
 }  // namespace
@@ -163,14 +164,7 @@ RunOutcome RunOutcomeFromJson(std::uint64_t seed, const nlohmann::json& r, const
 }
 
 RunOutcome LoadRunOutcome(std::uint64_t seed, const std::string& path) {
-  const std::string text = ReadTextFile(path);
-  nlohmann::json record;
-  try {
-    record = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    Throw("'{}' is not valid JSON: {}", path, e.what());
-  }
-  return RunOutcomeFromJson(seed, record, path);
+  return RunOutcomeFromJson(seed, LoadJsonFile(path), path);
 }
 
 // ---------------------------------------------------------------------------------------------------
@@ -218,7 +212,7 @@ nlohmann::json SuccessCriteria::ToJson() const {
 RunVerdict JudgeRun(const RunOutcome& run, const SuccessCriteria& c) {
   RunVerdict v;
   if (!run.has_record) {
-    v.failure = "crashed";
+    v.failure = run.stage() == "internal_error" ? "internal_error" : "crashed";
     v.reason = run.detail.empty() ? run.status : run.status + " (" + run.detail + ")";
     return v;
   }
@@ -292,7 +286,7 @@ BatchSummary SummarizeRuns(const std::vector<RunOutcome>& outcomes, const Succes
       ++s.failed_by_stage[verdict.failure];
       s.failures.push_back({run.seed, verdict.failure, verdict.reason});
     }
-    if (!run.has_record) ++s.crashed;
+    if (!run.has_record) ++(verdict.failure == "internal_error" ? s.internal_errors : s.crashed);
     if (!run.collisions) {
       ++s.runs_collisions_unknown;
     } else {
@@ -317,6 +311,7 @@ BatchSummary SummarizeRuns(const std::vector<RunOutcome>& outcomes, const Succes
   s.servo_iterations = collect(&RunOutcome::servo_iterations);
   s.servo_time_s = collect(&RunOutcome::servo_time_s);
   s.wall_time_s = collect(&RunOutcome::wall_time_s);
+  s.peak_rss_mb = collect(&RunOutcome::peak_rss_mb);
 
   // Targets. The success rate is compared in whole runs so that 95 of 100 meets 0.95 exactly.
   const long needed = s.runs == 0 ? 1 : static_cast<long>(std::ceil(criteria.min_success_rate * s.runs - 1e-9));
@@ -356,6 +351,7 @@ nlohmann::json BatchSummary::ToJson() const {
   j["succeeded"] = succeeded;
   j["failed"] = failed;
   j["crashed"] = crashed;
+  j["internal_errors"] = internal_errors;
   j["success_rate"] = success_rate();
   j["runs_with_collisions"] = runs_with_collisions;
   j["total_collisions"] = total_collisions;
@@ -399,7 +395,8 @@ nlohmann::json BatchSummary::ToJson() const {
                        {"final_position_error_mm", OrNull(o.final_position_error_mm)},
                        {"final_orientation_error_deg", OrNull(o.final_orientation_error_deg)},
                        {"collisions", OrNull(o.collisions)},
-                       {"wall_time_s", OrNull(o.wall_time_s)}});
+                       {"wall_time_s", OrNull(o.wall_time_s)},
+                       {"peak_rss_mb", OrNull(o.peak_rss_mb)}});
   }
   j["per_run"] = per_run;
   return j;
@@ -442,9 +439,10 @@ std::string BatchSummary::ToMarkdown() const {
   line(fmt::format("| succeeded | {} |", succeeded));
   line(fmt::format("| failed | {} |", failed));
   for (const auto& [stage, count] : failed_by_stage) {
-    const std::string label = stage == "crashed"    ? "crashed (no run.json)"
-                              : stage == "criteria" ? "status success, criteria missed"
-                                                    : "failed in " + stage;
+    const std::string label = stage == "crashed"          ? "crashed (no run.json)"
+                              : stage == "internal_error" ? "internal error (exit 3: a bug)"
+                              : stage == "criteria"       ? "status success, criteria missed"
+                                                          : "failed in " + stage;
     line(fmt::format("| &nbsp;&nbsp;{} | {} |", Cell(label), count));
   }
   line(fmt::format("| with collisions | {} |", runs_with_collisions));

@@ -77,8 +77,16 @@ class StageRunner {
 
 const std::set<std::string>& KnownSections() {
   static const std::set<std::string> kSections = {"perception", "perception_scoring", "collision", "planner",
-                                                  "timing",     "servo",              "execution", "success"};
+                                                  "timing",     "servo",              "execution", "success",
+                                                  "faults"};
   return kSections;
+}
+
+// The movable joints' velocity limits [rad/s] in the model's q order.
+VectorX MovableVelocityLimits(const RobotModel& model) {
+  VectorX v(model.num_movable());
+  for (int k = 0; k < v.size(); ++k) v[k] = model.joints()[model.movable_joints()[k]].velocity;
+  return v;
 }
 
 }  // namespace
@@ -113,6 +121,7 @@ void MissionParams::Validate() const {
   segmentation.Validate();
   scoring.Validate();
   servo.Validate();
+  faults.Validate();
   const auto positive = [](double v, const char* name) {
     if (!std::isfinite(v) || v <= 0) Throw("{} = {} must be > 0", name, v);
   };
@@ -159,6 +168,7 @@ MissionParams MissionParams::FromYaml(const YAML::Node& given, const std::string
     p.servo_guard_link_padding = ReadFieldOr(s, "servo_guard_link_padding", c, p.servo_guard_link_padding);
     p.servo_depth_from_perception = ReadFieldOr(s, "servo_depth_from_perception", c, p.servo_depth_from_perception);
   }
+  if (section("faults")) p.faults = FaultParams::FromYaml(section("faults"), where("faults"));
   if (const YAML::Node s = section("success")) {
     const std::string c = where("success");
     CheckFields(s, {"max_position_error_mm", "max_orientation_error_deg"}, c);
@@ -170,10 +180,12 @@ MissionParams MissionParams::FromYaml(const YAML::Node& given, const std::string
 }
 
 MissionParams MissionParams::FromFile(const std::string& path, const YAML::Node& base) {
-  const YAML::Node node = LoadYamlFile(path);
-  if (node.IsMap() && node["parameters"] && node["status"])
-    return FromYaml(node["parameters"], path + ": parameters", base);
-  return FromYaml(node, path, base);
+  return WithYamlErrors(path, [&] {
+    const YAML::Node node = LoadYamlFile(path);
+    if (node.IsMap() && node["parameters"] && node["status"])
+      return FromYaml(node["parameters"], path + ": parameters", base);
+    return FromYaml(node, path, base);
+  });
 }
 
 nlohmann::json MissionParams::ToJson() const {
@@ -190,7 +202,8 @@ nlohmann::json MissionParams::ToJson() const {
                          {"servo_guard_link_padding", servo_guard_link_padding},
                          {"servo_depth_from_perception", servo_depth_from_perception}}},
           {"success", {{"max_position_error_mm", success_position_mm},
-                       {"max_orientation_error_deg", success_orientation_deg}}}};
+                       {"max_orientation_error_deg", success_orientation_deg}}},
+          {"faults", faults.ToJson()}};
 }
 
 ServoStepGuard PlanningSceneGuard(const PlanningScene& scene, double resolution_m) {
@@ -289,8 +302,12 @@ MissionResult RunMission(RobotInterface& robot, const MissionRobot& mission_robo
       robot.ResetContacts();
       const double t_start = robot.time();
       const double dt = robot.CommandPeriod(params.timing.control_rate_hz);
+      const VectorX velocity = MovableVelocityLimits(*model);
       for (double t = 0;; t += dt) {
-        robot.CommandJointPositions(result.trajectory.Evaluate(t).q);
+        const VectorX q_command = result.trajectory.Evaluate(t).q;
+        result.max_step_velocity_ratio = std::max(
+            result.max_step_velocity_ratio, StepVelocityRatio(q_command - robot.CommandedJointPositions(), velocity, dt));
+        robot.CommandJointPositions(q_command);
         robot.WaitCommandPeriod(dt);
         result.max_tracking_error_rad = std::max(result.max_tracking_error_rad, robot.TrackingError());
         if (t >= result.trajectory.duration()) break;
@@ -334,6 +351,7 @@ MissionResult RunMission(RobotInterface& robot, const MissionRobot& mission_robo
       }
       ServoClosedLoop(robot, servo_params, &servo, params.guard_servo_steps ? guard : ServoStepGuard{},
                       [&](const ServoIterationRecord& r) { stages.Emit(MissionStage::kServo, false, true, "", &r); });
+      result.max_step_velocity_ratio = std::max(result.max_step_velocity_ratio, servo.max_step_velocity_ratio);
       result.collisions += servo.robot_contacts;
       result.final_position_error_mm = servo.final_position_error_mm;
       result.final_orientation_error_deg = servo.final_orientation_error_deg;
@@ -376,7 +394,7 @@ MissionResult RunMission(RobotInterface& robot, const MissionRobot& mission_robo
 
 MissionResult RunMission(Simulator& sim, const MissionRobot& robot, const MissionParams& params,
                          const MissionProgressCallback& progress) {
-  SimulatedRobot simulated(sim);
+  SimulatedRobot simulated(sim, params.faults);
   return RunMission(simulated, robot, params, progress);
 }
 
@@ -408,6 +426,7 @@ nlohmann::json MissionRunJson(const MissionResult& r, const MissionParams& param
   j["final_position_error_mm"] = OrNull(r.final_position_error_mm);
   j["final_orientation_error_deg"] = OrNull(r.final_orientation_error_deg);
   j["collisions"] = r.ground_truth ? nlohmann::json(r.collisions) : nlohmann::json(nullptr);
+  j["max_step_velocity_ratio"] = r.max_step_velocity_ratio;
   j["wall_time_s"] = r.wall_time_s;
   j["parameters"] = params.ToJson();
 

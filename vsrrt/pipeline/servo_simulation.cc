@@ -7,6 +7,7 @@
 
 #include "vsrrt/common/error.h"
 #include "vsrrt/common/file_io.h"
+#include "vsrrt/pipeline/faults.h"
 #include "vsrrt/pipeline/robot_pixels.h"
 #include "vsrrt/pipeline/simulated_robot.h"
 #include "vsrrt/robot/inverse_kinematics.h"
@@ -148,6 +149,7 @@ nlohmann::json ServoSimulationResult::ToJson() const {
           {"goal_camera_pose", vsrrt::ToJson(X_goal)},
           {"start_camera_pose", vsrrt::ToJson(X_start)},
           {"final_camera_pose", vsrrt::ToJson(X_final)},
+          {"max_step_velocity_ratio", max_step_velocity_ratio},
           {"arm_joints", arm_joints},
           {"q_reference", vec(q_reference)},
           {"q_start", vec(q_start)},
@@ -257,6 +259,7 @@ void ServoClosedLoop(RobotInterface& robot, const ServoSimulationParams& params,
   result.refused_step.clear();
   result.camera_lost.clear();
   result.history.clear();
+  result.max_step_velocity_ratio = 0;
   result.min_joint_limit_distance = LimitDistance(nominal, result.q_start);
   for (;;) {
     const std::optional<WristImage> frame = robot.NextWristImage();
@@ -296,6 +299,9 @@ void ServoClosedLoop(RobotInterface& robot, const ServoSimulationParams& params,
     // The step is checked before it is taken; a refused one ends the run with the arm holding still.
     const VectorX q_from = robot.CommandedJointPositions();
     const VectorX q_to = WithArm(nominal, q_from, step.q_command);
+    result.max_step_velocity_ratio =
+        std::max(result.max_step_velocity_ratio, StepVelocityRatio(step.q_command - nominal.FromModelPositions(q_from),
+                                                                   nominal.velocity(), servo.control_period));
     if (guard) {
       result.refused_step = guard(q_from, q_to);
       if (!result.refused_step.empty()) break;

@@ -100,6 +100,9 @@ struct ServoSimulationResult {
   /// Why the wrist camera was lost (no fresh image in time, see RobotInterface::NextWristImage); empty
   /// when it was not. The run stops there, the arm holding its last command.
   std::string camera_lost;
+  /// The largest commanded arm joint step over velocity limit x control period (StepVelocityRatio):
+  /// above 1 the command jumped.
+  double max_step_velocity_ratio = 0;
   std::vector<ServoIterationRecord> history;  ///< One per image.
   std::vector<ServoFrame> frames;             ///< Kept live images, by iteration (first and last included).
   ServoReference reference;                   ///< The reference (image, mask, depth, features).

@@ -3,7 +3,13 @@
 // servos, waiting is stepping the physics, the cameras are rendered, and the ground truth is the
 // simulator's own (the TRUE robot's camera pose, the collision monitor). The calibration takes the
 // servo's reference with the TRUE robot placed at the goal, then puts it back.
+//
+// The fault matrix's robot faults (FaultParams, faults.h) live here, where the true robot is simulated:
+// the wrist intrinsics the robot reports, a wrist camera that freezes, and actuators that lag, are
+// biased or stick once the software first commands the arm. (Scene faults change what the Simulator is
+// built from: ApplySceneFaults.) The software above sees only what a faulty robot would give it.
 
+#include "vsrrt/pipeline/faults.h"
 #include "vsrrt/pipeline/robot_interface.h"
 #include "vsrrt/sim/simulator.h"
 
@@ -12,8 +18,10 @@ namespace vsrrt {
 /// A Simulator behind the RobotInterface. `sim` must outlive it; its state is changed.
 class SimulatedRobot : public RobotInterface {
  public:
-  /// The task from sim.scene(): robot.arm_chain_base .. arm_chain_tip, goal_X_WC.
-  explicit SimulatedRobot(Simulator& sim);
+  /// The task from sim.scene(): robot.arm_chain_base .. arm_chain_tip, goal_X_WC; `faults`' robot
+  /// faults (none by default; its scene faults are not applied here).
+  /// @throws vsrrt::Error on invalid faults or a stuck joint the robot does not have.
+  explicit SimulatedRobot(Simulator& sim, const FaultParams& faults = {});
 
   Simulator& sim() { return sim_; }  ///< The simulator it drives.
 
@@ -22,6 +30,7 @@ class SimulatedRobot : public RobotInterface {
   double time() override;
   VectorX JointPositions() override;
   VectorX CommandedJointPositions() override;
+  /// Commands the simulator's joint servos; the first call turns the actuator faults on.
   void CommandJointPositions(const VectorX& q) override;
   double TrackingError() override;
   /// 1 / rate_hz rounded to whole physics steps (at least one).
@@ -32,12 +41,15 @@ class SimulatedRobot : public RobotInterface {
   PedestalFrame CapturePedestalFrame() override;
   /// `period` rounded to whole physics steps (at least one).
   WristStream StartWristImages(double period) override;
-  /// Renders the wrist camera, after stepping the physics by one image period (not for the first).
+  /// Renders the wrist camera, after stepping the physics by one image period (not for the first);
+  /// with faults.wrist_image_frozen_after = n, image n of the stream and all after it are the same
+  /// picture (q, pose and time still advance).
   std::optional<WristImage> NextWristImage() override;
+  /// The intrinsics the robot reports: the true ones with faults.wrist_intrinsics_error.
   CameraIntrinsics WristIntrinsics() override;
   ImageU8 Overview() override;
   /// SolveGoalInBothModels, TakeReferenceAtGoal with the TRUE robot, then back to the joints it had
-  /// (teleported, 10 physics steps).
+  /// (teleported, 10 physics steps); the reference carries the reported intrinsics (WristIntrinsics).
   void TakeServoReference(const ServoSimulationParams& params, ServoSimulationResult* servo,
                           GoalSolutions* goal) override;
   std::optional<Pose> TrueCameraPose() override;
@@ -50,6 +62,10 @@ class SimulatedRobot : public RobotInterface {
   int command_steps_ = 1;  // physics steps per command period
   int image_steps_ = 1;    // physics steps per wrist image
   bool image_taken_ = false;
+  FaultParams faults_;
+  bool actuator_faults_on_ = false;
+  int images_ = 0;        // images of the current stream so far
+  ImageU8 frozen_image_;  // the frozen camera's picture, once it froze
 };
 
 }  // namespace vsrrt
