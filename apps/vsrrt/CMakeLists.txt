@@ -2,14 +2,21 @@ find_package(CLI11 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)  # plan's path.png drawing
 # Each subcommand is one <name>_command.cc that registers itself (see command.h).
 file(GLOB VSRRT_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_command.cc)
-add_executable(vsrrt main.cc scene_options.cc scene_obstacles.cc sim_outputs.cc mission_run.cc ${VSRRT_COMMAND_SOURCES})
-target_compile_definitions(vsrrt PRIVATE VSRRT_VERSION="${PROJECT_VERSION}")
-target_link_libraries(vsrrt PRIVATE vsrrt_common vsrrt_robot vsrrt_sim CLI11::CLI11 opencv_core opencv_imgproc)
+# What the subcommands share beyond parsing (the robot and scene a command names, a scene's obstacles,
+# ground truth, a mission's inputs and outputs): a library, so that the Python module (python/) answers
+# as the program does by calling the same functions.
+add_library(vsrrt_app_support STATIC scene_options.cc scene_obstacles.cc sim_outputs.cc mission_run.cc)
+target_link_libraries(vsrrt_app_support PUBLIC vsrrt_common vsrrt_robot vsrrt_sim CLI11::CLI11)
 foreach(stage perception planning servo pipeline)
   if(TARGET vsrrt_${stage})
-    target_link_libraries(vsrrt PRIVATE vsrrt_${stage})
+    target_link_libraries(vsrrt_app_support PUBLIC vsrrt_${stage})
   endif()
 endforeach()
+set_target_properties(vsrrt_app_support PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_executable(vsrrt main.cc ${VSRRT_COMMAND_SOURCES})
+target_compile_definitions(vsrrt PRIVATE VSRRT_VERSION="${PROJECT_VERSION}")
+target_link_libraries(vsrrt PRIVATE vsrrt_app_support opencv_core opencv_imgproc)
 
 # vsrrt batch, end to end (two seeds in two worker processes, ~15-30 s) and its bad-input exits.
 foreach(case end_to_end bad_input)

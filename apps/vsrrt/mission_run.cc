@@ -123,16 +123,18 @@ int RunMissionAndWrite(const MissionRunOptions& o, const std::string& command) {
   return WriteMissionOutputs(result, in, o);
 }
 
-int WriteMissionOutputs(const MissionResult& result, const MissionInputs& in, const MissionRunOptions& o,
-                        const nlohmann::json& extra) {
-  const MissionParams& params = in.params;
-  const Scene& scene = in.scene;
-  nlohmann::json run = MissionRunJson(result, params, o.scene.seed, in.scene_name);
+nlohmann::json MissionRunRecord(const MissionResult& result, const MissionInputs& in, std::optional<std::uint64_t> seed,
+                                const nlohmann::json& extra) {
+  nlohmann::json run = MissionRunJson(result, in.params, seed, in.scene_name);
   run["robot"] = ToJson(in.robot);
-  run["scene_source"] = scene.source;
-  run["target"] = scene.target;
+  run["scene_source"] = in.scene.source;
+  run["target"] = in.scene.target;
   for (const auto& [key, value] : extra.items()) run[key] = value;
+  return run;
+}
 
+void WriteMissionFiles(const MissionResult& result, const MissionParams& params, const nlohmann::json& run,
+                       const std::string& out, bool no_report) {
   // Images in memory first, then the files; run.json last (it says the run is complete).
   std::map<std::string, ImageU8> images;
   images["overview.png"] = result.overview;
@@ -161,13 +163,21 @@ int WriteMissionOutputs(const MissionResult& result, const MissionInputs& in, co
   figures.wrist_reference = image("wrist_reference.png");
   figures.wrist_open_loop = image("wrist_open_loop.png");
   figures.wrist_final = image("wrist_final.png");
-  const std::string html = o.no_report ? std::string() : RenderReportHtml(run, figures);
+  const std::string html = no_report ? std::string() : RenderReportHtml(run, figures);
 
-  MakeDirectories(o.scene.out);
+  MakeDirectories(out);
   for (const auto& [name, picture] : images)
-    if (!picture.empty()) WritePng(o.scene.out + "/" + name, picture);
-  if (!o.no_report) WriteFileAtomic(o.scene.out + "/report.html", html);
-  WriteJson(o.scene.out + "/run.json", run);
+    if (!picture.empty()) WritePng(out + "/" + name, picture);
+  if (!no_report) WriteFileAtomic(out + "/report.html", html);
+  WriteJson(out + "/run.json", run);
+}
+
+int WriteMissionOutputs(const MissionResult& result, const MissionInputs& in, const MissionRunOptions& o,
+                        const nlohmann::json& extra) {
+  const MissionParams& params = in.params;
+  const Scene& scene = in.scene;
+  const nlohmann::json run = MissionRunRecord(result, in, o.scene.seed, extra);
+  WriteMissionFiles(result, params, run, o.scene.out, o.no_report);
 
   fmt::print("{}: {} | {} obstacles | {} {} | open loop {} | servo {} in {} images | final {} | {} collisions | "
              "{:.1f} s -> {}\n",

@@ -1,6 +1,8 @@
 #pragma once
 // What `vsrrt run` and `vsrrt demo` share: options, the progress display, and the outputs of a mission.
 
+#include <cstdint>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -50,9 +52,18 @@ MissionInputs PrepareMissionInputs(const MissionRunOptions& options, const std::
 /// `enabled` is false.
 MissionProgressCallback MakeProgressDisplay(bool enabled);
 
-/// Writes run.json (MissionRunJson plus robot, scene_source, target and the fields of `extra`),
-/// report.html and its images into options.scene.out, run.json last; prints the one-line summary
-/// (stdout). Returns the exit code: 0 success, 1 a stage failed.
+/// run.json's content: MissionRunJson plus robot, scene_source and target, then the fields of `extra`.
+/// `seed`: the scene's seed (nullopt: the scene as given).
+nlohmann::json MissionRunRecord(const MissionResult& result, const MissionInputs& inputs, std::optional<std::uint64_t> seed,
+                                const nlohmann::json& extra = nlohmann::json::object());
+
+/// Writes `run` (MissionRunRecord's), report.html (unless `no_report`) and the images into `out`
+/// (created), run.json last. Prints nothing. @throws vsrrt::Error naming a file that cannot be written.
+void WriteMissionFiles(const MissionResult& result, const MissionParams& params, const nlohmann::json& run,
+                       const std::string& out, bool no_report);
+
+/// Writes run.json (MissionRunRecord), report.html and its images into options.scene.out, run.json last
+/// (WriteMissionFiles); prints the one-line summary (stdout). Returns the exit code: 0 success, 1 a stage failed.
 int WriteMissionOutputs(const MissionResult& result, const MissionInputs& inputs, const MissionRunOptions& options,
                         const nlohmann::json& extra = nlohmann::json::object());
 
