@@ -64,6 +64,13 @@ if(TARGET vsrrt_sim)
 endif()
 add_subdirectory(bench)
 
+# The Python module `vsrrt` (python/, docs/PYTHON.md): built when pybind11 and Python's headers are found;
+# -DVSRRT_PYTHON=OFF skips it.
+option(VSRRT_PYTHON "Build the Python module (python/) when pybind11 is installed" ON)
+if(VSRRT_PYTHON AND TARGET vsrrt)
+  add_subdirectory(python)
+endif()
+
 # The ROS 1 layer (ros/, docs/ROS.md): built when Debian's ROS 1 packages are found; -DVSRRT_ROS=OFF skips it.
 option(VSRRT_ROS "Build the ROS 1 layer (ros/) when its packages are installed" ON)
 if(VSRRT_ROS AND TARGET vsrrt)

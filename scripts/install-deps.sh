@@ -24,6 +24,8 @@ packages=(
   libcv-bridge-dev libpcl-conversions-dev libsensor-msgs-dev libgeometry-msgs-dev libtrajectory-msgs-dev
   libvisualization-msgs-dev libros-rosgraph-msgs-dev ros-message-generation python3-genmsg python3-gencpp
   librobot-state-publisher-dev ros-robot-state-publisher python3-roslaunch
+  # the Python module (python/, docs/PYTHON.md; CMake skips it when these are missing or with -DVSRRT_PYTHON=OFF)
+  pybind11-dev python3-dev python3-numpy python3-pytest
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # helper scripts (scripts/*.sh read the JSON outputs)

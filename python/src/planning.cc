@@ -1,0 +1,269 @@
+// vsrrt.PlanningScene, vsrrt.plan and the MoveIt readers (vsrrt/planning).
+#include <chrono>
+
+#include <fmt/ranges.h>
+#include <yaml-cpp/yaml.h>
+
+#include "python/src/conversions.h"
+#include "vsrrt/pipeline/mission.h"
+#include "vsrrt/planning/moveit_io.h"
+#include "vsrrt/planning/moveit_problem.h"
+#include "vsrrt/planning/motion_planner.h"
+
+namespace vsrrt::python {
+namespace {
+
+// A dict of parameters as the YAML node the stages' parsers read (JSON is YAML).
+YAML::Node ToYaml(py::handle dict, const std::string& what) {
+  if (dict.is_none()) return YAML::Node();
+  if (!py::isinstance<py::dict>(dict)) Throw("{}: expected a dict", what);
+  return YAML::Load(ToJson(dict, what).dump());
+}
+
+// vsrrt.PlanningScene: the robot's collision model (rebuilt when its parameters change, e.g. a MoveIt
+// scene's allowed pairs) and the obstacles.
+struct SceneState {
+  std::shared_ptr<RobotHandle> robot;
+  CollisionModelParams params;
+  std::unique_ptr<PlanningScene> scene;
+  std::map<std::string, double> robot_state;  ///< A MoveIt scene's robot state [rad] (may be empty).
+
+  void Rebuild() {
+    std::vector<CollisionObject> obstacles = scene ? scene->obstacles() : std::vector<CollisionObject>{};
+    auto fresh = std::make_unique<PlanningScene>(robot->description, params);
+    fresh->SetObstacles(std::move(obstacles));
+    scene = std::move(fresh);
+  }
+};
+using SceneStatePtr = std::shared_ptr<SceneState>;
+
+// Obstacles from a list of CollisionObject, segment()'s Obstacle (boxes, names kept) or dicts in the
+// format of obstacles.json entries (CollisionObjectsFromJson).
+std::vector<CollisionObject> ToCollisionObjectList(py::handle items) {
+  if (!py::isinstance<py::sequence>(items) || py::isinstance<py::str>(items))
+    Throw("obstacles: expected a list of CollisionObject, Obstacle or dict");
+  std::vector<CollisionObject> out;
+  std::size_t k = 0;
+  for (py::handle item : items) {
+    if (py::isinstance<CollisionObject>(item)) {
+      out.push_back(item.cast<CollisionObject>());
+    } else if (py::isinstance<Obstacle>(item)) {
+      out.push_back(ToCollisionObjects({item.cast<Obstacle>()}).front());
+    } else if (py::isinstance<py::dict>(item)) {
+      const std::string what = fmt::format("obstacles[{}]", k);
+      out.push_back(CollisionObjectsFromJson(nlohmann::json::array({ToJson(item, what)}), what).front());
+    } else {
+      Throw("obstacles[{}]: expected a CollisionObject, an Obstacle or a dict, got {}", k,
+            std::string(py::str(py::type::of(item))));
+    }
+    ++k;
+  }
+  return out;
+}
+
+// plan()'s arguments as the request and parameters Plan() takes (`params`, then the keywords over it).
+PlanRequest ToPlanCall(const SceneState& scene, py::handle start, py::handle goal_pose, py::handle goal_joints,
+                       py::handle planner, py::handle time, std::int64_t seed, const std::string& group,
+                       const std::string& tip_link, py::handle range, py::handle params, PlannerParams* p) {
+  const RobotModel& model = scene.robot->model();
+  *p = ParsePlannerParams(ToYaml(params, "params"), "params");
+  if (!planner.is_none()) p->planner = planner.cast<std::string>();
+  if (!time.is_none()) p->time_limit_s = time.cast<double>();
+  if (!range.is_none()) p->range = range.cast<double>();
+  p->seed = seed;
+  PlanRequest request;
+  request.start = py::isinstance<py::dict>(start) ? model.PositionsFromMap(ToJointMap(start, "start"))
+                                                  : ToVector(start, "start", model.num_movable());
+  if (goal_pose.is_none() == goal_joints.is_none()) Throw("give exactly one of goal_pose and goal_joints");
+  if (!goal_pose.is_none()) request.goal_pose = ToPose(goal_pose, "goal_pose");
+  else request.goal_joints = ToJointMap(goal_joints, "goal_joints");
+  request.group = group.empty() && scene.robot->config ? scene.robot->config->planning_group : group;
+  if (request.group.empty())
+    Throw("no planning group: give group= (the robot's groups: {})",
+          fmt::join(PlanningGroupNames(scene.robot->description.srdf, model), ", "));
+  request.tip_link = tip_link;
+  return request;
+}
+
+// vsrrt.PlanResult: the C++ result and the robot it is for.
+struct PlanHandle {
+  PlanResult result;
+  std::shared_ptr<const RobotModel> model;
+};
+
+}  // namespace
+
+void BindPlanning(py::module_& m) {
+  BindEnum<PlanStatus>(m, "PlanStatus",
+                       {PlanStatus::kSuccess, PlanStatus::kInvalidInput, PlanStatus::kStartInCollision,
+                        PlanStatus::kGoalInCollision, PlanStatus::kNoIkSolution, PlanStatus::kTimeout,
+                        PlanStatus::kApproximateOnly, PlanStatus::kPlannerFailure},
+                       "Outcome of plan().");
+
+  py::class_<CollisionObject>(m, "CollisionObject", "A planning obstacle in the world: box, cylinder, sphere or mesh.")
+      .def_readonly("name", &CollisionObject::name)
+      .def_property_readonly("type", [](const CollisionObject& o) { return ShapeName(o.type); }, "'box', 'cylinder', ...")
+      .def_property_readonly("size", [](const CollisionObject& o) { return VectorArray(o.size); },
+                             "box: extents; cylinder: (radius, length, 0); sphere: (radius, 0, 0) [m].")
+      .def_property_readonly("pose", [](const CollisionObject& o) { return PoseArray(o.X_WO); }, "4x4 X_WO.")
+      .def_readonly("padding", &CollisionObject::padding, "[m]")
+      .def("to_dict", [](const CollisionObject& o) { return ToPython(ToJson(o)); }, "As an obstacles.json entry.")
+      .def("__repr__", [](const CollisionObject& o) { return fmt::format("<vsrrt.CollisionObject {} {}>", ShapeName(o.type), o.name); });
+  m.def(
+      "box",
+      [](const std::string& name, py::handle size, py::handle pose, double padding) {
+        return MakeBox(name, ToVector3(size, "size"), ToPose(pose, "pose"), padding);
+      },
+      py::arg("name"), py::arg("size"), py::arg("pose"), py::arg("padding") = 0.0,
+      "A box obstacle of full extents `size` [m] centred at the 4x4 pose.");
+
+  py::class_<SceneState, SceneStatePtr>(m, "PlanningScene",
+                                        "The robot's collision model (spheres over its URDF shapes, the SRDF's allowed "
+                                        "pairs) and the world's obstacles.")
+      .def(py::init([](std::shared_ptr<RobotHandle> robot, py::handle collision) {
+             auto s = std::make_shared<SceneState>();
+             s->robot = std::move(robot);
+             s->params = ParseCollisionModelParams(ToYaml(collision, "collision"), "collision");
+             py::gil_scoped_release release;
+             s->Rebuild();
+             return s;
+           }),
+           py::arg("robot"), py::arg("collision") = py::none(),
+           "collision: CollisionModelParams fields as a dict (link_padding, self_padding, allowed_links, ...); the "
+           "defaults are `vsrrt plan`'s.")
+      .def(
+          "set_obstacles",
+          [](SceneState& s, py::handle obstacles) { s.scene->SetObstacles(ToCollisionObjectList(obstacles)); },
+          py::arg("obstacles"),
+          "Replaces every obstacle: a list of Segmentation.obstacles, CollisionObject (Scene.obstacles) or dicts "
+          "as obstacles.json's entries ({'name', 'type', 'size', 'pose': {'position', 'quaternion_wxyz'}}).")
+      .def("clear_obstacles", [](SceneState& s) { s.scene->ClearObstacles(); })
+      .def_property_readonly("obstacles", [](const SceneState& s) { return s.scene->obstacles(); })
+      .def_property_readonly("robot", [](const SceneState& s) { return s.robot; })
+      .def_property_readonly("collision_params", [](const SceneState& s) { return ToPython(ToJson(s.params)); })
+      .def_property_readonly("robot_state", [](const SceneState& s) { return s.robot_state; },
+                             "The MoveIt scene's robot state {joint: value} (empty unless load_moveit read one).")
+      .def(
+          "load_moveit",
+          [](SceneState& s, const std::string& path, double padding) {
+            py::gil_scoped_release release;
+            const MoveItScene ms = LoadMoveItScene(path, padding);
+            // As MoveIt checks such problems: no robot padding, the exact link shapes, the scene's ACM.
+            const CollisionModelParams moveit = MoveItCollisionParams();
+            s.params.link_padding = moveit.link_padding;
+            s.params.self_padding = moveit.self_padding;
+            s.params.exact_confirmation = moveit.exact_confirmation;
+            for (const auto& pair : AllowedLinksIn(ms, s.robot->model())) s.params.allowed_links.push_back(pair);
+            s.scene.reset();
+            s.Rebuild();
+            s.scene->SetObstacles(ms.obstacles);
+            s.robot_state = ms.robot_state;
+          },
+          py::arg("scene_yaml"), py::arg("padding") = 0.0,
+          "Reads a MoveIt PlanningScene YAML: its obstacles replace these, its allowed collisions join the ACM, "
+          "and the collision model becomes MoveIt's (no padding, every sphere hit confirmed on the URDF shapes).")
+      .def(
+          "is_collision_free",
+          [](const SceneState& s, py::handle q) {
+            return s.scene->IsCollisionFree(ToVector(q, "q", s.robot->model().num_movable()));
+          },
+          py::arg("q"), "True when full q is free of obstacles and of self-collision outside the ACM.")
+      .def(
+          "check_collision",
+          [](const SceneState& s, py::handle q) {
+            return s.scene->CheckCollision(ToVector(q, "q", s.robot->model().num_movable())).Describe(32);
+          },
+          py::arg("q"), "'free', or which links hit which obstacles or links.");
+
+  py::class_<PlanHandle, std::shared_ptr<PlanHandle>>(m, "PlanResult", "What plan() found.")
+      .def_property_readonly("status", [](const PlanHandle& h) { return h.result.status; }, "PlanStatus.")
+      .def_property_readonly("ok", [](const PlanHandle& h) { return h.result.ok(); })
+      .def_property_readonly("message", [](const PlanHandle& h) { return h.result.message; })
+      .def_property_readonly("planner", [](const PlanHandle& h) { return h.result.planner; })
+      .def_property_readonly("group", [](const PlanHandle& h) { return h.result.group; })
+      .def_property_readonly("tip_link", [](const PlanHandle& h) { return h.result.tip_link; })
+      .def_property_readonly("path", [](const PlanHandle& h) { return PathArray(h.result.path, h.model->num_movable()); },
+                             "(K, num_joints) waypoints, full q [rad].")
+      .def_property_readonly("raw_path",
+                             [](const PlanHandle& h) { return PathArray(h.result.raw_path, h.model->num_movable()); })
+      .def_property_readonly("goal_states",
+                             [](const PlanHandle& h) { return PathArray(h.result.goal_states, h.model->num_movable()); })
+      .def_property_readonly("planning_time_s", [](const PlanHandle& h) { return h.result.planning_time_s; })
+      .def_property_readonly("simplify_time_s", [](const PlanHandle& h) { return h.result.simplify_time_s; })
+      .def_property_readonly("ik_time_s", [](const PlanHandle& h) { return h.result.ik_time_s; })
+      .def_property_readonly("path_length_rad", [](const PlanHandle& h) { return h.result.path_length_rad; })
+      .def_property_readonly("ee_path_length_m", [](const PlanHandle& h) { return h.result.ee_path_length_m; })
+      .def("to_dict", [](const PlanHandle& h) { return ToPython(ToJson(h.result, *h.model)); },
+           "As plan.json's planning fields (status, message, times, lengths, waypoints by joint name).")
+      .def("__repr__", [](const PlanHandle& h) {
+        return fmt::format("<vsrrt.PlanResult {} {}: {} waypoints>", h.result.planner, to_string(h.result.status),
+                           h.result.path.size());
+      });
+
+  m.def(
+      "plan",
+      [](const std::shared_ptr<SceneState>& scene, py::handle start, py::handle goal_pose, py::handle goal_joints,
+         py::handle planner, py::handle time, std::int64_t seed, const std::string& group, const std::string& tip_link,
+         py::handle range, py::handle params) {
+        PlannerParams p;
+        const PlanRequest request =
+            ToPlanCall(*scene, start, goal_pose, goal_joints, planner, time, seed, group, tip_link, range, params, &p);
+        auto handle = std::make_shared<PlanHandle>();
+        handle->model = scene->robot->description.model;
+        {
+          py::gil_scoped_release release;
+          handle->result = Plan(*scene->scene, request, p);
+        }
+        return handle;
+      },
+      py::arg("scene"), py::arg("start"), py::arg("goal_pose") = py::none(), py::arg("goal_joints") = py::none(),
+      py::arg("planner") = py::none(), py::arg("time") = py::none(), py::arg("seed") = 0, py::arg("group") = "",
+      py::arg("tip_link") = "", py::arg("range") = py::none(), py::arg("params") = py::none(),
+      "Plans from full q `start` (array, or {joint: value}) to a 4x4 goal_pose of tip_link (default: the group's "
+      "tip) or to goal_joints {joint: value}, around the scene's obstacles.\n"
+      "planner: 'FastRRTConnect' (the default, as the command-line tool's: RRT-Connect on the SIMD checker) or "
+      "an OMPL name (RRTConnect, RRT, RRTstar, ...); time [s] (default 1); seed as `vsrrt plan --seed`; group: "
+      "default the robot config's planning group; params: PlannerParams fields as a dict.\n"
+      "Planning outcomes are statuses; bad input (unknown planner, NaN, wrong size) raises vsrrt.Error.");
+
+  // For bench/python_overhead.py: the C++ cost of plan() with the same arguments, timed in C++ (no Python
+  // in the loop): seconds per call, the mean of `repeats` calls.
+  m.def(
+      "_cpp_plan_seconds",
+      [](const std::shared_ptr<SceneState>& scene, py::handle start, py::handle goal_pose, py::handle planner,
+         std::int64_t seed, const std::string& tip_link, int repeats) {
+        PlannerParams p;
+        const PlanRequest request = ToPlanCall(*scene, start, goal_pose, py::none(), planner, py::none(), seed, "",
+                                               tip_link, py::none(), py::none(), &p);
+        py::gil_scoped_release release;
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int k = 0; k < repeats; ++k)
+          if (!Plan(*scene->scene, request, p).ok()) Throw("plan failed in the timing loop");
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / repeats;
+      },
+      py::arg("scene"), py::arg("start"), py::arg("goal_pose"), py::arg("planner") = py::none(), py::arg("seed") = 0,
+      py::arg("tip_link") = "", py::arg("repeats") = 10);
+
+  m.def("planner_names", &PlannerNames, "The planner names plan() accepts.");
+
+  py::class_<MoveItRequest>(m, "MoveItRequest", "A MoveIt MotionPlanRequest (joint goal).")
+      .def_readonly("group", &MoveItRequest::group)
+      .def_readonly("planner_id", &MoveItRequest::planner_id)
+      .def_readonly("allowed_planning_time", &MoveItRequest::allowed_planning_time, "[s]")
+      .def_readonly("start", &MoveItRequest::start, "{joint: value} [rad]")
+      .def_readonly("goal", &MoveItRequest::goal, "{joint: value} [rad] (the first goal constraint set)")
+      .def_readonly("num_goal_constraints", &MoveItRequest::num_goal_constraints)
+      .def(
+          "start_positions",
+          [](const MoveItRequest& r, const RobotHandle& robot, py::handle scene_state) {
+            const std::map<std::string, double> state =
+                scene_state.is_none() ? std::map<std::string, double>{} : ToJointMap(scene_state, "scene_state");
+            return VectorArray(ToPlanRequest(r, robot.model(), state).start);
+          },
+          py::arg("robot"), py::arg("scene_state") = py::none(),
+          "Full start q: scene_state (PlanningScene.robot_state) under the request's start state; joints named by "
+          "neither at 0 clamped into their limits.");
+  m.def("load_moveit_request", &LoadMoveItRequest, py::arg("path"), "Reads a MoveIt MotionPlanRequest YAML.");
+}
+
+}  // namespace vsrrt::python
