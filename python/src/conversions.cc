@@ -125,4 +125,35 @@ ImageView ToImageView(py::handle value, const std::string& what) {
   return view;
 }
 
+py::dict IntrinsicsDict(const CameraIntrinsics& k) {
+  py::dict d;
+  d["width"] = k.width;
+  d["height"] = k.height;
+  d["fx"] = k.fx;
+  d["fy"] = k.fy;
+  d["cx"] = k.cx;
+  d["cy"] = k.cy;
+  d["distortion"] = std::vector<double>{k.k1, k.k2, k.p1, k.p2, k.k3};
+  return d;
+}
+
+CameraIntrinsics ToIntrinsics(py::handle value) {
+  if (!py::isinstance<py::dict>(value)) Throw("intrinsics: expected a dict {{width, height, fx, fy, cx, cy}}");
+  const py::dict d = py::reinterpret_borrow<py::dict>(value);
+  CameraIntrinsics k;
+  for (const char* key : {"width", "height", "fx", "fy", "cx", "cy"})
+    if (!d.contains(key)) Throw("intrinsics: missing '{}'", key);
+  k.width = d["width"].cast<int>();
+  k.height = d["height"].cast<int>();
+  k.fx = d["fx"].cast<double>();
+  k.fy = d["fy"].cast<double>();
+  k.cx = d["cx"].cast<double>();
+  k.cy = d["cy"].cast<double>();
+  if (d.contains("distortion")) {
+    const VectorX dist = ToVector(d["distortion"], "intrinsics: distortion", 5);
+    k.k1 = dist[0], k.k2 = dist[1], k.p1 = dist[2], k.p2 = dist[3], k.k3 = dist[4];
+  }
+  return k;
+}
+
 }  // namespace vsrrt::python

@@ -16,6 +16,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "vsrrt/common/camera.h"
 #include "vsrrt/common/error.h"
 #include "vsrrt/common/geometry.h"
 #include "vsrrt/common/image.h"
@@ -99,6 +100,11 @@ py::array_t<double> PathArray(const std::vector<VectorX>& path, int columns);
 /// Python value (dict, list, numbers, strings, None) of a JSON value, and back.
 py::object ToPython(const nlohmann::json& json);
 nlohmann::json ToJson(py::handle value, const std::string& what);
+
+/// Camera intrinsics as a dict {width, height, fx, fy, cx, cy, distortion: [k1, k2, p1, p2, k3]} [px], and back
+/// (distortion optional). @throws vsrrt::Error naming a missing field.
+py::dict IntrinsicsDict(const CameraIntrinsics& intrinsics);
+CameraIntrinsics ToIntrinsics(py::handle value);
 
 /// A read-only view of a uint8 image (H, W) or (H, W, 3), C-contiguous (a copy only when it is not).
 /// @throws vsrrt::Error naming `what` on another dtype or shape.

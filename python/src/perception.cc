@@ -35,11 +35,14 @@ PointCloud CloudFromArray(py::handle value) {
   const auto points = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(array);
   PointCloud cloud;
   const std::size_t n = static_cast<std::size_t>(points.size() / 3);
+  // The one copy: the C++ cloud owns its points (pass a vsrrt.PointCloud to segment to avoid it).
   cloud.points.resize(n);
-  std::copy(points.data(), points.data() + 3 * n, cloud.points.front().data());
-  for (std::size_t i = 0; i < n; ++i)
-    for (int c = 0; c < 3; ++c)
-      if (std::isinf(cloud.points[i][c])) Throw("points: point {} has an infinite coordinate (NaN marks no point)", i);
+  const float* in = points.data();
+  for (std::size_t i = 0; i < n; ++i, in += 3) {
+    if (std::isinf(in[0]) || std::isinf(in[1]) || std::isinf(in[2]))
+      Throw("points: point {} has an infinite coordinate (NaN marks no point)", i);
+    cloud.points[i] = Eigen::Vector3f(in[0], in[1], in[2]);
+  }
   if (array.ndim() == 3) {
     cloud.height = static_cast<int>(array.shape(0));
     cloud.width = static_cast<int>(array.shape(1));

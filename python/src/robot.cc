@@ -22,6 +22,13 @@ KinematicChain Chain(const RobotHandle& r, const std::string& link, const std::s
   return KinematicChain(r.model(), base.empty() ? r.model().links().front().name : base, link);
 }
 
+// One bound (Joint::lower or Joint::upper) of every movable joint, in q order [rad].
+py::array_t<double> Limits(const RobotHandle& r, double Joint::*bound) {
+  VectorX v(r.model().num_movable());
+  for (int k = 0; k < v.size(); ++k) v[k] = r.model().joints()[r.model().movable_joints()[k]].*bound;
+  return VectorArray(v);
+}
+
 }  // namespace
 
 void BindRobot(py::module_& m) {
@@ -61,20 +68,10 @@ void BindRobot(py::module_& m) {
       .def_property_readonly("joint_names", [](const RobotHandle& r) { return r.model().movable_joint_names(); },
                              "Movable joints in q order.")
       .def_property_readonly("num_joints", [](const RobotHandle& r) { return r.model().num_movable(); })
-      .def_property_readonly(
-          "lower", [](const RobotHandle& r) {
-            VectorX v(r.model().num_movable());
-            for (int k = 0; k < v.size(); ++k) v[k] = r.model().joints()[r.model().movable_joints()[k]].lower;
-            return VectorArray(v);
-          },
-          "Lower joint limits [rad].")
-      .def_property_readonly(
-          "upper", [](const RobotHandle& r) {
-            VectorX v(r.model().num_movable());
-            for (int k = 0; k < v.size(); ++k) v[k] = r.model().joints()[r.model().movable_joints()[k]].upper;
-            return VectorArray(v);
-          },
-          "Upper joint limits [rad].")
+      .def_property_readonly("lower", [](const RobotHandle& r) { return Limits(r, &Joint::lower); },
+                             "Lower joint limits [rad].")
+      .def_property_readonly("upper", [](const RobotHandle& r) { return Limits(r, &Joint::upper); },
+                             "Upper joint limits [rad].")
       .def_property_readonly(
           "link_names", [](const RobotHandle& r) {
             std::vector<std::string> names;

@@ -79,25 +79,6 @@ Features ToFeatures(py::handle descriptors, py::handle keypoints, const std::str
   return f;
 }
 
-CameraIntrinsics ToIntrinsics(py::handle value) {
-  if (!py::isinstance<py::dict>(value)) Throw("intrinsics: expected a dict {{width, height, fx, fy, cx, cy}}");
-  const py::dict d = py::reinterpret_borrow<py::dict>(value);
-  CameraIntrinsics k;
-  for (const char* key : {"width", "height", "fx", "fy", "cx", "cy"})
-    if (!d.contains(key)) Throw("intrinsics: missing '{}'", key);
-  k.width = d["width"].cast<int>();
-  k.height = d["height"].cast<int>();
-  k.fx = d["fx"].cast<double>();
-  k.fy = d["fy"].cast<double>();
-  k.cx = d["cx"].cast<double>();
-  k.cy = d["cy"].cast<double>();
-  if (d.contains("distortion")) {
-    const VectorX dist = ToVector(d["distortion"], "intrinsics: distortion", 5);
-    k.k1 = dist[0], k.k2 = dist[1], k.p1 = dist[2], k.p2 = dist[3], k.k3 = dist[4];
-  }
-  return k;
-}
-
 ImageU8 CopyImage(py::handle value, const std::string& what) {
   const ImageView view = ToImageView(value, what);
   ImageU8 image(view.width, view.height, view.channels);

@@ -8,6 +8,8 @@
 #include "apps/vsrrt/sim_outputs.h"
 #include "python/src/conversions.h"
 #include "vsrrt/common/file_io.h"
+#include "vsrrt/perception/segmenter.h"
+#include "vsrrt/pipeline/perception_simulation.h"
 #include "vsrrt/sim/simulator.h"
 
 namespace vsrrt::python {
@@ -45,18 +47,6 @@ ScenePtr ToScene(py::handle scene, std::optional<std::uint64_t> seed, py::handle
     return scene.cast<ScenePtr>();
   }
   return MakeScene(scene.is_none() ? "" : scene.cast<std::string>(), seed, robot);
-}
-
-py::dict IntrinsicsDict(const CameraIntrinsics& k) {
-  py::dict d;
-  d["width"] = k.width;
-  d["height"] = k.height;
-  d["fx"] = k.fx;
-  d["fy"] = k.fy;
-  d["cx"] = k.cx;
-  d["cy"] = k.cy;
-  d["distortion"] = std::vector<double>{k.k1, k.k2, k.p1, k.p2, k.k3};
-  return d;
 }
 
 // vsrrt.Simulator: the simulator and the scene it was built from.
@@ -170,6 +160,34 @@ void BindSimulation(py::module_& m) {
           py::arg("name") = "pedestal",
           "Intrinsics and poses of 'pedestal' or 'wrist': width, height, fx, fy, cx, cy, distortion, true_pose "
           "(4x4 X_WC of the optical frame), and for the pedestal reported_pose (what perception is told).")
+      .def(
+          "segment_pedestal",
+          [](SimHandle& h, py::handle params) {
+            // As `vsrrt segment --seed N`: the robot config's perception parameters, then `params` over them
+            // (a dict as the YAML's perception section, or a YAML file's path).
+            YAML::Node over;
+            if (py::isinstance<py::str>(params)) over = LoadYamlFile(params.cast<std::string>());
+            else if (!params.is_none()) over = YAML::Load(ToJson(params, "params").dump());
+            const RobotConfig& robot = h.scene->robot;
+            const SegmentationParams p = SegmentationParams::FromYaml(
+                MergeYaml(robot.mission["perception"], over), params.is_none() ? robot.file + ": mission.perception" : "params");
+            auto segmentation = std::make_shared<SegmentationResult>();
+            auto cloud = std::make_shared<PointCloud>();
+            nlohmann::json metrics;
+            {
+              py::gil_scoped_release release;
+              Segmenter segmenter(p);
+              PerceptionSimulationResult r = SegmentInSimulation(*h.sim, segmenter);
+              *segmentation = std::move(r.segmentation);
+              *cloud = std::move(r.cloud);
+              metrics = r.MetricsJson();
+            }
+            return py::make_tuple(segmentation, cloud, ToPython(metrics));
+          },
+          py::arg("params") = py::none(),
+          "Perception as `vsrrt segment --seed N` runs it: the pedestal camera's depth in the world (the reported "
+          "camera pose), the nominal model's self-filter at the encoders' q, the robot config's parameters (`params` "
+          "over them). Returns (Segmentation, the world cloud, metrics against ground truth as metrics.json).")
       .def(
           "set_joint_targets", [](SimHandle& h, py::handle q) { SetJoints(*h.sim, q, false); }, py::arg("q"),
           "Commands the joints' position servos: full q [rad] or {joint: value} (nominal joint coordinates).")

@@ -87,17 +87,31 @@ def test_simulator_joints_follow_targets():
         sim.step(float("nan"))
 
 
-def test_perception_in_simulation_sees_the_objects():
-    # segment() on the pedestal camera's depth, back-projected here, finds about the scene's objects.
+def test_segment_pedestal_gives_the_cli_obstacles(run_cli):
+    out = run_cli("segment", "--seed", 3)
+    cli = read_json(out / "obstacles.json")
     sim = vsrrt.Simulator(seed=3)
-    _, depth = sim.render_pedestal()
+    segmentation, cloud, metrics = sim.segment_pedestal()
+    assert segmentation.ok and cloud.organized and len(cloud) == segmentation.num_points
+    ours = segmentation.obstacles_dict("world")
+    assert [o["name"] for o in ours["obstacles"]] == [o["name"] for o in cli["obstacles"]]
+    for a, b in zip(ours["obstacles"], cli["obstacles"]):
+        np.testing.assert_allclose(a["size"], b["size"], rtol=0, atol=1e-9)
+        np.testing.assert_allclose(a["pose"]["position"], b["pose"]["position"], rtol=0, atol=1e-9)
+    cli_metrics = read_json(out / "metrics.json")
+    for key in ("objects_total", "objects_matched", "mean_iou", "arm_points_left"):
+        assert metrics[key] == cli_metrics[key]
+
+
+def test_segment_in_the_world_from_a_depth_image():
+    # segment() on the pedestal camera's depth, back-projected here, finds the scene's objects too.
+    sim = vsrrt.Simulator(seed=3)
+    _, depth = sim.render_pedestal(noise=False)
     camera = sim.camera("pedestal")
     v, u = np.mgrid[0:camera["height"], 0:camera["width"]]
-    z = depth
-    points = np.stack([(u - camera["cx"]) / camera["fx"] * z, (v - camera["cy"]) / camera["fy"] * z, z], axis=-1)
-    robot = vsrrt.Robot.baxter()
-    result = vsrrt.segment(points.astype(np.float32), params=None, camera_pose=camera["reported_pose"], robot=robot,
-                           q=sim.joint_positions())
+    points = np.stack([(u - camera["cx"]) / camera["fx"] * depth, (v - camera["cy"]) / camera["fy"] * depth, depth],
+                      axis=-1).astype(np.float32)
+    result = vsrrt.segment(points, camera_pose=camera["true_pose"], robot=vsrrt.Robot.baxter(), q=sim.joint_positions())
     assert result.ok
     objects = [o for o in result.obstacles if o.kind == vsrrt.ObstacleKind.OBJECT]
     assert 1 <= len(objects) <= len(sim.scene.obstacles())
