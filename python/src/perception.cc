@@ -24,8 +24,8 @@ std::vector<py::ssize_t> CloudShape(const PointCloud& cloud, py::ssize_t per_poi
   return shape;
 }
 
-// A cloud from an (H, W, 3) or (N, 3) float array (float32 or float64; NaN = no point).
-PointCloud CloudFromArray(py::handle value) {
+// Fills `cloud` (its buffer reused) from an (H, W, 3) or (N, 3) float array (float32 or float64; NaN = no point).
+void CloudFromArray(py::handle value, PointCloud* out) {
   py::array array = py::array::ensure(value);
   if (!array) Throw("points: expected a numpy array (H, W, 3) or (N, 3), got {}", std::string(py::str(py::type::of(value))));
   if (array.dtype().kind() != 'f')
@@ -33,7 +33,10 @@ PointCloud CloudFromArray(py::handle value) {
   if (!((array.ndim() == 2 || array.ndim() == 3) && array.shape(array.ndim() - 1) == 3))
     Throw("points: expected shape (H, W, 3) or (N, 3), got ({})", ShapeString(array));
   const auto points = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(array);
-  PointCloud cloud;
+  PointCloud& cloud = *out;
+  cloud.rgb.clear();
+  cloud.labels.clear();
+  cloud.sensor_origin = Vector3::Zero();
   const std::size_t n = static_cast<std::size_t>(points.size() / 3);
   // The one copy: the C++ cloud owns its points (pass a vsrrt.PointCloud to segment to avoid it).
   cloud.points.resize(n);
@@ -50,6 +53,11 @@ PointCloud CloudFromArray(py::handle value) {
     cloud.height = 1;
     cloud.width = static_cast<int>(n);
   }
+}
+
+PointCloud CloudFromArray(py::handle value) {
+  PointCloud cloud;
+  CloudFromArray(value, &cloud);
   return cloud;
 }
 
@@ -232,7 +240,14 @@ void BindPerception(py::module_& m) {
   m.def(
       "segment",
       [](py::handle points, py::handle params, py::handle camera_pose, py::handle robot, py::handle q) {
-        CloudPtr cloud = ToCloud(points);
+        // A numpy cloud goes into a per-thread buffer that keeps its capacity between calls: a fresh one per
+        // call (3.7 MB at 640 x 480) made the allocator map and fault in new pages every time, which cost up to
+        // 10x the segmentation itself on a loaded machine (bench/python_overhead.py).
+        thread_local PointCloud numpy_cloud;
+        CloudPtr given;
+        if (py::isinstance<PointCloud>(points)) given = points.cast<CloudPtr>();
+        else CloudFromArray(points, &numpy_cloud);
+        const PointCloud* cloud = given ? given.get() : &numpy_cloud;
         // In the cloud's own frame (a camera's) as `vsrrt segment --cloud`; in the world with camera_pose.
         const bool world = !camera_pose.is_none();
         const SegmentationParams p =
