@@ -47,17 +47,18 @@ void BindRobot(py::module_& m) {
                                     "A robot as MoveIt knows it: URDF (kinematics, collision shapes) and SRDF (groups, "
                                     "disabled collision pairs). q is always the full configuration: every movable "
                                     "joint in joint_names order [rad].")
-      .def(py::init([](const std::string& urdf, const std::string& srdf, const std::vector<std::string>& package_paths) {
+      .def(py::init([](const std::string& urdf, const std::optional<std::string>& srdf,
+                       const std::vector<std::string>& package_paths) {
              RobotDescriptionSource source;
              source.urdf = urdf;
-             source.srdf = srdf;
+             source.srdf = srdf.value_or("");
              source.package_path.paths = package_paths;
              auto robot = std::make_shared<RobotHandle>();
              py::gil_scoped_release release;
              robot->description = LoadRobotDescription(source);
              return robot;
            }),
-           py::arg("urdf"), py::arg("srdf") = "", py::arg("package_paths") = std::vector<std::string>{},
+           py::arg("urdf"), py::arg("srdf") = py::none(), py::arg("package_paths") = std::vector<std::string>{},
            "Loads a URDF (meshes through package:// in package_paths, then $ROS_PACKAGE_PATH) and its SRDF.")
       .def_static("from_config", &FromConfig, py::arg("path"), py::arg("package_paths") = std::vector<std::string>{},
                   "A robot config (configs/robots/*.yaml): its URDF, SRDF, planning group and wrist camera.")

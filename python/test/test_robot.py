@@ -93,3 +93,5 @@ def test_bad_input(robot, call, message):
 def test_robot_from_files(shared_data):
     r = vsrrt.Robot(str(shared_data / "baxter" / "baxter.urdf"), str(shared_data / "baxter" / "baxter.srdf"))
     assert "left_arm" in r.groups and r.planning_group == ""
+    bare = vsrrt.Robot(str(shared_data / "baxter" / "baxter.urdf"), srdf=None)
+    assert bare.groups == [] and bare.srdf_path == "" and bare.num_joints == r.num_joints
