@@ -12,6 +12,7 @@
 #include "vsrrt/common/file_io.h"
 #include "vsrrt/pipeline/mission.h"
 #include "vsrrt/pipeline/report.h"
+#include "vsrrt/pipeline/simulated_robot.h"
 #include "vsrrt/pipeline/servo_figures.h"
 
 namespace vsrrt::app {
@@ -112,13 +113,18 @@ MissionInputs PrepareMissionInputs(const MissionRunOptions& o, const std::string
 }
 
 int RunMissionAndWrite(const MissionRunOptions& o, const std::string& command) {
-  const MissionInputs in = PrepareMissionInputs(o, command);
+  MissionInputs in = PrepareMissionInputs(o, command);
+  // Faults (none unless the config has a faults: section) act where the true robot is simulated: the
+  // world it is built from, then the simulated robot's cameras and actuators.
+  ApplySceneFaults(in.params.faults, &in.scene);
   Simulator sim(in.scene);
+  const std::string config = o.config.empty() ? in.robot.file + ": mission" : o.config;
+  SimulatedRobot robot = WithErrorContext(config, [&] { return SimulatedRobot(sim, in.params.faults); });
   if (!o.quiet)
     fmt::print(stderr, "vsrrt {}: robot {}, scene '{}' ({}), planner {}, detector {} at ratio {}\n", command,
                in.robot.name, in.scene.name, in.scene.source, in.params.planner.planner,
                in.params.servo.servo.features.detector, in.params.servo.servo.matching.ratio);
-  const MissionResult result = RunMission(sim, MissionRobot{in.description.srdf, in.robot.planning_group}, in.params,
+  const MissionResult result = RunMission(robot, MissionRobot{in.description.srdf, in.robot.planning_group}, in.params,
                                           MakeProgressDisplay(!o.quiet));
   return WriteMissionOutputs(result, in, o);
 }

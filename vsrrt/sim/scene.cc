@@ -203,7 +203,8 @@ Scene DefaultSceneStructs() {
 
 Scene LoadScene(const std::string& path) { return LoadScene(path, DefaultSceneStructs()); }
 
-Scene LoadScene(const std::string& path, const Scene& base) {
+// The try covers the whole function: a yaml-cpp exception the field checks let through is bad input too.
+Scene LoadScene(const std::string& path, const Scene& base) try {
   const std::string resolved = ResolveDataPath(path);
   const YAML::Node root = LoadYamlFile(resolved);
   const std::string file = resolved;
@@ -252,6 +253,8 @@ Scene LoadScene(const std::string& path, const Scene& base) {
   ReadDepthCamera(root["depth_camera"], file + ": depth_camera", &scene.depth_camera);
   ReadWristCameraSpec(root["wrist_camera"], file + ": wrist_camera", &scene.wrist_camera);
   return scene;
+} catch (const YAML::Exception& e) {
+  ThrowYamlError(path, e);
 }
 
 Pose TopDownView(const SceneObject& target, double standoff, double yaw) {

@@ -48,6 +48,52 @@ TEST(FileIoTest, FieldErrorsNameTheField) {
   EXPECT_THROW(ReadField<double>(node, "missing", "ctx"), Error);
 }
 
+TEST(FileIoTest, FieldsOfANodeThatIsNotAMapAreBadInput) {
+  const YAML::Node scalar = YAML::Load("42");
+  try {
+    ReadField<double>(scalar, "x", "scene.yaml: table");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "scene.yaml: table: expected a map with field 'x', got '42'");
+  }
+  EXPECT_THROW(ReadFieldOr<double>(YAML::Load("[1, 2]"), "x", "ctx", 0.0), Error);
+  EXPECT_EQ(ReadFieldOr<double>(YAML::Load("~"), "x", "ctx", 3.0), 3.0);  // null: nothing given
+}
+
+// Found by fuzz/obstacles_fuzzer.cc: nlohmann's out_of_range for 1e400 was not a parse_error, so it
+// left the readers as an internal error.
+TEST(FileIoTest, JsonThatIsNotValidNamesTheFile) {
+  const std::string dir = std::filesystem::temp_directory_path().string();
+  for (const char* text : {"{\"a\": [1e400]}", "{ not json", ""}) {
+    WriteFileAtomic(dir + "/vsrrt_bad.json", text);
+    try {
+      LoadJsonFile(dir + "/vsrrt_bad.json");
+      FAIL() << text;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("'" + dir + "/vsrrt_bad.json' is not valid JSON"), std::string::npos)
+          << e.what();
+    }
+  }
+  WriteFileAtomic(dir + "/vsrrt_good.json", "{\"a\": [1e300]}");
+  EXPECT_EQ(LoadJsonFile(dir + "/vsrrt_good.json")["a"][0].get<double>(), 1e300);
+  EXPECT_THROW(LoadJsonFile(dir + "/vsrrt_no_such.json"), Error);
+}
+
+TEST(FileIoTest, YamlExceptionsBecomeErrorsNamingFileLineAndColumn) {
+  const YAML::Node node = YAML::Load("a: 1\nb: [2, 3]\n");
+  try {
+    WithYamlErrors("f.yaml", [&] { return node["a"]["c"].as<int>(); });  // a scalar subscripted
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'f.yaml' line 1, column 4: operator[] call on a scalar"), std::string::npos)
+        << e.what();
+  } catch (const YAML::Exception& e) {
+    FAIL() << "yaml-cpp exception leaked: " << e.what();
+  }
+  EXPECT_EQ(WithYamlErrors("f.yaml", [&] { return node["a"].as<int>(); }), 1);
+  EXPECT_THROW(WithYamlErrors("f.yaml", [&] { return node["b"].as<int>(); }), Error);  // a list as a number
+}
+
 TEST(FileIoTest, AtomicWriteLeavesNoTemporaryAndRefusesMissingFolder) {
   const std::string dir = TempDir();
   WriteFileAtomic(dir + "/a.txt", "hello");
