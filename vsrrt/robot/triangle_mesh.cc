@@ -97,7 +97,12 @@ TriangleMesh LoadTriangleMesh(const std::string& path, const Vector3& scale) {
   return mesh;
 }
 
-std::vector<HalfSpace> ConvexHullHalfSpaces(const std::vector<Vector3>& vertices, const std::string& what) {
+namespace {
+
+// Runs qhull on `vertices` with `options` and calls visit(qh) on the hull before it is freed.
+// @throws vsrrt::Error (naming `what`) when qhull fails or finds fewer than four facets.
+template <typename Visit>
+void RunQhull(const std::vector<Vector3>& vertices, const char* options_text, const std::string& what, Visit visit) {
   if (vertices.size() < 4) Throw("{}: {} vertices cannot make a solid convex hull (at least 4 needed)", what, vertices.size());
   std::vector<coordT> points;
   points.reserve(3 * vertices.size());
@@ -111,17 +116,12 @@ std::vector<HalfSpace> ConvexHullHalfSpaces(const std::vector<Vector3>& vertices
   qhT* qh = &qh_qh;
   QHULL_LIB_CHECK
   qh_zero(qh, errors);
-  char options[] = "qhull";
-  const int code = qh_new_qhull(qh, 3, static_cast<int>(vertices.size()), points.data(), False, options, nullptr, errors);
-  std::vector<HalfSpace> planes;
+  std::string options(options_text);
+  const int code = qh_new_qhull(qh, 3, static_cast<int>(vertices.size()), points.data(), False, options.data(), nullptr, errors);
+  int facets = 0;
   if (code == 0) {
-    facetT* facet;
-    FORALLfacets {
-      HalfSpace h;
-      h.normal = Vector3(facet->normal[0], facet->normal[1], facet->normal[2]);
-      h.offset = -facet->offset;  // qhull: normal . p + offset <= 0 inside
-      planes.push_back(h);
-    }
+    facets = qh->num_facets;
+    if (facets >= 4) visit(qh);
   }
   qh_freeqhull(qh, !qh_ALL);
   int curlong = 0, totlong = 0;
@@ -129,11 +129,26 @@ std::vector<HalfSpace> ConvexHullHalfSpaces(const std::vector<Vector3>& vertices
   std::fclose(errors);
   const std::string message(buffer ? buffer : "", buffer_size);
   std::free(buffer);
-  if (code != 0 || planes.size() < 4) {
+  if (code != 0 || facets < 4) {
     const std::string first_line = message.substr(0, message.find('\n'));
     Throw("{}: its vertices have no solid convex hull (flat or degenerate){}", what,
           first_line.empty() ? "" : ": qhull: " + first_line);
   }
+}
+
+}  // namespace
+
+std::vector<HalfSpace> ConvexHullHalfSpaces(const std::vector<Vector3>& vertices, const std::string& what) {
+  std::vector<HalfSpace> planes;
+  RunQhull(vertices, "qhull", what, [&](qhT* qh) {
+    facetT* facet;
+    FORALLfacets {
+      HalfSpace h;
+      h.normal = Vector3(facet->normal[0], facet->normal[1], facet->normal[2]);
+      h.offset = -facet->offset;  // qhull: normal . p + offset <= 0 inside
+      planes.push_back(h);
+    }
+  });
   // Each plane through its farthest vertex: qhull's merged facets may leave a vertex outside by rounding,
   // and the hull must contain them all.
   for (HalfSpace& h : planes) {
@@ -142,6 +157,36 @@ std::vector<HalfSpace> ConvexHullHalfSpaces(const std::vector<Vector3>& vertices
     for (const Vector3& v : vertices) h.offset = std::max(h.offset, h.normal.dot(v));
   }
   return planes;
+}
+
+TriangleMesh ConvexHullMesh(const std::vector<Vector3>& points, const std::string& what) {
+  TriangleMesh mesh;
+  RunQhull(points, "qhull Qt", what, [&](qhT* qh) {
+    // Hull vertices renumbered compactly; each (triangulated) facet wound counter-clockwise from outside.
+    std::map<int, int> index;
+    const auto vertex_index = [&](vertexT* vertex) {
+      const int id = qh_pointid(qh, vertex->point);
+      const auto [it, added] = index.emplace(id, static_cast<int>(mesh.vertices.size()));
+      if (added) mesh.vertices.push_back(points[id]);
+      return it->second;
+    };
+    facetT* facet;
+    FORALLfacets {
+      std::array<int, 3> t{};
+      int n = 0;
+      vertexT *vertex, **vertexp;
+      FOREACHvertex_(facet->vertices) {
+        if (n < 3) t[n] = vertex_index(vertex);
+        ++n;
+      }
+      if (n != 3) continue;
+      const Vector3& a = mesh.vertices[t[0]];
+      const Vector3 normal = (mesh.vertices[t[1]] - a).cross(mesh.vertices[t[2]] - a);
+      if (normal.dot(Vector3(facet->normal[0], facet->normal[1], facet->normal[2])) < 0) std::swap(t[1], t[2]);
+      mesh.triangles.push_back(t);
+    }
+  });
+  return mesh;
 }
 
 }  // namespace vsrrt

@@ -42,4 +42,9 @@ TriangleMesh LoadTriangleMesh(const std::string& path, const Vector3& scale = Ve
 /// degenerate mesh) or are fewer than four.
 std::vector<HalfSpace> ConvexHullHalfSpaces(const std::vector<Vector3>& vertices, const std::string& what = "mesh");
 
+/// The convex hull of `points` as a closed triangle mesh (qhull, triangulated): its vertices are the
+/// hull's corners among `points`, each triangle wound counter-clockwise seen from outside.
+/// @throws vsrrt::Error (naming `what`) as ConvexHullHalfSpaces.
+TriangleMesh ConvexHullMesh(const std::vector<Vector3>& points, const std::string& what = "points");
+
 }  // namespace vsrrt

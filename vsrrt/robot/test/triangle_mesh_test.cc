@@ -2,6 +2,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -118,6 +120,33 @@ TEST_F(TriangleMeshTest, ConvexHullContainsEveryVertexAndRejectsOutsidePoints) {
   EXPECT_FALSE(inside(Vector3(0.1, 0.15, -0.01)));
   // A flat set has no solid hull.
   EXPECT_THROW(ConvexHullHalfSpaces({Vector3(0, 0, 0), Vector3(1, 0, 0), Vector3(0, 1, 0), Vector3(1, 1, 0)}), Error);
+}
+
+TEST_F(TriangleMeshTest, ConvexHullMeshIsClosedOutwardAndHoldsEveryPoint) {
+  // Random points in a unit cube plus its corners: the hull is the cube (volume 1, area 6).
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Vector3> points;
+  for (int i = 0; i < 300; ++i) points.emplace_back(u(rng), u(rng), u(rng));
+  for (int c = 0; c < 8; ++c) points.emplace_back(c & 1, (c >> 1) & 1, (c >> 2) & 1);
+  const TriangleMesh hull = ConvexHullMesh(points, "cube");
+  EXPECT_EQ(hull.vertices.size(), 8u);
+  EXPECT_NEAR(hull.Area(), 6.0, 1e-9);
+  // Outward winding: the divergence theorem gives +volume; every point is behind every face.
+  double volume = 0;
+  for (const auto& t : hull.triangles) {
+    const Vector3 &a = hull.vertices[t[0]], &b = hull.vertices[t[1]], &c = hull.vertices[t[2]];
+    volume += a.dot(b.cross(c)) / 6;
+    const Vector3 n = (b - a).cross(c - a).normalized();
+    for (const Vector3& p : points) EXPECT_LE(n.dot(p - a), 1e-9);
+  }
+  EXPECT_NEAR(volume, 1.0, 1e-9);
+  // Every edge shared by exactly two triangles (closed).
+  std::map<std::pair<int, int>, int> edges;
+  for (const auto& t : hull.triangles)
+    for (int k = 0; k < 3; ++k) ++edges[std::minmax(t[k], t[(k + 1) % 3])];
+  for (const auto& [edge, count] : edges) EXPECT_EQ(count, 2);
+  EXPECT_THROW(ConvexHullMesh({Vector3(0, 0, 0), Vector3(1, 0, 0), Vector3(0, 1, 0), Vector3(1, 1, 0)}), Error);
 }
 
 }  // namespace
