@@ -3,6 +3,8 @@
 #include <cmath>
 #include <set>
 
+#include <fmt/format.h>
+
 #include "vsrrt/common/error.h"
 #include "vsrrt/common/file_io.h"
 
@@ -41,6 +43,23 @@ CollisionObject MakeMesh(const std::string& name, std::shared_ptr<const Triangle
   return o;
 }
 
+CollisionObject MakeConvexMesh(const std::string& name, const TriangleMesh& mesh, const Pose& X_WO, double padding) {
+  const std::string what = fmt::format("convex obstacle '{}'", name);
+  auto hull = std::make_shared<const TriangleMesh>(ConvexHullMesh(mesh.vertices, what));
+  auto planes = std::make_shared<const std::vector<HalfSpace>>(ConvexHullHalfSpaces(hull->vertices, what));
+  CollisionObject o = MakeMesh(name, std::move(hull), X_WO, padding);
+  o.convex = std::move(planes);
+  return o;
+}
+
+bool InsideHalfSpaces(const std::vector<HalfSpace>& planes, const Vector3& p) {
+  for (const HalfSpace& h : planes)
+    if (h.normal.dot(p) > h.offset) return false;
+  return true;
+}
+
+bool CollisionObject::ConvexContains(const Vector3& p_O) const { return convex && InsideHalfSpaces(*convex, p_O); }
+
 void ValidateCollisionObject(const CollisionObject& o, const std::string& context) {
   if (o.type == ShapeType::kMesh) {
     if (!o.mesh || o.mesh->triangles.empty() || !o.bvh)
@@ -74,7 +93,7 @@ double DistanceToCollisionObject(const CollisionObject& o, const Vector3& p_W) {
       return std::hypot(radial, axial);
     }
     case ShapeType::kSphere: return std::max(p_O.norm() - o.size[0], 0.0);
-    case ShapeType::kMesh: return std::sqrt(o.bvh->SquaredDistance(p_O));
+    case ShapeType::kMesh: return o.ConvexContains(p_O) ? 0.0 : std::sqrt(o.bvh->SquaredDistance(p_O));
   }
   return 0;
 }
@@ -90,7 +109,10 @@ nlohmann::json ToJson(const CollisionObject& o) {
       j["length"] = o.size[1];
       break;
     case ShapeType::kSphere: j["radius"] = o.size[0]; break;
-    case ShapeType::kMesh: j["triangles"] = o.mesh ? o.mesh->triangles.size() : 0; break;
+    case ShapeType::kMesh:
+      j["triangles"] = o.mesh ? o.mesh->triangles.size() : 0;
+      j["convex"] = o.convex != nullptr;
+      break;
   }
   j["pose"] = ToJson(o.X_WO);
   j["padding"] = o.padding;

@@ -37,6 +37,11 @@ struct CollisionObject {
                                            ///< set of points within `padding` of the solid (rounded).
   std::shared_ptr<const TriangleMesh> mesh;  ///< kMesh: its triangles in frame O [m].
   std::shared_ptr<const TriangleBvh> bvh;    ///< kMesh: their BVH (MakeMesh builds it).
+  /// kMesh made by MakeConvexMesh: the hull's half-spaces in frame O. The mesh is then a solid: a point
+  /// inside it is at distance 0 (a sphere wholly inside touches it).
+  std::shared_ptr<const std::vector<HalfSpace>> convex;
+  /// True when p_O (frame O) is inside the convex solid (false for any other obstacle).
+  bool ConvexContains(const Vector3& p_O) const;
 };
 
 /// A box of full extents `size` [m] centred at X_WO.
@@ -50,16 +55,24 @@ CollisionObject MakeSphere(const std::string& name, double radius, const Vector3
 CollisionObject MakeMesh(const std::string& name, std::shared_ptr<const TriangleMesh> mesh, const Pose& X_WO,
                          double padding = 0);
 
+/// True when p is inside every half-space (n . p <= offset).
+bool InsideHalfSpaces(const std::vector<HalfSpace>& planes, const Vector3& p);
+
+/// A convex solid: the convex hull of `mesh`'s vertices in frame X_WO (e.g. perception's hull of a
+/// cluster). Its triangles are the hull's (ConvexHullMesh), its inside counts as colliding.
+/// @throws vsrrt::Error naming the obstacle when the vertices have no solid hull (flat, fewer than 4).
+CollisionObject MakeConvexMesh(const std::string& name, const TriangleMesh& mesh, const Pose& X_WO, double padding = 0);
+
 /// Checks sizes (> 0, finite; a mesh: its triangles and BVH present), pose (finite, orthonormal) and
 /// padding (>= 0, finite).
 /// @throws vsrrt::Error "`context`: obstacle 'NAME': ..." naming the offending value.
 void ValidateCollisionObject(const CollisionObject& obstacle, const std::string& context = "obstacle");
 
 /// Euclidean distance [m] from a point p_W to the (unpadded) solid; 0 when the point is inside (a mesh:
-/// the distance to its surface).
+/// the distance to its surface, 0 inside a convex one).
 double DistanceToCollisionObject(const CollisionObject& obstacle, const Vector3& p_W);
 
-/// JSON {"name", "type", "size" | "radius" (+ "length") | "triangles" (a mesh's count),
+/// JSON {"name", "type", "size" | "radius" (+ "length") | "triangles" (a mesh's count, with "convex"),
 /// "pose": {"position", "quaternion_wxyz"}, "padding"}.
 nlohmann::json ToJson(const CollisionObject& obstacle);
 

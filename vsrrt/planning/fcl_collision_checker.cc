@@ -9,6 +9,7 @@
 
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
@@ -58,7 +59,16 @@ std::shared_ptr<fcl::CollisionGeometryd> MakeGeometry(ShapeType type, const Vect
   return nullptr;
 }
 
+// A convex obstacle as FCL's solid Convex (its triangles as faces), so that a shape inside it collides.
+std::shared_ptr<fcl::CollisionGeometryd> ConvexGeometry(const TriangleMesh& mesh) {
+  auto vertices = std::make_shared<std::vector<fcl::Vector3d>>(mesh.vertices.begin(), mesh.vertices.end());
+  auto faces = std::make_shared<std::vector<int>>();
+  for (const auto& t : mesh.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
+  return std::make_shared<fcl::Convexd>(vertices, static_cast<int>(mesh.triangles.size()), faces);
+}
+
 std::shared_ptr<fcl::CollisionGeometryd> MakeGeometry(const CollisionObject& o, double grow) {
+  if (o.type == ShapeType::kMesh && o.convex) return ConvexGeometry(*o.mesh);
   return MakeGeometry(o.type, o.size, grow, o.mesh);
 }
 

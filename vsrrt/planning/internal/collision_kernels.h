@@ -20,6 +20,7 @@ struct CompiledPrimitive {
   Eigen::Vector3d bound_center_W = Eigen::Vector3d::Zero();  ///< Centre of a sphere containing the unpadded solid.
   double bound_radius = 0;               ///< ...and its radius [m].
   const TriangleBvh* bvh = nullptr;      ///< Mesh: its BVH in frame O (owned by the source CollisionObject).
+  const std::vector<HalfSpace>* convex = nullptr;  ///< Mesh: a convex solid's half-spaces (owned by the source).
   int index = -1;                        ///< Index of the source (obstacle or static primitive).
 };
 
@@ -38,6 +39,7 @@ inline CompiledPrimitive Compile(const CollisionObject& o, int index) {
     case ShapeType::kSphere: c.half = Eigen::Vector3d(o.size[0], 0, 0); c.bound_radius = o.size[0]; break;
     case ShapeType::kMesh: {
       c.bvh = o.bvh.get();
+      c.convex = o.convex.get();
       const Eigen::Vector3d center_O = 0.5 * (o.bvh->min() + o.bvh->max());
       c.bound_center_W = o.X_WO * center_O;
       c.bound_radius = 0.5 * (o.bvh->max() - o.bvh->min()).norm();
@@ -49,7 +51,8 @@ inline CompiledPrimitive Compile(const CollisionObject& o, int index) {
   return c;
 }
 
-/// Squared distance from a world point to the unpadded solid (0 inside; a mesh: to its surface).
+/// Squared distance from a world point to the unpadded solid (0 inside; a mesh: to its surface, 0
+/// inside a convex one).
 inline double SquaredDistance(const CompiledPrimitive& o, const Eigen::Vector3d& p_W) {
   const Eigen::Vector3d d_W = p_W - o.p_WO;
   switch (o.type) {
@@ -71,7 +74,11 @@ inline double SquaredDistance(const CompiledPrimitive& o, const Eigen::Vector3d&
       const double d = std::max(d_W.norm() - o.half.x(), 0.0);
       return d * d;
     }
-    default: return o.bvh->SquaredDistance(o.R_OW * d_W);
+    default: {
+      const Eigen::Vector3d p = o.R_OW * d_W;
+      if (o.convex && InsideHalfSpaces(*o.convex, p)) return 0.0;
+      return o.bvh->SquaredDistance(p);
+    }
   }
 }
 
@@ -81,7 +88,10 @@ inline bool SphereHits(const CompiledPrimitive& o, const Eigen::Vector3d& p_W, d
   // Cheap reject on the primitive's bounding sphere first.
   const double far = reach + o.bound_radius;
   if ((p_W - o.bound_center_W).squaredNorm() >= far * far) return false;
-  if (o.type == 3) return o.bvh->SphereIntersects(o.R_OW * (p_W - o.p_WO), reach);
+  if (o.type == 3) {
+    const Eigen::Vector3d p = o.R_OW * (p_W - o.p_WO);
+    return (o.convex && InsideHalfSpaces(*o.convex, p)) || o.bvh->SphereIntersects(p, reach);
+  }
   return SquaredDistance(o, p_W) < reach * reach;
 }
 

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include "vsrrt/common/error.h"
+#include "vsrrt/planning/fcl_collision_checker.h"
+#include "vsrrt/planning/internal/collision_kernels.h"
 
 namespace vsrrt {
 namespace {
@@ -28,6 +30,43 @@ TEST(CollisionObject, DistanceToBoxCylinderSphere) {
   const CollisionObject sph = MakeSphere("s", 0.25, Vector3(0, 1, 0));
   EXPECT_NEAR(DistanceToCollisionObject(sph, Vector3(0, 2, 0)), 0.75, 1e-12);
   EXPECT_DOUBLE_EQ(DistanceToCollisionObject(sph, Vector3(0, 1.1, 0)), 0.0);
+}
+
+TEST(CollisionObject, ConvexMeshIsASolidWhileAPlainMeshIsASurface) {
+  // The hull of a 0.2 m cube's corners and interior points, posed at (1, 0, 0) and turned about z.
+  TriangleMesh points;
+  for (int c = 0; c < 8; ++c) points.vertices.emplace_back(0.2 * (c & 1) - 0.1, 0.2 * ((c >> 1) & 1) - 0.1, 0.2 * ((c >> 2) & 1) - 0.1);
+  for (int i = 0; i < 20; ++i) points.vertices.emplace_back(0.009 * i - 0.09, 0.05, -0.03);
+  const Pose X_WO = MakePose(Vector3(1, 0, 0), Vector3(0, 0, 0.3));
+  const CollisionObject hull = MakeConvexMesh("hull", points, X_WO, 0.01);
+  ASSERT_TRUE(hull.convex);
+  EXPECT_EQ(hull.mesh->vertices.size(), 8u);
+  const CollisionObject box = MakeBox("box", Vector3(0.2, 0.2, 0.2), X_WO);
+  const CollisionObject surface = MakeMesh("surface", hull.mesh, X_WO);
+  // Distances equal the box's everywhere (0 inside the solid, to the surface for the plain mesh).
+  for (const Vector3& p_O : {Vector3(0, 0, 0), Vector3(0.05, -0.02, 0.03), Vector3(0.3, 0, 0), Vector3(0.15, 0.2, -0.3)}) {
+    const Vector3 p_W = X_WO * p_O;
+    EXPECT_NEAR(DistanceToCollisionObject(hull, p_W), DistanceToCollisionObject(box, p_W), 1e-9) << p_O.transpose();
+  }
+  EXPECT_NEAR(DistanceToCollisionObject(surface, X_WO.translation()), 0.1, 1e-9);
+  // A 2 cm sphere wholly inside: the solid hull is hit (sphere checker and FCL), the surface is not.
+  const Vector3 centre = X_WO.translation();
+  EXPECT_TRUE(internal::SphereHits(internal::Compile(hull, 0), centre, 0.02));
+  EXPECT_FALSE(internal::SphereHits(internal::Compile(surface, 0), centre, 0.02));
+  EXPECT_TRUE(FclPenetration(MakeSphere("s", 0.02, centre), hull).has_value());
+  // The padding reaches 1 cm out: a 2 cm sphere 2.5 cm from a face touches it, 3.5 cm does not.
+  EXPECT_TRUE(internal::SphereHits(internal::Compile(hull, 0), X_WO * Vector3(0.125, 0, 0), 0.02));
+  EXPECT_FALSE(internal::SphereHits(internal::Compile(hull, 0), X_WO * Vector3(0.135, 0, 0), 0.02));
+  EXPECT_EQ(ToJson(hull)["convex"], true);
+  // Flat vertices have no solid hull: the message names the obstacle.
+  TriangleMesh flat;
+  flat.vertices = {Vector3(0, 0, 0), Vector3(1, 0, 0), Vector3(0, 1, 0), Vector3(1, 1, 0)};
+  try {
+    MakeConvexMesh("flat_one", flat, Pose::Identity());
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("flat_one"), std::string::npos) << e.what();
+  }
 }
 
 TEST(CollisionObject, ValidateNamesTheBadValue) {
