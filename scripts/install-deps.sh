@@ -14,8 +14,8 @@ packages=(
   liburdfdom-dev liburdfdom-headers-dev libassimp-dev libqhull-dev libtinyxml2-dev liborocos-kdl-dev libfcl-dev
   # simulation: MuJoCo with headless rendering through EGL (Mesa surfaceless) or OSMesa
   libmujoco-dev libqhull-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libgles-dev libosmesa6-dev
-  # perception, planning, servo
-  libpcl-dev libompl-dev libvisp-dev libopencv-dev libopencv-contrib-dev
+  # perception, planning, servo (OctoMap: perception's occupancy-map obstacles, issue 15)
+  libpcl-dev liboctomap-dev libompl-dev libvisp-dev libopencv-dev libopencv-contrib-dev
   # planning at speed: SIMD collision checking (Google Highway), k-d trees (nanoflann)
   libhwy-dev libnanoflann-dev
   # the ROS 1 layer (ros/, docs/ROS.md; CMake skips it when these are missing or with -DVSRRT_ROS=OFF):

@@ -1,15 +1,19 @@
 # vsrrt_perception: depth image / PCD -> table plane, self-filter, clusters -> box obstacles.
-# PCL stays inside this folder: only pcd_io.cc, pcl_reference.cc and pcl_organized_pipeline.cc include it
+# PCL stays inside this folder: only pcd_io.cc, pcl_reference.cc, pcl_organized_pipeline.cc and
+# camera_self_calibration.cc include it
 # (they compile slowly).
 set(CMAKE_DISABLE_FIND_PACKAGE_VTK TRUE)
-find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search filters features sample_consensus segmentation)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search filters features sample_consensus segmentation registration)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
+find_package(octomap REQUIRED)
 
 add_library(vsrrt_perception
   point_cloud.cc
   pcd_io.cc
   segmentation_params.cc
   obstacle.cc
+  obstacle_shapes.cc
+  camera_self_calibration.cc
   oriented_box.cc
   box_fitting.cc
   plane_fit.cc
@@ -23,11 +27,11 @@ add_library(vsrrt_perception
   synthetic_scene.cc
 )
 target_include_directories(vsrrt_perception PUBLIC ${PROJECT_SOURCE_DIR})
-target_include_directories(vsrrt_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_include_directories(vsrrt_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
 target_compile_definitions(vsrrt_perception PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(vsrrt_perception
   PUBLIC vsrrt_common
-  PRIVATE ${PCL_LIBRARIES} opencv_core opencv_imgproc)
+  PRIVATE ${PCL_LIBRARIES} ${OCTOMAP_LIBRARIES} opencv_core opencv_imgproc)
 if(TARGET vsrrt_robot)
   target_link_libraries(vsrrt_perception PUBLIC vsrrt_robot)
 endif()
@@ -44,6 +48,8 @@ vsrrt_add_test(perception_test
     test/self_filter_test.cc
     test/organized_clustering_test.cc
     test/segmenter_test.cc
+    test/obstacle_shapes_test.cc
+    test/camera_self_calibration_test.cc
     test/segmentation_metrics_test.cc
     test/segmentation_drawing_test.cc
     test/real_data_test.cc

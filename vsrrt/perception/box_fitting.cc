@@ -189,10 +189,10 @@ std::vector<ObjectCluster> FitObjects(const std::vector<Eigen::Vector3f>& points
 std::vector<Obstacle> MakeObstacles(const std::optional<OrientedBox>& table_box,
                                     const std::vector<ObjectCluster>& objects, ObstacleBoxType type) {
   std::vector<Obstacle> obstacles;
-  if (table_box) obstacles.push_back({0, ObstacleKind::kTable, "table", table_box->X_FB, table_box->size});
+  if (table_box) obstacles.push_back(MakeBoxObstacle(0, ObstacleKind::kTable, "table", table_box->X_FB, table_box->size));
   for (const ObjectCluster& c : objects) {
     const OrientedBox box = type == ObstacleBoxType::kOriented ? c.oriented_padded : c.aabb_padded.ToOriented();
-    obstacles.push_back({c.id, ObstacleKind::kObject, fmt::format("object_{}", c.id), box.X_FB, box.size});
+    obstacles.push_back(MakeBoxObstacle(c.id, ObstacleKind::kObject, fmt::format("object_{}", c.id), box.X_FB, box.size));
   }
   return obstacles;
 }

@@ -44,6 +44,8 @@ const std::vector<std::pair<std::string, ClusterMethod>> kClusterMethods{
     {"auto", ClusterMethod::kAuto}, {"organized", ClusterMethod::kOrganized}, {"kdtree", ClusterMethod::kKdTree}};
 const std::vector<std::pair<std::string, ObstacleBoxType>> kBoxTypes{{"oriented", ObstacleBoxType::kOriented},
                                                                      {"axis_aligned", ObstacleBoxType::kAxisAligned}};
+const std::vector<std::pair<std::string, ObstacleModel>> kObstacleModels{
+    {"boxes", ObstacleModel::kBoxes}, {"hulls", ObstacleModel::kHulls}, {"octomap", ObstacleModel::kOctomap}};
 
 template <typename E>
 std::string NameOf(const std::vector<std::pair<std::string, E>>& names, E value) {
@@ -61,14 +63,26 @@ void NonNegative(double value, const std::string& field) {
 
 }  // namespace
 
-SegmentationMethod ParseSegmentationMethod(const std::string& name) {
+namespace {
+
+template <typename E>
+E ParseName(const std::vector<std::pair<std::string, E>>& names, const std::string& name, const char* what) {
   std::vector<std::string> known;
-  for (const auto& [n, m] : kMethods) {
+  for (const auto& [n, m] : names) {
     if (n == name) return m;
     known.push_back(n);
   }
-  Throw("segmentation method '{}' is not one of: {}", name, fmt::join(known, ", "));
+  Throw("{} '{}' is not one of: {}", what, name, fmt::join(known, ", "));
 }
+
+}  // namespace
+
+SegmentationMethod ParseSegmentationMethod(const std::string& name) {
+  return ParseName(kMethods, name, "segmentation method");
+}
+
+ObstacleModel ParseObstacleModel(const std::string& name) { return ParseName(kObstacleModels, name, "obstacle model"); }
+std::string to_string(ObstacleModel model) { return NameOf(kObstacleModels, model); }
 
 std::string to_string(SegmentationMethod method) { return NameOf(kMethods, method); }
 std::string to_string(PlaneMethod method) { return NameOf(kPlaneMethods, method); }
@@ -87,7 +101,9 @@ SegmentationParams SegmentationParams::CameraFramePreset() {
 }
 
 SegmentationParams SegmentationParams::FromYaml(const YAML::Node& node, const std::string& context) {
-  CheckFields(node, {"preset", "method", "crop", "plane", "table", "self_filter", "cluster", "box"}, context);
+  CheckFields(node, {"preset", "method", "crop", "plane", "table", "self_filter", "cluster", "box", "obstacles", "octomap",
+               "self_calibrate_camera", "camera_calibration"},
+              context);
   SegmentationParams p;
   const std::string preset = ReadFieldOr<std::string>(node, "preset", context, "world");
   if (preset == "camera")
@@ -173,6 +189,15 @@ SegmentationParams SegmentationParams::FromYaml(const YAML::Node& node, const st
   ReadEnum(box, "obstacle", box_ctx, kBoxTypes, &p.box.obstacle);
   Read(box, "hull_bin", box_ctx, &p.box.hull_bin);
   Read(box, "trim_fraction", box_ctx, &p.box.trim_fraction);
+  ReadEnum(node, "obstacles", context, kObstacleModels, &p.obstacles);
+  const YAML::Node octomap = node["octomap"];
+  const std::string octomap_ctx = context + ": octomap";
+  CheckFields(octomap, {"resolution", "max_range"}, octomap_ctx);
+  Read(octomap, "resolution", octomap_ctx, &p.octomap.resolution);
+  Read(octomap, "max_range", octomap_ctx, &p.octomap.max_range);
+  Read(node, "self_calibrate_camera", context, &p.self_calibrate_camera);
+  if (node["camera_calibration"])
+    p.camera_calibration = CameraSelfCalibrationParams::FromYaml(node["camera_calibration"], context + ": camera_calibration");
 
   // The paper's method fixes the plane and cluster algorithms: a file asking for others contradicts itself.
   if (p.method == SegmentationMethod::kPaper) {
@@ -226,6 +251,10 @@ void SegmentationParams::Validate() const {
   Positive(box.hull_bin, "box.hull_bin");
   if (!(box.trim_fraction >= 0 && box.trim_fraction < 0.5))
     Throw("segmentation parameter 'box.trim_fraction' = {} must be in [0, 0.5)", box.trim_fraction);
+  Positive(octomap.resolution, "octomap.resolution");
+  if (!(octomap.max_range == -1 || (octomap.max_range > 0 && std::isfinite(octomap.max_range))))
+    Throw("segmentation parameter 'octomap.max_range' = {} must be > 0 or -1 (no limit)", octomap.max_range);
+  camera_calibration.Validate();
 }
 
 nlohmann::json SegmentationParams::ToJson() const {
@@ -271,6 +300,10 @@ nlohmann::json SegmentationParams::ToJson() const {
         {"obstacle", to_string(box.obstacle)},
         {"hull_bin", box.hull_bin},
         {"trim_fraction", box.trim_fraction}}},
+      {"obstacles", to_string(obstacles)},
+      {"octomap", {{"resolution", octomap.resolution}, {"max_range", octomap.max_range}}},
+      {"self_calibrate_camera", self_calibrate_camera},
+      {"camera_calibration", camera_calibration.ToJson()},
   };
 }
 

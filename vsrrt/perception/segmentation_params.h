@@ -17,6 +17,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "vsrrt/common/geometry.h"
+#include "vsrrt/perception/camera_self_calibration.h"
 
 namespace vsrrt {
 
@@ -114,6 +115,22 @@ struct BoxParams {
   double trim_fraction = 0.002;
 };
 
+/// What the objects above the table become for planning (YAML `obstacles: boxes | hulls | octomap`).
+enum class ObstacleModel {
+  kBoxes,    ///< One padded box per cluster (the paper's; `box`).
+  kHulls,    ///< The convex hull of each cluster's points and of their feet on the table plane (the unseen
+             ///< back of a partial view is filled down to the table), padded by box.padding (rounded).
+  kOctomap,  ///< One OctoMap occupancy map, as MoveIt's occupancy map updater keeps: every point above the
+             ///< table band that is not the robot, inserted with rays cast from the sensor; its occupied
+             ///< voxels' outer surface, padded by box.padding. Unseen space is free, as in MoveIt.
+};
+
+/// The occupancy map of ObstacleModel::kOctomap.
+struct OctomapParams {
+  double resolution = 0.02;  ///< Leaf voxel edge [m].
+  double max_range = -1;     ///< Rays longer than this [m] are cut (-1: no limit).
+};
+
 /// Which pipeline turns the cloud into obstacles (the Segmenter dispatches on it). Both crop, self-filter
 /// and fit boxes the same way and produce the same Obstacle boxes; they differ in the plane and clusters.
 enum class SegmentationMethod {
@@ -132,6 +149,12 @@ struct SegmentationParams {
   SelfFilterParams self_filter;
   ClusterParams cluster;
   BoxParams box;
+  ObstacleModel obstacles = ObstacleModel::kBoxes;  ///< YAML `obstacles`; the table is a box in every model.
+  OctomapParams octomap;
+  /// Correct the camera's pose before segmenting by registering the robot's own model points to the cloud
+  /// (CalibrateCameraFromRobot; YAML `self_calibrate_camera`, its parameters `camera_calibration`).
+  bool self_calibrate_camera = false;
+  CameraSelfCalibrationParams camera_calibration;
 
   /// Defaults for clouds in a camera's optical frame: crop off, plane direction unconstrained.
   static SegmentationParams CameraFramePreset();
@@ -162,6 +185,10 @@ std::string to_string(SegmentationMethod method);
 std::string to_string(PlaneMethod method);
 /// "auto", "organized" or "kdtree".
 std::string to_string(ClusterMethod method);
+/// The model named `name` ("boxes", "hulls" or "octomap"). @throws vsrrt::Error naming the value and the valid names.
+ObstacleModel ParseObstacleModel(const std::string& name);
+/// "boxes", "hulls" or "octomap".
+std::string to_string(ObstacleModel model);
 /// "oriented" or "axis_aligned".
 std::string to_string(ObstacleBoxType type);
 

@@ -6,6 +6,7 @@
 
 #include "vsrrt/common/error.h"
 #include "vsrrt/common/file_io.h"
+#include "vsrrt/perception/obstacle_shapes.h"
 #include "vsrrt/perception/organized_clustering.h"
 #include "vsrrt/perception/pcl_reference.h"
 #include "vsrrt/robot/robot_model.h"
@@ -173,9 +174,20 @@ SegmentationResult Segmenter::Segment(const PointCloud& cloud, const std::vector
   r.times.table_ms += MsSince(t0);
   // 5. Euclidean clusters; 6. boxes and obstacles (replace-all: the complete list).
   const Clusters clusters = ClusterRest(cloud, r);
-  AddObstacles(cloud.points, fit.plane, clusters, r);
+  AddObstacles(cloud.points, cloud.sensor_origin, fit.plane, clusters, r);
   r.times.total_ms = MsSince(t_start);
   return r;
+}
+
+std::vector<std::uint8_t> RegistrationMask(const PointCloud& cloud, const SegmentationResult& r, double plane_band_m) {
+  std::vector<std::uint8_t> mask(cloud.size(), 0);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3f& p = cloud.points[i];
+    if (!IsFinitePoint(p)) continue;
+    mask[i] = !r.ok() || (r.labels[i] != PointLabel::kTable && r.labels[i] != PointLabel::kBelowTable &&
+                          r.table_plane.SignedDistance(p.cast<double>()) > plane_band_m);
+  }
+  return mask;
 }
 
 bool Segmenter::SelectCandidates(const PointCloud& cloud, SegmentationResult& r) {
@@ -316,12 +328,35 @@ Clusters Segmenter::ClusterRest(const PointCloud& cloud, SegmentationResult& r) 
   return clusters;
 }
 
-void Segmenter::AddObstacles(const std::vector<Eigen::Vector3f>& pts, const Plane& plane, const Clusters& clusters,
-                             SegmentationResult& r) const {
+void Segmenter::AddObstacles(const std::vector<Eigen::Vector3f>& pts, const Vector3& sensor_origin, const Plane& plane,
+                             const Clusters& clusters, SegmentationResult& r) const {
   const auto t0 = Clock::now();
   r.objects = FitObjects(pts, clusters, plane, params_.box);
   r.obstacles = MakeObstacles(table_.empty() ? std::nullopt : std::optional<OrientedBox>(r.table_box), r.objects,
                               params_.box.obstacle);
+  // Beyond boxes: each cluster's hull down to the table, or one occupancy map of every cluster's points.
+  if (params_.obstacles == ObstacleModel::kHulls) {
+    for (Obstacle& o : r.obstacles) {
+      if (o.kind != ObstacleKind::kObject) continue;
+      o.mesh = std::make_shared<const TriangleMesh>(ClusterHull(pts, clusters[o.id - 1], plane));
+      o.convex = true;
+      o.padding = params_.box.padding;
+    }
+  } else if (params_.obstacles == ObstacleModel::kOctomap && !clusters.empty()) {
+    std::vector<int> object_points;
+    for (const auto& c : clusters) object_points.insert(object_points.end(), c.begin(), c.end());
+    const OccupiedVoxels voxels = BuildOccupancyMap(pts, object_points, sensor_origin, params_.octomap);
+    Obstacle map;
+    map.id = int(clusters.size()) + 1;
+    map.name = "octomap";
+    map.mesh = std::make_shared<const TriangleMesh>(VoxelSurfaceMesh(voxels));
+    map.padding = params_.box.padding;
+    const Vector3 lo = map.mesh->min(), hi = map.mesh->max();
+    map.X_FB.translation() = 0.5 * (lo + hi);
+    map.size = hi - lo;
+    std::erase_if(r.obstacles, [](const Obstacle& o) { return o.kind == ObstacleKind::kObject; });
+    if (!map.mesh->triangles.empty()) r.obstacles.push_back(std::move(map));
+  }
   r.times.boxes_ms = MsSince(t0);
 }
 

@@ -80,6 +80,12 @@ struct SegmentationResult {
   nlohmann::json ToJson() const;
 };
 
+/// The pixels of a segmentation's cloud (`cloud`, the one it segmented) the camera self-calibration may
+/// register (1) or not (0): not the table, nothing below its plane's inlier band (floor, legs, the
+/// table's edge), no invalid point. Without a plane (status != kOk): every finite point.
+std::vector<std::uint8_t> RegistrationMask(const PointCloud& cloud, const SegmentationResult& r,
+                                           double plane_band_m);
+
 /// The segmentation pipeline. Keeps scratch buffers between calls (not thread-safe; one per thread).
 class Segmenter {
  public:
@@ -120,9 +126,10 @@ class Segmenter {
                          SegmentationResult& r);
   // Euclidean clusters of rest_ (image-space scans or PCL's k-d tree); the rest is kNoise.
   Clusters ClusterRest(const PointCloud& cloud, SegmentationResult& r);
-  // The table obstacle (when table_ is not empty), then one box per cluster.
-  void AddObstacles(const std::vector<Eigen::Vector3f>& pts, const Plane& plane, const Clusters& clusters,
-                    SegmentationResult& r) const;
+  // The table obstacle (when table_ is not empty), then one box (or hull) per cluster, or the occupancy
+  // map of the clusters' points seen from `sensor_origin`.
+  void AddObstacles(const std::vector<Eigen::Vector3f>& pts, const Vector3& sensor_origin, const Plane& plane,
+                    const Clusters& clusters, SegmentationResult& r) const;
 
   SegmentationParams params_;
   PointCloud cloud_;

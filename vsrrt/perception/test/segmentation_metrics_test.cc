@@ -39,9 +39,9 @@ Case MakeCase() {
   robot.id = 2;
   robot.oriented = Box(Vector3(2, 2, 0.5), Vector3(0.1, 0.1, 0.1));
   r.objects = {a, robot};
-  r.obstacles = {{0, ObstacleKind::kTable, "table", MakePose(Vector3(0, 0.5, -0.02)), Vector3(3, 3, 0.04)},
-                 {1, ObstacleKind::kObject, "object_1", a.oriented.X_FB, a.oriented.size},
-                 {2, ObstacleKind::kObject, "object_2", robot.oriented.X_FB, robot.oriented.size}};
+  r.obstacles = {MakeBoxObstacle(0, ObstacleKind::kTable, "table", MakePose(Vector3(0, 0.5, -0.02)), Vector3(3, 3, 0.04)),
+                 MakeBoxObstacle(1, ObstacleKind::kObject, "object_1", a.oriented.X_FB, a.oriented.size),
+                 MakeBoxObstacle(2, ObstacleKind::kObject, "object_2", robot.oriented.X_FB, robot.oriented.size)};
   r.labels = {PointLabel::kObject, PointLabel::kObject, PointLabel::kTable, PointLabel::kTable, PointLabel::kObject,
               PointLabel::kCropped};
   r.cluster = {0, 0, -1, -1, 1, -1};

@@ -1,0 +1,295 @@
+#include "vsrrt/perception/camera_self_calibration.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/registration/icp.h>
+
+#include "vsrrt/common/error.h"
+#include "vsrrt/common/file_io.h"
+#include "vsrrt/perception/point_cloud.h"
+
+namespace vsrrt {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+// Points and outward normals on one primitive's surface (shape frame), about `s` apart.
+void SampleShape(const Shape& shape, double s, std::vector<Vector3>* p, std::vector<Vector3>* n) {
+  const auto add = [&](const Vector3& point, const Vector3& normal) {
+    p->push_back(point);
+    n->push_back(normal);
+  };
+  switch (shape.type) {
+    case ShapeType::kBox: {
+      const Vector3 h = shape.size / 2;
+      for (int axis = 0; axis < 3; ++axis) {
+        const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+        const int nu = std::max(1, int(std::ceil(shape.size[u] / s))), nv = std::max(1, int(std::ceil(shape.size[v] / s)));
+        for (int sign : {-1, 1})
+          for (int i = 0; i < nu; ++i)
+            for (int j = 0; j < nv; ++j) {
+              Vector3 q = Vector3::Zero(), normal = Vector3::Zero();
+              q[axis] = sign * h[axis];
+              q[u] = -h[u] + shape.size[u] * (i + 0.5) / nu;
+              q[v] = -h[v] + shape.size[v] * (j + 0.5) / nv;
+              normal[axis] = sign;
+              add(q, normal);
+            }
+      }
+      break;
+    }
+    case ShapeType::kCylinder: {
+      const double r = shape.size[0], len = shape.size[1];
+      const int na = std::max(6, int(std::ceil(2 * M_PI * r / s))), nz = std::max(1, int(std::ceil(len / s)));
+      for (int a = 0; a < na; ++a) {
+        const double angle = 2 * M_PI * (a + 0.5) / na;
+        const Vector3 radial(std::cos(angle), std::sin(angle), 0);
+        for (int k = 0; k < nz; ++k) add(r * radial + Vector3(0, 0, -len / 2 + len * (k + 0.5) / nz), radial);
+      }
+      const int nr = std::max(1, int(std::ceil(r / s)));
+      for (int sign : {-1, 1})
+        for (int i = 0; i < nr; ++i) {
+          const double rho = r * (i + 0.5) / nr;
+          const int ring = std::max(3, int(std::ceil(2 * M_PI * rho / s)));
+          for (int a = 0; a < ring; ++a) {
+            const double angle = 2 * M_PI * (a + 0.5) / ring;
+            add(Vector3(rho * std::cos(angle), rho * std::sin(angle), sign * len / 2), Vector3(0, 0, sign));
+          }
+        }
+      break;
+    }
+    case ShapeType::kSphere: {
+      // A Fibonacci lattice of about 4 pi r^2 / s^2 points.
+      const double r = shape.size[0];
+      const int count = std::max(12, int(std::ceil(4 * M_PI * r * r / (s * s))));
+      const double golden = M_PI * (3 - std::sqrt(5.0));
+      for (int i = 0; i < count; ++i) {
+        const double z = 1 - 2 * (i + 0.5) / count, rho = std::sqrt(1 - z * z);
+        const Vector3 d(rho * std::cos(golden * i), rho * std::sin(golden * i), z);
+        add(r * d, d);
+      }
+      break;
+    }
+    case ShapeType::kMesh: {
+      if (!shape.mesh) break;
+      const TriangleMesh& m = *shape.mesh;
+      for (const auto& t : m.triangles) {
+        const Vector3 &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
+        const Vector3 cross = (b - a).cross(c - a);
+        const double area = cross.norm() / 2;
+        if (area <= 0) continue;
+        // A triangular grid of k(k+1)/2 points, k from the area.
+        const int k = std::max(1, int(std::ceil(std::sqrt(2 * area) / s)));
+        for (int i = 0; i < k; ++i)
+          for (int j = 0; i + j < k; ++j) add(a + (b - a) * ((i + 1.0 / 3) / k) + (c - a) * ((j + 1.0 / 3) / k), cross.normalized());
+      }
+      break;
+    }
+  }
+}
+
+pcl::PointNormal ToPcl(const Vector3& p, const Vector3& n) {
+  pcl::PointNormal q;
+  q.x = float(p.x()), q.y = float(p.y()), q.z = float(p.z());
+  q.normal_x = float(n.x()), q.normal_y = float(n.y()), q.normal_z = float(n.z());
+  return q;
+}
+
+}  // namespace
+
+void CameraSelfCalibrationParams::Validate() const {
+  const auto positive = [](double v, const char* field) {
+    if (!(v > 0) || !std::isfinite(v)) Throw("camera_calibration.{} = {} must be > 0", field, v);
+  };
+  positive(model_spacing, "model_spacing");
+  positive(max_translation_m, "max_translation_m");
+  positive(max_rotation_deg, "max_rotation_deg");
+  if (cloud_stride < 1) Throw("camera_calibration.cloud_stride = {} must be >= 1", cloud_stride);
+  if (iterations_per_stage < 1) Throw("camera_calibration.iterations_per_stage = {} must be >= 1", iterations_per_stage);
+  if (min_correspondences < 6) Throw("camera_calibration.min_correspondences = {} must be >= 6", min_correspondences);
+  if (correspondence_distances.empty()) Throw("camera_calibration.correspondence_distances must not be empty");
+  for (double d : correspondence_distances) positive(d, "correspondence_distances[]");
+}
+
+CameraSelfCalibrationParams CameraSelfCalibrationParams::FromYaml(const YAML::Node& node, const std::string& context) {
+  CameraSelfCalibrationParams p;
+  if (!node) return p;
+  CheckFields(node,
+              {"links", "model_spacing", "cloud_stride", "correspondence_distances", "iterations_per_stage",
+               "min_correspondences", "max_translation_m", "max_rotation_deg"},
+              context);
+  p.links = ReadFieldOr(node, "links", context, p.links);
+  p.model_spacing = ReadFieldOr(node, "model_spacing", context, p.model_spacing);
+  p.cloud_stride = ReadFieldOr(node, "cloud_stride", context, p.cloud_stride);
+  p.correspondence_distances = ReadFieldOr(node, "correspondence_distances", context, p.correspondence_distances);
+  p.iterations_per_stage = ReadFieldOr(node, "iterations_per_stage", context, p.iterations_per_stage);
+  p.min_correspondences = ReadFieldOr(node, "min_correspondences", context, p.min_correspondences);
+  p.max_translation_m = ReadFieldOr(node, "max_translation_m", context, p.max_translation_m);
+  p.max_rotation_deg = ReadFieldOr(node, "max_rotation_deg", context, p.max_rotation_deg);
+  WithErrorContext(context, [&] { p.Validate(); });
+  return p;
+}
+
+nlohmann::json CameraSelfCalibrationParams::ToJson() const {
+  return {{"links", links},
+          {"model_spacing", model_spacing},
+          {"cloud_stride", cloud_stride},
+          {"correspondence_distances", correspondence_distances},
+          {"iterations_per_stage", iterations_per_stage},
+          {"min_correspondences", min_correspondences},
+          {"max_translation_m", max_translation_m},
+          {"max_rotation_deg", max_rotation_deg}};
+}
+
+std::string to_string(CameraCalibrationStatus status) {
+  switch (status) {
+    case CameraCalibrationStatus::kOk: return "ok";
+    case CameraCalibrationStatus::kNoModelPoints: return "no_model_points";
+    case CameraCalibrationStatus::kTooFewPoints: return "too_few_points";
+    case CameraCalibrationStatus::kRejected: return "rejected";
+  }
+  return "unknown";
+}
+
+nlohmann::json CameraCalibrationResult::ToJson() const {
+  const Eigen::AngleAxisd aa(correction.linear());
+  return {{"status", to_string(status)},
+          {"message", message},
+          {"correction", {{"translation_mm", vsrrt::ToJson(Vector3(1e3 * correction.translation()))},
+                          {"rotation_deg", vsrrt::ToJson(Vector3(kRadToDeg * aa.angle() * aa.axis()))}}},
+          {"camera_pose_believed", vsrrt::ToJson(X_WC_believed)},
+          {"camera_pose", vsrrt::ToJson(X_WC)},
+          {"model_points", model_points},
+          {"cloud_points", cloud_points},
+          {"correspondences", correspondences},
+          {"rms_mm", 1e3 * rms_m},
+          {"time_ms", time_ms}};
+}
+
+void SampleRobotSurface(const RobotModel& model, const VectorX& q, const std::vector<std::string>& links, double spacing,
+                        std::vector<Vector3>* points, std::vector<Vector3>* normals) {
+  std::vector<int> chosen;
+  if (links.empty())
+    for (int l = 0; l < int(model.links().size()); ++l) chosen.push_back(l);
+  else
+    for (const std::string& name : links) {
+      const std::optional<int> l = model.FindLink(name);
+      if (!l) Throw("camera_calibration.links: the robot has no link '{}'", name);
+      chosen.push_back(*l);
+    }
+  const std::vector<Pose> X_WL = model.LinkPoses(q);
+  std::vector<Vector3> p, n;
+  for (int l : chosen)
+    for (const Shape& shape : model.links()[l].collision) {
+      p.clear();
+      n.clear();
+      SampleShape(shape, spacing, &p, &n);
+      const Pose X_WS = X_WL[l] * shape.X_LS;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        points->push_back(X_WS * p[i]);
+        normals->push_back(X_WS.linear() * n[i]);
+      }
+    }
+}
+
+CameraCalibrationResult CalibrateCameraFromRobot(const ImageF& depth, const CameraIntrinsics& K, const Pose& X_WC_believed,
+                                                 const RobotModel& model, const VectorX& q,
+                                                 const CameraSelfCalibrationParams& params,
+                                                 const std::vector<std::uint8_t>* usable) {
+  params.Validate();
+  if (usable && usable->size() != depth.data.size())
+    Throw("camera self-calibration: the mask has {} pixels, the depth image {}", usable->size(), depth.data.size());
+  if (depth.width != K.width || depth.height != K.height || depth.channels != 1)
+    Throw("camera self-calibration: depth image is {}x{}x{} but the intrinsics are {}x{}", depth.width, depth.height,
+          depth.channels, K.width, K.height);
+  const auto t0 = std::chrono::steady_clock::now();
+  CameraCalibrationResult r;
+  r.X_WC_believed = r.X_WC = X_WC_believed;
+  const auto done = [&](CameraCalibrationStatus status, std::string message) {
+    r.status = status;
+    r.message = std::move(message);
+    r.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+  };
+
+  // The model's surface facing the believed camera (the far sides cannot be seen).
+  std::vector<Vector3> points, normals;
+  SampleRobotSurface(model, q, params.links, params.model_spacing, &points, &normals);
+  auto target = pcl::make_shared<pcl::PointCloud<pcl::PointNormal>>();
+  const Vector3 eye = X_WC_believed.translation();
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (normals[i].dot(eye - points[i]) > 0) target->push_back(ToPcl(points[i], normals[i]));
+  r.model_points = int(target->size());
+  if (target->size() < 3) return done(CameraCalibrationStatus::kNoModelPoints, "no model surface faces the camera");
+
+  // The cloud (believed pose) near the model: within the first stage's distance of a model point.
+  pcl::KdTreeFLANN<pcl::PointNormal> tree;
+  tree.setInputCloud(target);
+  const PointCloud cloud = PointCloudFromDepth(depth, K, X_WC_believed);
+  auto source = pcl::make_shared<pcl::PointCloud<pcl::PointNormal>>();
+  const double reach = params.correspondence_distances.front();
+  std::vector<int> index(1);
+  std::vector<float> d2(1);
+  for (int v = 0; v < int(cloud.height); v += params.cloud_stride)
+    for (int u = 0; u < int(cloud.width); u += params.cloud_stride) {
+      const std::size_t i = std::size_t(v) * cloud.width + u;
+      const Eigen::Vector3f& p = cloud.points[i];
+      if (!IsFinitePoint(p) || (usable && !(*usable)[i])) continue;
+      pcl::PointNormal s = ToPcl(p.cast<double>(), Vector3::Zero());
+      if (tree.nearestKSearch(s, 1, index, d2) == 1 && d2[0] <= reach * reach) source->push_back(s);
+    }
+  r.cloud_points = int(source->size());
+  if (int(source->size()) < params.min_correspondences)
+    return done(CameraCalibrationStatus::kTooFewPoints,
+                fmt::format("{} cloud points within {} m of the model (at least {} needed)", source->size(), reach,
+                            params.min_correspondences));
+
+  // Point-to-plane ICP, coarse to fine; each stage starts from the last one's transform.
+  pcl::IterativeClosestPointWithNormals<pcl::PointNormal, pcl::PointNormal, double> icp;
+  icp.setInputSource(source);
+  icp.setInputTarget(target);
+  icp.setMaximumIterations(params.iterations_per_stage);
+  icp.setTransformationEpsilon(1e-12);
+  icp.setEuclideanFitnessEpsilon(1e-12);
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  pcl::PointCloud<pcl::PointNormal> aligned;
+  for (double distance : params.correspondence_distances) {
+    icp.setMaxCorrespondenceDistance(distance);
+    icp.align(aligned, T);
+    T = icp.getFinalTransformation();
+  }
+  r.correction.matrix() = T;
+  // Orthonormalize (float clouds, double estimation: the rotation is within 1e-7 of one).
+  r.correction.linear() = Eigen::Quaterniond(r.correction.rotation()).normalized().toRotationMatrix();
+
+  // The fit's residual on the last stage's correspondences.
+  const double last = params.correspondence_distances.back();
+  double sum = 0;
+  for (const pcl::PointNormal& s : aligned) {
+    if (tree.nearestKSearch(s, 1, index, d2) == 1 && d2[0] <= last * last) {
+      ++r.correspondences;
+      sum += d2[0];
+    }
+  }
+  r.rms_m = r.correspondences > 0 ? std::sqrt(sum / r.correspondences) : NAN;
+  const double moved = r.correction.translation().norm();
+  const double turned = kRadToDeg * Eigen::AngleAxisd(r.correction.linear()).angle();
+  if (r.correspondences < params.min_correspondences || moved > params.max_translation_m ||
+      turned > params.max_rotation_deg) {
+    const std::string why = fmt::format("ICP's correction ({:.1f} mm, {:.2f} deg, {} correspondences) is beyond the "
+                                        "limits ({} m, {} deg, {} correspondences): the believed pose is kept",
+                                        1e3 * moved, turned, r.correspondences, params.max_translation_m,
+                                        params.max_rotation_deg, params.min_correspondences);
+    r.correction = Pose::Identity();
+    return done(CameraCalibrationStatus::kRejected, why);
+  }
+  r.X_WC = r.correction * X_WC_believed;
+  return done(CameraCalibrationStatus::kOk, "");
+}
+
+}  // namespace vsrrt
