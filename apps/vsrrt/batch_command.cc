@@ -45,9 +45,11 @@ struct BatchOptions {
   int jobs = 2;
   std::string out;
   // Forwarded verbatim to every `vsrrt run` (empty / unset: not forwarded).
-  std::string robot, scene, planner, detector, ratio, config, planning_time, max_matches, perception_method;
+  std::string robot, scene, planner, detector, ratio, config, planning_time, max_matches, perception_method,
+      obstacles;
   std::vector<std::string> package_paths;
   bool no_report = false;
+  bool servo_during_execution = false;
 };
 
 // ---- signals: Ctrl-C (SIGINT) or SIGTERM stops the batch; the finished runs are summarized ----
@@ -157,6 +159,8 @@ std::vector<std::string> WorkerArguments(const BatchOptions& o, std::uint64_t se
   forward("--ratio", o.ratio);
   forward("--max-matches", o.max_matches);
   forward("--perception-method", o.perception_method);
+  forward("--perception-obstacles", o.obstacles);
+  if (o.servo_during_execution) args.push_back("--servo-during-execution");
   if (o.no_report) args.push_back("--no-report");
   return args;
 }
@@ -460,6 +464,10 @@ const int kRegistered = RegisterCommand({
       sub.add_option("--max-matches", o->max_matches, "Forwarded to each run: keep the N best matches");
       sub.add_option("--perception-method", o->perception_method,
                      "Forwarded to each run: perception 'fast' (this project's) or 'paper' (PCL)");
+      sub.add_option("--perception-obstacles", o->obstacles,
+                     "Forwarded to each run: what objects become for planning: boxes, hulls or octomap");
+      sub.add_flag("--servo-during-execution", o->servo_during_execution,
+                   "Forwarded to each run: the servo takes over near the trajectory's end");
       sub.add_flag("--no-report", o->no_report, "Forwarded to each run: do not write report.html");
       sub.footer(
           "Runs `vsrrt run --seed N --quiet --out OUT/seed_NNNN [forwarded options]` for every seed, each in\n"

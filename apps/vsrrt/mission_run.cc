@@ -63,6 +63,12 @@ void AddMissionRunOptions(CLI::App& sub, MissionRunOptions* o, bool out_required
   sub.add_option("--perception-method", o->perception_method,
                  "Perception: fast (default: this project's RANSAC and image-space clusters) or paper (PCL's "
                  "SACSegmentation plane and k-d tree EuclideanClusterExtraction, as the paper)");
+  sub.add_option("--perception-obstacles", o->obstacles,
+                 "What objects become for planning and the servo's step check: boxes (default, the paper's), hulls "
+                 "(convex hulls filled down to the table) or octomap (an OctoMap occupancy map); perception: {obstacles}");
+  sub.add_flag("--servo-during-execution", o->servo_during_execution,
+               "The servo takes over from the trajectory once the camera is execution.servo_handover_distance_m "
+               "from the goal, instead of after the trajectory and its settling; execution: {servo_during_execution}");
   sub.add_flag("--quiet", o->quiet, "No progress display on stderr");
   sub.add_flag("--no-report", o->no_report, "Do not write report.html");
 }
@@ -95,6 +101,9 @@ MissionInputs PrepareMissionInputs(const MissionRunOptions& o, const std::string
   if (o.max_matches >= 0) params.servo.servo.matching.max_matches = o.max_matches;
   if (!o.perception_method.empty())
     params.segmentation.method = WithErrorContext("--perception-method", [&] { return ParseSegmentationMethod(o.perception_method); });
+  if (!o.obstacles.empty())
+    params.segmentation.obstacles = WithErrorContext("--perception-obstacles", [&] { return ParseObstacleModel(o.obstacles); });
+  if (o.servo_during_execution) params.servo_during_execution = true;
   if (o.scene.seed) params.planner.seed = static_cast<std::int64_t>(*o.scene.seed % 4294967295ULL);
   WithErrorContext("invalid parameter", [&] { params.Validate(); });
   {

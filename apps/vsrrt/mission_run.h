@@ -22,6 +22,8 @@ struct MissionRunOptions {
   double ratio = 0;      ///< Lowe's ratio (0: the config's / 0.5).
   int max_matches = -1;  ///< N best matches (-1: the config's / all).
   std::string perception_method;  ///< "fast" or "paper" (empty: the config's / fast).
+  std::string obstacles;  ///< "boxes", "hulls" or "octomap" (empty: the config's / boxes).
+  bool servo_during_execution = false;  ///< Hand the trajectory's end over to the servo (else: the config's).
   bool quiet = false;    ///< No progress display.
   bool no_report = false;  ///< Skip report.html.
 };

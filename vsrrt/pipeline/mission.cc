@@ -14,6 +14,7 @@
 #include "vsrrt/pipeline/simulated_robot.h"
 #include "vsrrt/planning/collision_object.h"
 #include "vsrrt/planning/planning_scene.h"
+#include "vsrrt/robot/kinematic_chain.h"
 
 namespace vsrrt {
 namespace {
@@ -118,6 +119,7 @@ void MissionParams::Validate() const {
   };
   positive(execution_settle_time, "execution.settle_time_s");
   positive(servo_step_resolution_m, "execution.servo_step_resolution_m");
+  positive(servo_handover_distance_m, "execution.servo_handover_distance_m");
   if (!std::isfinite(servo_guard_link_padding) || servo_guard_link_padding < 0)
     Throw("execution.servo_guard_link_padding = {} m must be >= 0", servo_guard_link_padding);
   positive(success_position_mm, "success.max_position_error_mm");
@@ -151,13 +153,15 @@ MissionParams MissionParams::FromYaml(const YAML::Node& given, const std::string
     const std::string c = where("execution");
     CheckFields(s,
                 {"settle_time_s", "guard_servo_steps", "servo_step_resolution_m", "servo_guard_link_padding",
-                 "servo_depth_from_perception"},
+                 "servo_depth_from_perception", "servo_during_execution", "servo_handover_distance_m"},
                 c);
     p.execution_settle_time = ReadFieldOr(s, "settle_time_s", c, p.execution_settle_time);
     p.guard_servo_steps = ReadFieldOr(s, "guard_servo_steps", c, p.guard_servo_steps);
     p.servo_step_resolution_m = ReadFieldOr(s, "servo_step_resolution_m", c, p.servo_step_resolution_m);
     p.servo_guard_link_padding = ReadFieldOr(s, "servo_guard_link_padding", c, p.servo_guard_link_padding);
     p.servo_depth_from_perception = ReadFieldOr(s, "servo_depth_from_perception", c, p.servo_depth_from_perception);
+    p.servo_during_execution = ReadFieldOr(s, "servo_during_execution", c, p.servo_during_execution);
+    p.servo_handover_distance_m = ReadFieldOr(s, "servo_handover_distance_m", c, p.servo_handover_distance_m);
   }
   if (const YAML::Node s = section("success")) {
     const std::string c = where("success");
@@ -188,7 +192,9 @@ nlohmann::json MissionParams::ToJson() const {
                          {"guard_servo_steps", guard_servo_steps},
                          {"servo_step_resolution_m", servo_step_resolution_m},
                          {"servo_guard_link_padding", servo_guard_link_padding},
-                         {"servo_depth_from_perception", servo_depth_from_perception}}},
+                         {"servo_depth_from_perception", servo_depth_from_perception},
+                         {"servo_during_execution", servo_during_execution},
+                         {"servo_handover_distance_m", servo_handover_distance_m}}},
           {"success", {{"max_position_error_mm", success_position_mm},
                        {"max_orientation_error_deg", success_orientation_deg}}}};
 }
@@ -205,7 +211,11 @@ ServoStepGuard PlanningSceneGuard(const PlanningScene& scene, double resolution_
 std::vector<CollisionObject> ToCollisionObjects(const std::vector<Obstacle>& obstacles) {
   std::vector<CollisionObject> out;
   out.reserve(obstacles.size());
-  for (const Obstacle& o : obstacles) out.push_back(MakeBox(o.name, o.size, o.X_FB));
+  for (const Obstacle& o : obstacles) {
+    if (!o.mesh) out.push_back(MakeBox(o.name, o.size, o.X_FB));
+    else if (o.convex) out.push_back(MakeConvexMesh(o.name, *o.mesh, Pose::Identity(), o.padding));
+    else out.push_back(MakeMesh(o.name, o.mesh, Pose::Identity(), o.padding));
+  }
   return out;
 }
 
@@ -242,10 +252,11 @@ MissionResult RunMission(RobotInterface& robot, const MissionRobot& mission_robo
       result.perception = SegmentPedestalFrame(robot.CapturePedestalFrame(), segmenter, *model, params.scoring);
       const PerceptionSimulationResult& p = *result.perception;
       result.segmentation_image =
-          DrawSegmentation(p.cloud, p.segmentation, DrawingCamera{p.intrinsics, p.X_WC_reported});
+          DrawSegmentation(p.cloud, p.segmentation, DrawingCamera{p.intrinsics, p.X_WC_used});
       if (!p.segmentation.ok())
         Throw("{}: {}", to_string(p.segmentation.status), p.segmentation.message);
       result.obstacles = ToCollisionObjects(p.segmentation.obstacles);
+      if (p.calibration && !p.calibration->ok()) Throw("camera self-calibration: {}: {}", to_string(p.calibration->status), p.calibration->message);
       if (!p.scored)
         return fmt::format("{} obstacles (table + {} objects)", result.obstacles.size(), p.segmentation.objects.size());
       return fmt::format("{} obstacles (table + {} objects), {}/{} true objects matched, mean IoU {:.3f}",
@@ -283,21 +294,44 @@ MissionResult RunMission(RobotInterface& robot, const MissionRobot& mission_robo
                          result.trajectory.duration());
     });
 
-  // Execution: the trajectory streamed at the robot's command rate, then rest and score.
+  // Execution: the trajectory streamed at the robot's command rate, then rest and score (or, servoing
+  // during execution, up to the handover).
+  double t_execution_start = 0;
   if (ok)
     ok = stages.Run(MissionStage::kExecution, [&] {
       robot.ResetContacts();
-      const double t_start = robot.time();
+      t_execution_start = robot.time();
       const double dt = robot.CommandPeriod(params.timing.control_rate_hz);
+      const KinematicChain camera_chain(*model, task.base_link, task.camera_link);
+      const auto record_error = [&] {
+        if (const std::optional<Pose> X = robot.TrueCameraPose())
+          result.execution_error_mm.emplace_back(robot.time() - t_execution_start,
+                                                 1e3 * PositionError(*X, task.goal_X_WC));
+      };
+      record_error();
       for (double t = 0;; t += dt) {
-        robot.CommandJointPositions(result.trajectory.Evaluate(t).q);
+        const VectorX q = result.trajectory.Evaluate(t).q;
+        robot.CommandJointPositions(q);
         robot.WaitCommandPeriod(dt);
         result.max_tracking_error_rad = std::max(result.max_tracking_error_rad, robot.TrackingError());
+        record_error();
+        // Servoing during execution: hand over once the commanded camera is near the goal.
+        if (params.servo_during_execution &&
+            PositionError(camera_chain.ForwardKinematics(camera_chain.FromModelPositions(q)), task.goal_X_WC) <=
+                params.servo_handover_distance_m) {
+          result.handover_time_s = t;
+          break;
+        }
         if (t >= result.trajectory.duration()) break;
       }
-      robot.SettleAt(robot.CommandedJointPositions(), params.execution_settle_time);
+      if (params.servo_during_execution && !std::isfinite(result.handover_time_s))
+        result.handover_time_s = result.trajectory.duration();  // never that near: hand over at the end
+      if (!params.servo_during_execution) {
+        robot.SettleAt(robot.CommandedJointPositions(), params.execution_settle_time);
+        record_error();
+      }
       result.executed = true;
-      result.execution_time_s = robot.time() - t_start;
+      result.execution_time_s = robot.time() - t_execution_start;
       const std::optional<Pose> X_open_loop = robot.TrueCameraPose();
       const std::optional<ContactTally> contacts = robot.Contacts();
       result.ground_truth = X_open_loop && contacts;
@@ -332,8 +366,11 @@ MissionResult RunMission(RobotInterface& robot, const MissionRobot& mission_robo
             DepthFromBoxes(servo.reference.intrinsics, task.goal_X_WC, result.perception->segmentation.obstacles);
         servo_params.servo.depth_source = DepthSource::kReferenceDepth;
       }
+      result.servo_start_s = robot.time() - t_execution_start;
       ServoClosedLoop(robot, servo_params, &servo, params.guard_servo_steps ? guard : ServoStepGuard{},
                       [&](const ServoIterationRecord& r) { stages.Emit(MissionStage::kServo, false, true, "", &r); });
+      if (servo.converged() && !servo.history.empty())
+        result.time_to_converge_s = result.servo_start_s + servo.history.back().time;
       result.collisions += servo.robot_contacts;
       result.final_position_error_mm = servo.final_position_error_mm;
       result.final_orientation_error_deg = servo.final_orientation_error_deg;
@@ -405,6 +442,9 @@ nlohmann::json MissionRunJson(const MissionResult& r, const MissionParams& param
   j["servo_status"] = servo ? nlohmann::json(servo->status_name()) : nlohmann::json(nullptr);
   j["servo_iterations"] = servo ? nlohmann::json(servo->iterations) : nlohmann::json(nullptr);
   j["servo_time_s"] = servo ? nlohmann::json(servo->iterations * servo->control_period) : nlohmann::json(nullptr);
+  j["time_to_converge_s"] = OrNull(r.time_to_converge_s);
+  j["servo_during_execution"] = params.servo_during_execution;
+  j["handover_time_s"] = OrNull(r.handover_time_s);
   j["final_position_error_mm"] = OrNull(r.final_position_error_mm);
   j["final_orientation_error_deg"] = OrNull(r.final_orientation_error_deg);
   j["collisions"] = r.ground_truth ? nlohmann::json(r.collisions) : nlohmann::json(nullptr);
@@ -423,12 +463,13 @@ nlohmann::json MissionRunJson(const MissionResult& r, const MissionParams& param
   nlohmann::json history = nullptr;
   if (servo) {
     history = nlohmann::json::object();
-    for (const char* key : {"iteration", "mean_error_px", "normalized_error", "position_error_mm",
+    for (const char* key : {"iteration", "time_s", "mean_error_px", "normalized_error", "position_error_mm",
                             "orientation_error_deg", "matches", "inliers"})
       history[key] = nlohmann::json::array();
     for (const ServoIterationRecord& h : servo->history) {
       const bool matched = h.inliers > 0;
       history["iteration"].push_back(h.iteration);
+      history["time_s"].push_back(OrNull(r.servo_start_s + h.time));  // since the execution's start
       history["mean_error_px"].push_back(matched ? OrNull(h.mean_error_px) : nlohmann::json(nullptr));
       history["normalized_error"].push_back(matched ? OrNull(h.normalized_error) : nlohmann::json(nullptr));
       history["position_error_mm"].push_back(h.position_error_mm);
@@ -444,8 +485,10 @@ nlohmann::json MissionRunJson(const MissionResult& r, const MissionParams& param
     nlohmann::json p = r.perception->MetricsJson();
     p["segmentation"] = r.perception->segmentation.ToJson();
     j["perception"] = p;
+    j["camera_calibration"] = r.perception->CalibrationJson();
   } else {
     j["perception"] = nullptr;
+    j["camera_calibration"] = nullptr;
   }
   j["obstacles"] = CollisionObjectsToJson(r.obstacles);
   if (plan) {
@@ -459,7 +502,13 @@ nlohmann::json MissionRunJson(const MissionResult& r, const MissionParams& param
   } else {
     j["plan"] = nullptr;
   }
+  nlohmann::json execution_error = {{"time_s", nlohmann::json::array()}, {"position_error_mm", nlohmann::json::array()}};
+  for (const auto& [t, e] : r.execution_error_mm) {
+    execution_error["time_s"].push_back(t);
+    execution_error["position_error_mm"].push_back(e);
+  }
   j["execution"] = executed ? nlohmann::json{{"max_tracking_error_rad", r.max_tracking_error_rad},
+                                             {"error_history", execution_error},
                                              {"contacts", r.execution_contacts},
                                              {"contact_summary", r.execution_contact_summary},
                                              {"open_loop_camera_pose", r.ground_truth ? ToJson(r.X_open_loop)

@@ -58,6 +58,15 @@ struct MissionParams {
   /// the goal pose against the obstacle boxes (DepthFromBoxes), used as servo.depth_source =
   /// reference_depth. False (the paper's): servo.servo.depth_source as given (constant Z* by default).
   bool servo_depth_from_perception = false;
+  /// Servoing during execution (issue 15 (a)): the servo takes over from the trajectory at the first
+  /// command whose nominal wrist camera is within servo_handover_distance_m of the goal, with the arm
+  /// still moving: no settling, no wait for the trajectory's end. False (the paper's): the whole
+  /// trajectory, settle_time_s of rest, then the servo.
+  bool servo_during_execution = false;
+  /// The handover distance [m]: the open loop lands 1-3 cm off the goal, so at 5 cm the reference's
+  /// features are in view (the IBVS handles the error the open loop would leave anyway) while most of
+  /// the trajectory's deceleration, and all of its settling, is skipped; @pre > 0.
+  double servo_handover_distance_m = 0.05;
   double success_position_mm = 2.0;     ///< Success: final position error at most this [mm]; @pre > 0.
   double success_orientation_deg = 0.5; ///< ...and final orientation error at most this [deg]; @pre > 0.
 
@@ -71,7 +80,7 @@ struct MissionParams {
   void Validate() const;
   /// Reads the sections `perception`, `perception_scoring`, `collision`, `planner`, `timing`, `servo`,
   /// `execution` {settle_time_s, guard_servo_steps, servo_step_resolution_m, servo_guard_link_padding,
-  /// servo_depth_from_perception} and `success`
+  /// servo_depth_from_perception, servo_during_execution, servo_handover_distance_m} and `success`
   /// {max_position_error_mm, max_orientation_error_deg}; absent ones keep their defaults. `base` (a
   /// robot config's mission section) is read first: `node`'s fields are merged over it (MergeYaml).
   /// @throws vsrrt::Error naming `context`, the section and the field on an unknown or bad value.
@@ -145,7 +154,16 @@ struct MissionResult {
   int execution_contacts = 0;                ///< Robot-world contact records during execution.
   std::string execution_contact_summary;
 
+  /// servo_during_execution: the servo took over at trajectory time handover_time_s [s] (NaN: it did not);
+  /// the open-loop errors above are then those of the true camera at the handover.
+  double handover_time_s = NAN;
+  /// The true wrist camera's error at each command of the execution [robot time since its start s, mm].
+  std::vector<std::pair<double, double>> execution_error_mm;
   std::optional<ServoSimulationResult> servo;  ///< Set once the servo ran (its reference from calibration).
+  /// Robot time from the execution's start to the servo's converged image [s] (NaN unless it converged),
+  /// the same in both modes.
+  double time_to_converge_s = NAN;
+  double servo_start_s = NAN;                ///< Robot time from the execution's start to the servo's start [s].
   int collisions = 0;                        ///< Robot-world contact records in execution and servo.
   double final_position_error_mm = NAN;      ///< The true wrist camera at the end vs the goal [mm].
   double final_orientation_error_deg = NAN;
@@ -193,7 +211,8 @@ nlohmann::json MissionRunJson(const MissionResult& result, const MissionParams& 
 /// reason names the colliding links and obstacles. `scene` must outlive the guard.
 ServoStepGuard PlanningSceneGuard(const PlanningScene& scene, double resolution_m);
 
-/// The perception obstacles as planning collision objects (boxes, names kept).
+/// The perception obstacles as planning collision objects (names kept): boxes, convex meshes (hulls) or
+/// meshes (an occupancy map's surface), each mesh with its padding.
 std::vector<CollisionObject> ToCollisionObjects(const std::vector<Obstacle>& obstacles);
 
 }  // namespace vsrrt

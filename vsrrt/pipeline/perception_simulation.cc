@@ -112,6 +112,18 @@ std::optional<VectorX> ArmOverTablePositions(const Simulator& sim) {
                    sim.JointPositions());
 }
 
+nlohmann::json PerceptionSimulationResult::CalibrationJson() const {
+  if (!calibration) return nullptr;
+  nlohmann::json j = calibration->ToJson();
+  const auto error = [&](const Pose& X, const char* mm, const char* deg) {
+    j[mm] = scored ? nlohmann::json(1e3 * PositionError(X, X_WC_true)) : nlohmann::json(nullptr);
+    j[deg] = scored ? nlohmann::json(OrientationError(X, X_WC_true) * 180.0 / M_PI) : nlohmann::json(nullptr);
+  };
+  error(X_WC_reported, "error_before_mm", "error_before_deg");
+  error(X_WC_used, "error_after_mm", "error_after_deg");
+  return j;
+}
+
 nlohmann::json PerceptionSimulationResult::MetricsJson() const {
   nlohmann::json m = metrics.ToJson();
   if (!scored)
@@ -153,11 +165,22 @@ PerceptionSimulationResult SegmentPedestalFrame(PedestalFrame frame, Segmenter& 
   r.X_WC_true = frame.truth ? frame.truth->X_WC : frame.X_WC_reported;
   r.q = std::move(frame.q);
 
-  // Segment with what the robot knows: the reported pose, the nominal model, the encoders.
+  // Segment with what the robot knows: the reported pose (or its self-calibrated correction), the
+  // nominal model, the encoders.
   const bool from_depth = !r.image.depth.empty();
+  r.X_WC_used = r.X_WC_reported;
+  if (segmenter.params().self_calibrate_camera && from_depth && IsValidPose(r.X_WC_reported)) {
+    // A first segmentation with the believed pose finds the table and the floor, which are left out.
+    const SegmentationResult believed = segmenter.SegmentDepth(r.image.depth, r.intrinsics, r.X_WC_reported);
+    const std::vector<std::uint8_t> usable =
+        RegistrationMask(segmenter.cloud(), believed, 2 * segmenter.params().plane.distance_threshold);
+    r.calibration = CalibrateCameraFromRobot(r.image.depth, r.intrinsics, r.X_WC_reported, model, r.q,
+                                             segmenter.params().camera_calibration, &usable);
+    r.X_WC_used = r.calibration->X_WC;
+  }
   const std::size_t pixels = from_depth ? r.image.depth.data.size() : frame.cloud_C.size();
   if (from_depth) {
-    r.segmentation = segmenter.SegmentDepth(r.image.depth, r.intrinsics, r.X_WC_reported, &model, &r.q);
+    r.segmentation = segmenter.SegmentDepth(r.image.depth, r.intrinsics, r.X_WC_used, &model, &r.q);
     r.cloud = segmenter.cloud();
   } else if (IsValidPose(r.X_WC_reported)) {
     r.cloud = TransformCloud(frame.cloud_C, r.X_WC_reported);

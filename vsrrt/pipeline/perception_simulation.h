@@ -57,6 +57,10 @@ struct PerceptionSimulationResult {
   CameraIntrinsics intrinsics;
   Pose X_WC_reported = Pose::Identity(); ///< Handed to perception (with the calibration error).
   Pose X_WC_true = Pose::Identity();     ///< MuJoCo's optical frame (X_WC_reported when the truth is unknown).
+  /// The pose segmentation used: X_WC_reported, or the self-calibration's correction of it.
+  Pose X_WC_used = Pose::Identity();
+  /// Set when segmentation.self_calibrate_camera asked for it (depth frames only).
+  std::optional<CameraCalibrationResult> calibration;
   VectorX q;                             ///< Encoder joint positions used by the self-filter [rad].
   PointCloud cloud;                      ///< The world-frame cloud perception built (reported pose), with rgb.
   PointCloud cloud_true;                 ///< The same pixels back-projected with the true pose (scored).
@@ -72,6 +76,9 @@ struct PerceptionSimulationResult {
   PerceptionSimulationOptions options;   ///< How it was scored.
   bool scored = true;                    ///< The frame came with its ground truth (else no metrics).
 
+  /// {calibration's ToJson, error_before_mm / _deg (reported vs true), error_after_mm / _deg (used vs
+  /// true; null without ground truth)}, or null when no self-calibration ran.
+  nlohmann::json CalibrationJson() const;
   /// metrics.ToJson() plus obstacles_on_robot, arm_points_reached, objects_detected, the render time
   /// (time_ms.render), the camera poses and the scoring options; without ground truth only
   /// objects_detected, the render time and the reported camera pose (the rest null).

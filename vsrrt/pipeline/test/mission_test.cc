@@ -193,6 +193,65 @@ TEST(MissionTest, ARefusedServoStepEndsTheRunAndTheArmHolds) {
   EXPECT_GT(result.final_position_error_mm, 2.0) << "five images cannot have removed the open-loop error";
 }
 
+// Issue 15 (a): the servo takes over near the trajectory's end; measured from the execution's start
+// (simulated time) the goal is reached sooner than by the open loop, its settling, then the servo.
+TEST(MissionTest, ServoDuringExecutionConvergesSoonerThanOpenLoopThenServo) {
+  Simulator open_sim(DefaultScene());
+  const MissionResult open = RunMission(open_sim, BaxterMission(), BaxterParams());
+  ASSERT_TRUE(open.success) << open.status;
+  MissionParams params = BaxterParams();
+  params.servo_during_execution = true;
+  Simulator sim(DefaultScene());
+  const MissionResult during = RunMission(sim, BaxterMission(), params);
+  ASSERT_TRUE(during.success) << during.status;
+  EXPECT_EQ(during.collisions, 0);
+  EXPECT_TRUE(std::isnan(open.handover_time_s));
+  // The handover came before the trajectory's end, with the nominal camera within the distance.
+  ASSERT_TRUE(std::isfinite(during.handover_time_s));
+  EXPECT_LT(during.handover_time_s, during.trajectory.duration());
+  const KinematicChain chain(sim.nominal_robot(), sim.scene().robot.arm_chain_base, sim.scene().robot.arm_chain_tip);
+  const VectorX q_handover = during.trajectory.Evaluate(during.handover_time_s).q;
+  EXPECT_LE(PositionError(chain.ForwardKinematics(chain.FromModelPositions(q_handover)), DefaultScene().goal_X_WC),
+            params.servo_handover_distance_m + 1e-9);
+  // Both converged within the tolerances; the time from the execution's start is in both records.
+  ASSERT_TRUE(std::isfinite(open.time_to_converge_s) && std::isfinite(during.time_to_converge_s));
+  EXPECT_GT(open.time_to_converge_s, open.execution_time_s);
+  EXPECT_LT(during.time_to_converge_s, 0.7 * open.time_to_converge_s);
+  EXPECT_LT(during.final_position_error_mm, params.success_position_mm);
+  // The error curve of the execution starts far from the goal and ends at the servo's start.
+  ASSERT_GT(during.execution_error_mm.size(), 2u);
+  EXPECT_GT(during.execution_error_mm.front().second, during.execution_error_mm.back().second);
+  const nlohmann::json j = MissionRunJson(during, params, std::nullopt, "tabletop");
+  EXPECT_DOUBLE_EQ(j["time_to_converge_s"].get<double>(), during.time_to_converge_s);
+  EXPECT_EQ(j["servo_during_execution"], true);
+  EXPECT_EQ(j["servo_history"]["time_s"].size(), std::size_t(during.servo->iterations));
+  EXPECT_EQ(MissionParams::FromYaml(YAML::Load(j["parameters"].dump()), "run.json").ToJson(), j["parameters"]);
+}
+
+// Issue 15 (c): hulls and an occupancy map instead of boxes, for the planner and the servo's step check.
+TEST(MissionTest, HullAndOctomapObstaclesPlanAndServoWithoutContact) {
+  for (const ObstacleModel model : {ObstacleModel::kHulls, ObstacleModel::kOctomap}) {
+    MissionParams params = BaxterParams();
+    params.segmentation.obstacles = model;
+    Simulator sim(DefaultScene());
+    const MissionResult r = RunMission(sim, BaxterMission(), params);
+    ASSERT_TRUE(r.success) << to_string(model) << ": " << r.status;
+    EXPECT_EQ(r.collisions, 0) << to_string(model);
+    ASSERT_GE(r.obstacles.size(), 2u);
+    EXPECT_EQ(r.obstacles[0].type, ShapeType::kBox);  // the table
+    for (std::size_t k = 1; k < r.obstacles.size(); ++k) {
+      EXPECT_EQ(r.obstacles[k].type, ShapeType::kMesh) << r.obstacles[k].name;
+      EXPECT_EQ(r.obstacles[k].convex != nullptr, model == ObstacleModel::kHulls) << r.obstacles[k].name;
+    }
+    if (model == ObstacleModel::kHulls) EXPECT_EQ(r.obstacles.size(), DefaultScene().objects.size() + 1);
+    else EXPECT_EQ(r.obstacles.size(), 2u);
+    EXPECT_EQ(MissionRunJson(r, params, std::nullopt, "tabletop")["parameters"]["perception"]["obstacles"],
+              to_string(model));
+  }
+  EXPECT_THROW(MissionParams::FromYaml(YAML::Load("perception: {obstacles: spheres}"), "cfg.yaml"), Error);
+  EXPECT_THROW(MissionParams::FromYaml(YAML::Load("execution: {servo_handover_distance_m: 0}"), "cfg.yaml"), Error);
+}
+
 TEST(MissionTest, ParametersFromYamlAreCheckedByName) {
   EXPECT_THROW(MissionParams::FromYaml(YAML::Load("planer: {planner: RRT}"), "cfg.yaml"), Error);
   EXPECT_THROW(MissionParams::FromYaml(YAML::Load("execution: {settle_time_s: -1}"), "cfg.yaml"), Error);
