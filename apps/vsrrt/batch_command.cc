@@ -50,6 +50,7 @@ struct BatchOptions {
   std::vector<std::string> package_paths;
   bool no_report = false;
   bool servo_during_execution = false;
+  bool self_calibrate_camera = false;
 };
 
 // ---- signals: Ctrl-C (SIGINT) or SIGTERM stops the batch; the finished runs are summarized ----
@@ -161,6 +162,7 @@ std::vector<std::string> WorkerArguments(const BatchOptions& o, std::uint64_t se
   forward("--perception-method", o.perception_method);
   forward("--perception-obstacles", o.obstacles);
   if (o.servo_during_execution) args.push_back("--servo-during-execution");
+  if (o.self_calibrate_camera) args.push_back("--self-calibrate-camera");
   if (o.no_report) args.push_back("--no-report");
   return args;
 }
@@ -468,6 +470,8 @@ const int kRegistered = RegisterCommand({
                      "Forwarded to each run: what objects become for planning: boxes, hulls or octomap");
       sub.add_flag("--servo-during-execution", o->servo_during_execution,
                    "Forwarded to each run: the servo takes over near the trajectory's end");
+      sub.add_flag("--self-calibrate-camera", o->self_calibrate_camera,
+                   "Forwarded to each run: correct the pedestal camera's pose by ICP of the robot's own points");
       sub.add_flag("--no-report", o->no_report, "Forwarded to each run: do not write report.html");
       sub.footer(
           "Runs `vsrrt run --seed N --quiet --out OUT/seed_NNNN [forwarded options]` for every seed, each in\n"

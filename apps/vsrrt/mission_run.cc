@@ -69,6 +69,9 @@ void AddMissionRunOptions(CLI::App& sub, MissionRunOptions* o, bool out_required
   sub.add_flag("--servo-during-execution", o->servo_during_execution,
                "The servo takes over from the trajectory once the camera is execution.servo_handover_distance_m "
                "from the goal, instead of after the trajectory and its settling; execution: {servo_during_execution}");
+  sub.add_flag("--self-calibrate-camera", o->self_calibrate_camera,
+               "Correct the pedestal camera's pose before segmenting by registering the robot's own model points to "
+               "the cloud (point-to-plane ICP); perception: {self_calibrate_camera}");
   sub.add_flag("--quiet", o->quiet, "No progress display on stderr");
   sub.add_flag("--no-report", o->no_report, "Do not write report.html");
 }
@@ -104,6 +107,7 @@ MissionInputs PrepareMissionInputs(const MissionRunOptions& o, const std::string
   if (!o.obstacles.empty())
     params.segmentation.obstacles = WithErrorContext("--perception-obstacles", [&] { return ParseObstacleModel(o.obstacles); });
   if (o.servo_during_execution) params.servo_during_execution = true;
+  if (o.self_calibrate_camera) params.segmentation.self_calibrate_camera = true;
   if (o.scene.seed) params.planner.seed = static_cast<std::int64_t>(*o.scene.seed % 4294967295ULL);
   WithErrorContext("invalid parameter", [&] { params.Validate(); });
   {

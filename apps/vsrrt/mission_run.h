@@ -24,6 +24,7 @@ struct MissionRunOptions {
   std::string perception_method;  ///< "fast" or "paper" (empty: the config's / fast).
   std::string obstacles;  ///< "boxes", "hulls" or "octomap" (empty: the config's / boxes).
   bool servo_during_execution = false;  ///< Hand the trajectory's end over to the servo (else: the config's).
+  bool self_calibrate_camera = false;   ///< Correct the pedestal camera's pose by ICP (else: the config's).
   bool quiet = false;    ///< No progress display.
   bool no_report = false;  ///< Skip report.html.
 };

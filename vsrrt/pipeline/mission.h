@@ -1,12 +1,15 @@
 #pragma once
 // The paper's whole mission on the simulated robot, scored against ground truth:
 //   calibration: the TRUE robot at the goal takes the reference wrist image, then goes back to its start;
-//   perception:  the pedestal depth camera's view -> Segmenter (nominal self-filter) -> obstacle boxes;
+//   perception:  the pedestal depth camera's view (its pose corrected by ICP of the robot's own points
+//                when perception.self_calibrate_camera) -> Segmenter (nominal self-filter) -> obstacle
+//                boxes (or hulls, or an OctoMap's surface: perception.obstacles);
 //   planning:    the boxes replace all obstacles of the planning scene; the wrist-camera goal pose ->
 //                IK (nominal model) -> OMPL (RRTConnect by default) -> simplified, collision-checked
 //                path -> timed trajectory;
 //   execution:   the trajectory commanded open-loop to the TRUE robot at the controller rate: it lands
-//                off target because the model is wrong;
+//                off target because the model is wrong (servo_during_execution: the servo takes over
+//                near the goal, the arm still moving);
 //   servo:       image-based visual servoing onto the reference, every step checked against the
 //                planning scene before it is taken (a step into an obstacle is refused, not taken);
 //   scoring:     the true wrist camera against the goal; the simulator's collision monitor counts every

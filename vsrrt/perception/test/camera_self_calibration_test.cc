@@ -39,7 +39,7 @@ TEST(CameraSelfCalibration, RecoversPoseErrorsUpTo3cmAnd3degFromTheRobotsOwnPoin
   const RobotView view;
   const Pose& X_true = view.camera.X_WC;
   const std::vector<std::pair<Vector3, Vector3>> errors = {
-      {{30, 0, 0}, {0, 0, 0}},   {{0, -30, 0}, {0, 0, 0}}, {{0, 0, 30}, {0, 0, 0}},   {{0, 0, 0}, {3, 0, 0}},
+      {{0, 0, 0}, {0, 0, 0}},    {{5, 0, 0}, {0, 0, 0}},   {{30, 0, 0}, {0, 0, 0}},   {{0, -30, 0}, {0, 0, 0}}, {{0, 0, 30}, {0, 0, 0}},   {{0, 0, 0}, {3, 0, 0}},
       {{0, 0, 0}, {0, -3, 0}},   {{0, 0, 0}, {0, 0, 3}},   {{20, -20, 10}, {2, -2, 1}}, {{-17, 17, -17}, {-1.7, 1.7, -1.7}}};
   for (const auto& [t, rot] : errors) {
     const Pose X_believed = Believed(X_true, t, rot);
@@ -49,8 +49,8 @@ TEST(CameraSelfCalibration, RecoversPoseErrorsUpTo3cmAnd3degFromTheRobotsOwnPoin
     const std::vector<std::uint8_t> usable = RegistrationMask(segmenter.cloud(), believed, 0.02);
     const CameraCalibrationResult r = CalibrateCameraFromRobot(view.frame.depth, view.camera.intrinsics, X_believed,
                                                                view.model, view.q, {}, &usable);
-    ASSERT_TRUE(r.ok()) << r.message;
     const std::string what = fmt::format("error [{}, {}, {}] mm, [{}, {}, {}] deg", t.x(), t.y(), t.z(), rot.x(), rot.y(), rot.z());
+    EXPECT_TRUE(r.ok()) << what << ": " << r.message;
     EXPECT_LT(1e3 * PositionError(r.X_WC, X_true), 3.0) << what;
     EXPECT_LT(OrientationError(r.X_WC, X_true) / kDegToRad, 0.3) << what;
     EXPECT_GT(r.correspondences, 1000) << what;
