@@ -7,6 +7,7 @@
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <pcl/registration/correspondence_rejection_median_distance.h>
 #include <pcl/registration/icp.h>
 
 #include "vsrrt/common/error.h"
@@ -256,6 +257,11 @@ CameraCalibrationResult CalibrateCameraFromRobot(const ImageF& depth, const Came
   icp.setMaximumIterations(params.iterations_per_stage);
   icp.setTransformationEpsilon(1e-12);
   icp.setEuclideanFitnessEpsilon(1e-12);
+  // Robust to the cloud's other things near the model (objects, the arm's own kinematic error): pairs
+  // farther than 3 x the median pair distance are dropped at each iteration.
+  auto rejector = pcl::make_shared<pcl::registration::CorrespondenceRejectorMedianDistance>();
+  rejector->setMedianFactor(3.0);
+  icp.addCorrespondenceRejector(rejector);
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
   pcl::PointCloud<pcl::PointNormal> aligned;
   for (double distance : params.correspondence_distances) {
