@@ -3,7 +3,8 @@
 //            the servo's image rate and commands per image, CPU of each node;
 //   latency: cloud in -> obstacles out through vsrrt ros-perception at 640x480 (the simulator's cloud,
 //            timed from its arrival at this program to the obstacles' arrival), CPU of each node.
-// Usage: ros_bench [--seeds 0,1,2] [--latency-seconds 20] [--out DIR]   (prints Markdown tables)
+// Usage: ros_bench [--seeds 0,1,2] [--latency-seconds 20] [--real-time-factor 1] [--out DIR]
+//   (prints Markdown tables; --real-time-factor is ros-sim's _real_time_factor in the mission runs)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -27,7 +28,8 @@ using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
-void Mission(const RosMaster& master, const std::vector<std::string>& seeds, const std::string& out) {
+void Mission(const RosMaster& master, const std::vector<std::string>& seeds, const std::string& real_time_factor,
+             const std::string& out) {
   fmt::print("| seed | status in process / over ROS | wall in process [s] | wall over ROS [s] | ratio | servo images "
              "used / commands | servo rate [Hz] | CPU vsrrt run | CPU ros-sim | CPU ros-mission |\n");
   fmt::print("|---|---|---|---|---|---|---|---|---|---|\n");
@@ -39,7 +41,8 @@ void Mission(const RosMaster& master, const std::vector<std::string>& seeds, con
     run.Wait(1e6);
     const double in_wall = Seconds(t0, Clock::now());
     const auto t1 = Clock::now();
-    const auto sim = StartSimulator(master, {"--seed", seed, "--quiet"}, dir + "/ros_sim.log");
+    const auto sim = StartSimulator(master, {"--seed", seed, "--quiet", "_real_time_factor:=" + real_time_factor},
+                                    dir + "/ros_sim.log");
     ChildProcess mission(Vsrrt({"ros-mission", "--seed", seed, "--out", dir + "/ros", "--quiet", "--no-report"}),
                          master.env(), dir + "/ros_mission.log");
     mission.Wait(1e6);
@@ -120,7 +123,7 @@ void Latency(const RosMaster& master, double seconds, const std::string& out) {
 int main(int argc, char** argv) {
   std::vector<std::string> seeds = {"0", "1", "2"};
   double latency_seconds = 20;
-  std::string out = "ros_bench_out";
+  std::string out = "ros_bench_out", real_time_factor = "1";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i], value = argv[i + 1];
     if (flag == "--seeds") {
@@ -131,18 +134,20 @@ int main(int argc, char** argv) {
       }
     } else if (flag == "--latency-seconds") {
       latency_seconds = std::stod(value);
+    } else if (flag == "--real-time-factor") {
+      real_time_factor = value;
     } else if (flag == "--out") {
       out = value;
     } else {
-      fmt::print(stderr, "ros_bench: unknown option {} (--seeds 0,1,2 --latency-seconds 20 --out DIR)\n", flag);
+      fmt::print(stderr, "ros_bench: unknown option {} (--seeds 0,1,2 --latency-seconds 20 --real-time-factor 1 --out DIR)\n", flag);
       return 2;
     }
   }
   // One roscore for every measurement (the nodes come and go), as on a robot.
   const vsrrt::ros1::test::RosMaster master(out + "/master");
   vsrrt::ros1::test::InitTestNode(master, "ros_bench");
-  vsrrt::ros1::test::Latency(master, latency_seconds, out);
+  if (latency_seconds > 0) vsrrt::ros1::test::Latency(master, latency_seconds, out);
   fmt::print("\n");
-  vsrrt::ros1::test::Mission(master, seeds, out);
+  vsrrt::ros1::test::Mission(master, seeds, real_time_factor, out);
   return 0;
 }
