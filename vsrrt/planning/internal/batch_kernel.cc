@@ -272,13 +272,7 @@ class Kernel {
         if (hn::AllFalse(d_, SpheresHit(bc, rb, Broadcast(d_, o.p_WO), hn::Set(d_, o.bound_radius + o.padding)))) continue;
         if (hn::AllFalse(d_, Hits(d_, o, bc, rb))) continue;
         for (int c = b.cluster_begin; c < b.cluster_end; ++c) {
-          const BatchCluster& cl = m_.clusters[c];
-          if (several &&
-              hn::AllFalse(d_, Hits(d_, o, ClusterCenter(c, X), hn::Add(hn::Set(d_, cl.radius), pad))))
-            continue;
-          EnsureCenters(c, X);
-          for (int t = cl.sphere_begin; t < cl.sphere_end; ++t) Add(Hits(d_, o, Center(t), hn::Set(d_, m_.r_obstacle[t])));
-          if (first_hit && Any()) {
+          if (ClusterMeetsObstacle(c, X, o, /*bound_first=*/several, pad) && first_hit) {
             Remember({1, static_cast<int>(slot), static_cast<int>(&o - m_.obstacles.data()), c});
             return true;
           }
@@ -288,18 +282,24 @@ class Kernel {
     return Any();
   }
 
+  // Adds the lanes where the spheres of `cluster` (of the body posed by X) meet obstacle o, after the
+  // cluster's bounding sphere when `bound_first`; true when some lane has hit so far.
+  bool ClusterMeetsObstacle(int cluster, const V* X, const BatchPrimitive& o, bool bound_first, V pad) {
+    const BatchCluster& cl = m_.clusters[cluster];
+    if (bound_first && hn::AllFalse(d_, Hits(d_, o, ClusterCenter(cluster, X), hn::Add(hn::Set(d_, cl.radius), pad))))
+      return Any();
+    EnsureCenters(cluster, X);
+    for (int t = cl.sphere_begin; t < cl.sphere_end; ++t) Add(Hits(d_, o, Center(t), hn::Set(d_, m_.r_obstacle[t])));
+    return Any();
+  }
+
   // The spheres of the cluster that met an obstacle in the last query, against that obstacle.
   bool RecentHit(int i) {
     const BatchHit& h = s_.recent[i];
-    const BatchCluster& cl = m_.clusters[h.cluster];
-    const BatchPrimitive& o = m_.obstacles[h.b];
     V X[12];
     LoadTransform(h.a, X);
-    const V pad = hn::Set(d_, m_.link_padding + m_.margin);
-    if (hn::AllFalse(d_, Hits(d_, o, ClusterCenter(h.cluster, X), hn::Add(hn::Set(d_, cl.radius), pad)))) return false;
-    EnsureCenters(h.cluster, X);
-    for (int t = cl.sphere_begin; t < cl.sphere_end; ++t) Add(Hits(d_, o, Center(t), hn::Set(d_, m_.r_obstacle[t])));
-    return Any();
+    return ClusterMeetsObstacle(h.cluster, X, m_.obstacles[h.b], /*bound_first=*/true,
+                                hn::Set(d_, m_.link_padding + m_.margin));
   }
 
   // Puts a hit at the front of the recent ones (the last falls off).
