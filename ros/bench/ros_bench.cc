@@ -124,8 +124,21 @@ int main(int argc, char** argv) {
   std::vector<std::string> seeds = {"0", "1", "2"};
   double latency_seconds = 20;
   std::string out = "ros_bench_out", real_time_factor = "1";
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string flag = argv[i], value = argv[i + 1];
+  constexpr const char* kUsage =
+      "Usage: ros_bench [--seeds 0,1,2] [--latency-seconds 20] [--real-time-factor 1] [--out DIR]\n"
+      "  Starts its own roscore, measures cloud -> obstacles latency over ROS for --latency-seconds (0 skips it),\n"
+      "  then runs each seed in process and over ROS (ros-sim at --real-time-factor) and prints Markdown tables.\n";
+  for (int i = 1; i < argc; i += 2) {
+    const std::string flag = argv[i];
+    if (flag == "--help" || flag == "-h") {
+      fmt::print("{}", kUsage);
+      return 0;
+    }
+    if (i + 1 >= argc) {
+      fmt::print(stderr, "ros_bench: {} needs a value\n{}", flag, kUsage);
+      return 2;
+    }
+    const std::string value = argv[i + 1];
     if (flag == "--seeds") {
       seeds.clear();
       for (std::size_t a = 0, b; a <= value.size(); a = b + 1) {
@@ -139,7 +152,7 @@ int main(int argc, char** argv) {
     } else if (flag == "--out") {
       out = value;
     } else {
-      fmt::print(stderr, "ros_bench: unknown option {} (--seeds 0,1,2 --latency-seconds 20 --real-time-factor 1 --out DIR)\n", flag);
+      fmt::print(stderr, "ros_bench: unknown option {}\n{}", flag, kUsage);
       return 2;
     }
   }
