@@ -60,6 +60,28 @@ Rectangle2 Footprint(const std::vector<Eigen::Vector3f>& points, const std::vect
   return rect;
 }
 
+// The k-th smallest (0-based) of the values added: a max-heap of the k + 1 smallest.
+class SmallestK {
+ public:
+  explicit SmallestK(std::size_t k) : size_(k + 1) { heap_.reserve(size_); }
+  void Add(float v) {
+    if (heap_.size() < size_) {
+      heap_.push_back(v);
+      std::push_heap(heap_.begin(), heap_.end());
+    } else if (v < heap_.front()) {
+      std::pop_heap(heap_.begin(), heap_.end());
+      heap_.back() = v;
+      std::push_heap(heap_.begin(), heap_.end());
+    }
+  }
+  /// @pre at least k + 1 values added.
+  double Value() const { return double(heap_.front()); }
+
+ private:
+  std::size_t size_;
+  std::vector<float> heap_;
+};
+
 // The box over a footprint rectangle between heights [bottom, top] above the plane.
 OrientedBox BoxOnPlane(const Pose& X_FP, const Rectangle2& rect, double bottom, double top) {
   OrientedBox box;
@@ -124,26 +146,26 @@ ObjectCluster FitObjectBoxes(const std::vector<Eigen::Vector3f>& points, const s
   const std::size_t m = indices.size();
   const std::size_t k_lo = std::size_t(params.trim_fraction * double(m));
   if (k_lo > 0 && 2 * k_lo < m) {
-    const std::size_t k_hi = m - 1 - k_lo;
     const Eigen::Vector3f du = R_PF.row(0).transpose() * float(u.x()) + R_PF.row(1).transpose() * float(u.y());
     const Eigen::Vector3f dw = R_PF.row(0).transpose() * float(w.x()) + R_PF.row(1).transpose() * float(w.y());
     const float ou = du.dot(t_F), ow = dw.dot(t_F);
-    std::vector<float> a(m), b(m), h(m);
+    // The k_lo-th smallest and largest along each axis and the k_lo-th largest height, in one pass:
+    // k_lo is small (trim_fraction of the points), so a bounded heap per quantile beats sorting.
+    SmallestK a_lo(k_lo), a_hi(k_lo), b_lo(k_lo), b_hi(k_lo), h_hi(k_lo);
     for (std::size_t k = 0; k < m; ++k) {
       const Eigen::Vector3f& p = points[indices[k]];
-      a[k] = du.dot(p) - ou;
-      b[k] = dw.dot(p) - ow;
-      h[k] = n.dot(p) - on;
+      const float a = du.dot(p) - ou, b = dw.dot(p) - ow, h = n.dot(p) - on;
+      a_lo.Add(a);
+      a_hi.Add(-a);
+      b_lo.Add(b);
+      b_hi.Add(-b);
+      h_hi.Add(-h);
     }
-    auto quantile = [](std::vector<float>& v, std::size_t k) {
-      std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(k), v.end());
-      return double(v[k]);
-    };
-    r_u0 = quantile(a, k_lo);
-    r_u1 = quantile(a, k_hi);
-    r_w0 = quantile(b, k_lo);
-    r_w1 = quantile(b, k_hi);
-    r_top = std::max(bottom, quantile(h, k_hi));
+    r_u0 = a_lo.Value();
+    r_u1 = -a_hi.Value();
+    r_w0 = b_lo.Value();
+    r_w1 = -b_hi.Value();
+    r_top = std::max(bottom, -double(h_hi.Value()));
   }
   auto rectangle = [&](double u0, double u1, double w0, double w1) {
     Rectangle2 r;

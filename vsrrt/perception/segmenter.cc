@@ -77,28 +77,13 @@ nlohmann::json SegmentationResult::ToJson() const {
 Segmenter::Segmenter(SegmentationParams params) : params_(std::move(params)) { params_.Validate(); }
 
 SegmentationResult Segmenter::Segment(const PointCloud& cloud_W, const RobotModel& model, const VectorX& q) {
-  const std::size_t dof = model.movable_joints().size();
-  if (std::size_t(q.size()) != dof)
-    Throw("segmentation: got {} joint positions, but the robot model '{}' has {} movable joints", q.size(),
-          model.name(), dof);
   const auto t0 = Clock::now();
-  for (Eigen::Index i = 0; i < q.size(); ++i)
-    if (!std::isfinite(q[i])) {
-      SegmentationResult r;
-      r.status = SegmentationStatus::kInvalidJointPositions;
-      r.message = fmt::format("joint '{}' has a non-finite position {}", model.joints()[model.movable_joints()[i]].name, q[i]);
-      r.num_points = int(cloud_W.size());
-      r.labels.assign(cloud_W.size(), PointLabel::kInvalid);
-      r.cluster.assign(cloud_W.size(), -1);
-      return r;
-    }
+  SegmentationResult r = EmptyResult(cloud_W.size());
   std::vector<Capsule> capsules;
-  if (params_.self_filter.enabled) capsules = ArmCapsules(model, q, params_.self_filter);
-  const double capsule_ms = MsSince(t0);
-  SegmentationResult r = Segment(cloud_W, capsules);
-  r.times.self_filter_ms += capsule_ms;
-  r.times.total_ms += capsule_ms;
-  return r;
+  if (!ArmCapsulesAt(model, q, &capsules, r)) return r;
+  r.times.self_filter_ms = MsSince(t0);
+  SelectCandidates(cloud_W, r);
+  return SegmentCandidates(cloud_W, capsules, t0, r);
 }
 
 SegmentationResult Segmenter::SegmentDepth(const ImageF& depth, const CameraIntrinsics& K, const Pose& X_WC,
@@ -108,16 +93,60 @@ SegmentationResult Segmenter::SegmentDepth(const ImageF& depth, const CameraIntr
     Throw("depth image is {}x{}x{} but the intrinsics are {}x{} (1 channel expected)", depth.width, depth.height,
           depth.channels, K.width, K.height);
   const auto t0 = Clock::now();
+  SegmentationResult r = EmptyResult(depth.data.size());
   if (!IsValidPose(X_WC)) {
-    SegmentationResult r;
     r.status = SegmentationStatus::kInvalidPose;
     r.message = fmt::format("camera pose X_WC is not finite or not a rotation: {}", ToString(X_WC));
-    r.num_points = int(depth.data.size());
-    r.labels.assign(depth.data.size(), PointLabel::kInvalid);
-    r.cluster.assign(depth.data.size(), -1);
     cloud_ = PointCloud{};
     return r;
   }
+  BackProjectAndCrop(depth, K, X_WC, r);
+  r.times.to_cloud_ms = MsSince(t0);
+  std::vector<Capsule> capsules;
+  if (model) {
+    const auto t1 = Clock::now();
+    if (!ArmCapsulesAt(*model, *q, &capsules, r)) return r;
+    r.times.self_filter_ms = MsSince(t1);
+  }
+  return SegmentCandidates(cloud_, capsules, t0, r);
+}
+
+SegmentationResult Segmenter::Segment(const PointCloud& cloud, const std::vector<Capsule>& robot_capsules) {
+  const auto t_start = Clock::now();
+  SegmentationResult r = EmptyResult(cloud.size());
+  SelectCandidates(cloud, r);
+  return SegmentCandidates(cloud, robot_capsules, t_start, r);
+}
+
+SegmentationResult Segmenter::EmptyResult(std::size_t n) {
+  SegmentationResult r;
+  r.num_points = int(n);
+  r.labels.assign(n, PointLabel::kInvalid);
+  r.cluster.assign(n, -1);
+  return r;
+}
+
+bool Segmenter::ArmCapsulesAt(const RobotModel& model, const VectorX& q, std::vector<Capsule>* capsules,
+                              SegmentationResult& r) const {
+  const std::size_t dof = model.movable_joints().size();
+  if (std::size_t(q.size()) != dof)
+    Throw("segmentation: got {} joint positions, but the robot model '{}' has {} movable joints", q.size(),
+          model.name(), dof);
+  for (Eigen::Index i = 0; i < q.size(); ++i)
+    if (!std::isfinite(q[i])) {
+      const StepTimes times = r.times;
+      r = EmptyResult(std::size_t(r.num_points));
+      r.times = times;
+      r.status = SegmentationStatus::kInvalidJointPositions;
+      r.message = fmt::format("joint '{}' has a non-finite position {}", model.joints()[model.movable_joints()[i]].name, q[i]);
+      return false;
+    }
+  if (params_.self_filter.enabled) *capsules = ArmCapsules(model, q, params_.self_filter);
+  return true;
+}
+
+void Segmenter::BackProjectAndCrop(const ImageF& depth, const CameraIntrinsics& K, const Pose& X_WC,
+                                   SegmentationResult& r) {
   // Back-projection with a cached ray table.
   if (rays_.empty() || !SameIntrinsics(K, rays_intrinsics_)) {
     rays_ = PixelRays(K);
@@ -129,40 +158,47 @@ SegmentationResult Segmenter::SegmentDepth(const ImageF& depth, const CameraIntr
   cloud_.rgb.clear();
   cloud_.labels.clear();
   cloud_.points.resize(depth.data.size());
+  candidates_.clear();
   const Eigen::Matrix3f R = X_WC.linear().cast<float>();
   const Eigen::Vector3f t = X_WC.translation().cast<float>();
   const float nan = std::numeric_limits<float>::quiet_NaN();
+  const CropParams& crop = params_.crop;
+  const float inf = std::numeric_limits<float>::infinity();
+  // Without the crop the box is everything: every finite point is a candidate.
+  const Eigen::Vector3f lo = crop.enabled ? Eigen::Vector3f(crop.min.cast<float>()) : Eigen::Vector3f::Constant(-inf);
+  const Eigen::Vector3f hi = crop.enabled ? Eigen::Vector3f(crop.max.cast<float>()) : Eigen::Vector3f::Constant(inf);
+  int finite = 0;
   for (std::size_t i = 0; i < depth.data.size(); ++i) {
     const float z = depth.data[i];
-    cloud_.points[i] = (z > 0 && z < std::numeric_limits<float>::infinity())
-                           ? Eigen::Vector3f(R * Eigen::Vector3f(rays_[i].x() * z, rays_[i].y() * z, z) + t)
-                           : Eigen::Vector3f::Constant(nan);
+    if (!(z > 0 && z < inf)) {
+      cloud_.points[i] = Eigen::Vector3f::Constant(nan);
+      continue;
+    }
+    const Eigen::Vector3f p = R * Eigen::Vector3f(rays_[i].x() * z, rays_[i].y() * z, z) + t;
+    cloud_.points[i] = p;
+    ++finite;
+    // The same test as SelectCandidates, on the point just computed (no second pass over the cloud).
+    const bool inside = (p.x() >= lo.x()) & (p.x() <= hi.x()) & (p.y() >= lo.y()) & (p.y() <= hi.y()) &
+                        (p.z() >= lo.z()) & (p.z() <= hi.z());
+    if (inside && (crop.enabled || IsFinitePoint(p)))
+      candidates_.push_back(int(i));
+    else if (IsFinitePoint(p))
+      r.labels[i] = PointLabel::kCropped;
+    else
+      --finite;  // a ray times a huge depth can overflow
   }
-  const double to_cloud_ms = MsSince(t0);
-  SegmentationResult r = model ? Segment(cloud_, *model, *q) : Segment(cloud_);
-  r.times.to_cloud_ms = to_cloud_ms;
-  r.times.total_ms += to_cloud_ms;
-  return r;
+  r.num_finite = finite;
+  r.num_in_crop = int(candidates_.size());
 }
 
-SegmentationResult Segmenter::Segment(const PointCloud& cloud, const std::vector<Capsule>& robot_capsules) {
-  SegmentationResult r;
-  const auto t_start = Clock::now();
-  const std::size_t n = cloud.size();
-  r.num_points = int(n);
-  r.labels.assign(n, PointLabel::kInvalid);
-  r.cluster.assign(n, -1);
-  if (n == 0) {
-    r.status = SegmentationStatus::kEmptyCloud;
-    r.message = "the cloud has no points";
-    return r;
-  }
-  // 1. Finite points inside the crop box; 2. the table plane; 3. table, below-table and the rest.
-  const bool cropped = SelectCandidates(cloud, r);
+SegmentationResult Segmenter::SegmentCandidates(const PointCloud& cloud, const std::vector<Capsule>& robot_capsules,
+                                                Clock::time_point t_start, SegmentationResult& r) {
+  // 1. Finite points inside the crop box (done); 2. the table plane; 3. table, below-table and the rest.
+  const bool cropped = CheckCandidates(cloud.size(), r);
   const PlaneFit fit = cropped ? FitTablePlane(cloud, r) : PlaneFit{};
   if (!cropped || !fit.found) {
     r.times.total_ms = MsSince(t_start);
-    return r;
+    return std::move(r);
   }
   r.table_plane = fit.plane;
   SplitAtPlane(cloud.points, fit.plane, r);
@@ -176,7 +212,7 @@ SegmentationResult Segmenter::Segment(const PointCloud& cloud, const std::vector
   const Clusters clusters = ClusterRest(cloud, r);
   AddObstacles(cloud.points, cloud.sensor_origin, fit.plane, clusters, r);
   r.times.total_ms = MsSince(t_start);
-  return r;
+  return std::move(r);
 }
 
 std::vector<std::uint8_t> RegistrationMask(const PointCloud& cloud, const SegmentationResult& r, double plane_band_m) {
@@ -190,7 +226,7 @@ std::vector<std::uint8_t> RegistrationMask(const PointCloud& cloud, const Segmen
   return mask;
 }
 
-bool Segmenter::SelectCandidates(const PointCloud& cloud, SegmentationResult& r) {
+void Segmenter::SelectCandidates(const PointCloud& cloud, SegmentationResult& r) {
   const auto t0 = Clock::now();
   const CropParams& crop = params_.crop;
   const auto& pts = cloud.points;
@@ -218,6 +254,14 @@ bool Segmenter::SelectCandidates(const PointCloud& cloud, SegmentationResult& r)
   }
   r.num_in_crop = int(candidates_.size());
   r.times.crop_ms = MsSince(t0);
+}
+
+bool Segmenter::CheckCandidates(std::size_t n, SegmentationResult& r) const {
+  if (n == 0) {
+    r.status = SegmentationStatus::kEmptyCloud;
+    r.message = "the cloud has no points";
+    return false;
+  }
   if (r.num_finite == 0) {
     r.status = SegmentationStatus::kEmptyCloud;
     r.message = fmt::format("all {} points of the cloud are NaN", n);
@@ -226,7 +270,7 @@ bool Segmenter::SelectCandidates(const PointCloud& cloud, SegmentationResult& r)
   if (candidates_.empty()) {
     r.status = SegmentationStatus::kAllCropped;
     r.message = fmt::format("all {} finite points lie outside the crop box {} .. {}", r.num_finite,
-                            ToString(crop.min), ToString(crop.max));
+                            ToString(params_.crop.min), ToString(params_.crop.max));
     return false;
   }
   return true;
@@ -279,7 +323,15 @@ void Segmenter::RemoveRobotPoints(const std::vector<Eigen::Vector3f>& pts, const
   const auto t0 = Clock::now();
   if (params_.self_filter.enabled && !robot_capsules.empty()) {
     r.robot_capsules = robot_capsules;
-    const CapsuleSet capsules(robot_capsules, params_.self_filter.padding);
+    // Every candidate is inside the crop box: only the capsules near it can hold one.
+    const CropParams& crop = params_.crop;
+    const CapsuleSet capsules =
+        crop.enabled ? CapsuleSet(robot_capsules, params_.self_filter.padding, crop.min.cast<float>(), crop.max.cast<float>())
+                     : CapsuleSet(robot_capsules, params_.self_filter.padding);
+    if (capsules.num_tested() == 0) {
+      r.times.self_filter_ms += MsSince(t0);
+      return;
+    }
     auto filter = [&](std::vector<int>& list) {
       std::size_t kept = 0;
       for (int i : list) {
@@ -295,7 +347,7 @@ void Segmenter::RemoveRobotPoints(const std::vector<Eigen::Vector3f>& pts, const
     filter(table_);
     filter(rest_);
   }
-  r.times.self_filter_ms = MsSince(t0);
+  r.times.self_filter_ms += MsSince(t0);
 }
 
 Clusters Segmenter::ClusterRest(const PointCloud& cloud, SegmentationResult& r) {

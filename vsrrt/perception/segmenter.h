@@ -6,6 +6,7 @@
 //   SegmentationResult r = segmenter.SegmentDepth(depth_m, intrinsics, X_WC, &robot_model, &q);
 //   if (r.ok()) planning_scene.ReplaceObstacles(r.obstacles);
 
+#include <chrono>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -51,7 +52,8 @@ enum class PointLabel : std::uint8_t {
   kNoise,       ///< In a cluster dropped for its size.
 };
 
-/// Wall-clock time of each step [ms] (measured, for reports; never asserted).
+/// Wall-clock time of each step [ms] (measured, for reports; never asserted). SegmentDepth crops in the
+/// back-projection's pass: its crop time is in to_cloud_ms (crop_ms 0).
 struct StepTimes {
   double to_cloud_ms = 0, crop_ms = 0, plane_ms = 0, table_ms = 0, self_filter_ms = 0, cluster_ms = 0,
          boxes_ms = 0, total_ms = 0;
@@ -114,9 +116,24 @@ class Segmenter {
   const PointCloud& cloud() const { return cloud_; }
 
  private:
+  using Clock = std::chrono::steady_clock;
+  // A result of n points, every one kInvalid, no cluster.
+  static SegmentationResult EmptyResult(std::size_t n);
+  // The self-filter's capsules of `model` at q (none when it is disabled); false with `r` reset to
+  // kInvalidJointPositions when q is not finite. @throws vsrrt::Error when q has the wrong size.
+  bool ArmCapsulesAt(const RobotModel& model, const VectorX& q, std::vector<Capsule>* capsules,
+                     SegmentationResult& r) const;
   // The steps of Segment(), in order; each fills its part of `r` (labels, counts, its time).
-  // Finite points in the crop box -> candidates_; false (status set) when none.
-  bool SelectCandidates(const PointCloud& cloud, SegmentationResult& r);
+  // Finite points in the crop box -> candidates_, the rest kCropped (counts in r).
+  void SelectCandidates(const PointCloud& cloud, SegmentationResult& r);
+  // SegmentDepth's first step: the depth image -> cloud_ (world frame) and, in the same pass,
+  // SelectCandidates' candidates_, labels and counts.
+  void BackProjectAndCrop(const ImageF& depth, const CameraIntrinsics& K, const Pose& X_WC, SegmentationResult& r);
+  // The steps after the crop, from `t_start` (total_ms).
+  SegmentationResult SegmentCandidates(const PointCloud& cloud, const std::vector<Capsule>& robot_capsules,
+                                       Clock::time_point t_start, SegmentationResult& r);
+  // False (status set) when the cloud is empty, all NaN or all cropped.
+  bool CheckCandidates(std::size_t n, SegmentationResult& r) const;
   // The table plane among candidates_; when none is found, status kNoPlane with the reason.
   PlaneFit FitTablePlane(const PointCloud& cloud, SegmentationResult& r) const;
   // candidates_ -> table_ (inlier band), kBelowTable, or rest_ (everything above).

@@ -186,7 +186,13 @@ std::vector<Capsule> ArmCapsules(const RobotModel& model, const VectorX& q, cons
   return capsules;
 }
 
-CapsuleSet::CapsuleSet(std::vector<Capsule> capsules, double padding) : capsules_(std::move(capsules)), padding_(padding) {
+CapsuleSet::CapsuleSet(std::vector<Capsule> capsules, double padding)
+    : CapsuleSet(std::move(capsules), padding, Eigen::Vector3f::Constant(-std::numeric_limits<float>::infinity()),
+                 Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity())) {}
+
+CapsuleSet::CapsuleSet(std::vector<Capsule> capsules, double padding, const Eigen::Vector3f& region_lo,
+                       const Eigen::Vector3f& region_hi)
+    : capsules_(std::move(capsules)), padding_(padding) {
   lo_.setConstant(std::numeric_limits<float>::infinity());
   hi_.setConstant(-std::numeric_limits<float>::infinity());
   for (const Capsule& c : capsules_) {
@@ -199,6 +205,8 @@ CapsuleSet::CapsuleSet(std::vector<Capsule> capsules, double padding) : capsules
     f.r2 = r * r;
     f.lo = c.p0.cwiseMin(c.p1).cast<float>() - Eigen::Vector3f::Constant(r);
     f.hi = c.p0.cwiseMax(c.p1).cast<float>() + Eigen::Vector3f::Constant(r);
+    // Contains accepts a point inside f's box only: a box that misses the region holds none of its points.
+    if ((f.hi.array() < region_lo.array()).any() || (f.lo.array() > region_hi.array()).any()) continue;
     lo_ = lo_.cwiseMin(f.lo);
     hi_ = hi_.cwiseMax(f.hi);
     fast_.push_back(f);

@@ -44,15 +44,22 @@ class CapsuleSet {
   CapsuleSet() = default;
   /// @param padding added to every radius [m].
   CapsuleSet(std::vector<Capsule> capsules, double padding);
+  /// The same for points inside the box [region_lo, region_hi] only (the segmenter's crop box): a
+  /// capsule whose padded bounding box misses the region is not tested, so Contains is false for
+  /// every point outside the region, and exact inside it. capsules() keeps them all.
+  CapsuleSet(std::vector<Capsule> capsules, double padding, const Eigen::Vector3f& region_lo,
+             const Eigen::Vector3f& region_hi);
 
   /// True when p is within radius + padding of some capsule's segment.
   bool Contains(const Eigen::Vector3f& p) const {
-    if (capsules_.empty() || (p.array() < lo_.array()).any() || (p.array() > hi_.array()).any()) return false;
+    if (fast_.empty() || (p.array() < lo_.array()).any() || (p.array() > hi_.array()).any()) return false;
     return ContainsSlow(p);
   }
   const std::vector<Capsule>& capsules() const { return capsules_; }
   double padding() const { return padding_; }
   bool empty() const { return capsules_.empty(); }
+  /// Capsules Contains tests (all of capsules(), or those near the region).
+  std::size_t num_tested() const { return fast_.size(); }
 
  private:
   bool ContainsSlow(const Eigen::Vector3f& p) const;
