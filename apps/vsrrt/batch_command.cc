@@ -47,7 +47,7 @@ struct BatchOptions {
   std::string out;
   // Forwarded verbatim to every `vsrrt run` (empty / unset: not forwarded).
   std::string robot, scene, planner, detector, ratio, config, planning_time, max_matches, perception_method,
-      obstacles;
+      obstacles, servo_occlusion_hold;
   std::vector<std::string> package_paths;
   bool no_report = false;
   bool servo_during_execution = false;
@@ -162,6 +162,7 @@ std::vector<std::string> WorkerArguments(const BatchOptions& o, std::uint64_t se
   forward("--max-matches", o.max_matches);
   forward("--perception-method", o.perception_method);
   forward("--perception-obstacles", o.obstacles);
+  forward("--servo-occlusion-hold", o.servo_occlusion_hold);
   if (o.servo_during_execution) args.push_back("--servo-during-execution");
   if (o.self_calibrate_camera) args.push_back("--self-calibrate-camera");
   if (o.no_report) args.push_back("--no-report");
@@ -479,6 +480,8 @@ const int kRegistered = RegisterCommand({
                      "Forwarded to each run: perception 'fast' (this project's) or 'paper' (PCL)");
       sub.add_option("--perception-obstacles", o->obstacles,
                      "Forwarded to each run: what objects become for planning: boxes, hulls or octomap");
+      sub.add_option("--servo-occlusion-hold", o->servo_occlusion_hold,
+                     "Forwarded to each run: hold up to S seconds when too few features are matched (occlusion)");
       sub.add_flag("--servo-during-execution", o->servo_during_execution,
                    "Forwarded to each run: the servo takes over near the trajectory's end");
       sub.add_flag("--self-calibrate-camera", o->self_calibrate_camera,

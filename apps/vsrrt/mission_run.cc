@@ -73,6 +73,11 @@ void AddMissionRunOptions(CLI::App& sub, MissionRunOptions* o, bool out_required
   sub.add_flag("--self-calibrate-camera", o->self_calibrate_camera,
                "Correct the pedestal camera's pose before segmenting by registering the robot's own model points to "
                "the cloud (point-to-plane ICP); perception: {self_calibrate_camera}");
+  sub.add_option("--servo-occlusion-hold", o->servo_occlusion_hold,
+                 "Servo through occlusion: with too few matches the arm holds up to S seconds for the view to clear "
+                 "(held images do not count towards the iteration limit), then resumes; 0: the default patience of "
+                 "3 images; servo: {servo: {occlusion_hold_s}}")
+      ->check(CLI::NonNegativeNumber);
   sub.add_flag("--quiet", o->quiet, "No progress display on stderr");
   sub.add_flag("--no-report", o->no_report, "Do not write report.html");
 }
@@ -109,6 +114,7 @@ MissionInputs PrepareMissionInputs(const MissionRunOptions& o, const std::string
     params.segmentation.obstacles = WithErrorContext("--perception-obstacles", [&] { return ParseObstacleModel(o.obstacles); });
   if (o.servo_during_execution) params.servo_during_execution = true;
   if (o.self_calibrate_camera) params.segmentation.self_calibrate_camera = true;
+  if (o.servo_occlusion_hold >= 0) params.servo.servo.occlusion_hold_s = o.servo_occlusion_hold;
   if (o.scene.seed) params.planner.seed = static_cast<std::int64_t>(*o.scene.seed % 4294967295ULL);
   WithErrorContext("invalid parameter", [&] { params.Validate(); });
   {

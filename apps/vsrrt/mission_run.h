@@ -27,6 +27,7 @@ struct MissionRunOptions {
   std::string obstacles;  ///< "boxes", "hulls" or "octomap" (empty: the config's / boxes).
   bool servo_during_execution = false;  ///< Hand the trajectory's end over to the servo (else: the config's).
   bool self_calibrate_camera = false;   ///< Correct the pedestal camera's pose by ICP (else: the config's).
+  double servo_occlusion_hold = -1;     ///< servo.servo.occlusion_hold_s [s] (< 0: the config's).
   bool quiet = false;    ///< No progress display.
   bool no_report = false;  ///< Skip report.html.
 };

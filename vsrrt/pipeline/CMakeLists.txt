@@ -39,6 +39,7 @@ vsrrt_add_test(pipeline_report_test SOURCES test/report_test.cc LIBS vsrrt_pipel
 
 # The mission end to end in simulation (a few runs of a few seconds each).
 vsrrt_add_test(pipeline_mission_test SOURCES test/mission_test.cc test/robot_config_test.cc test/simulated_robot_test.cc
+  test/occlusion_test.cc
   LIBS vsrrt_pipeline)
 
 # The reference view's depth from perception's boxes (the servo's Z* without the simulator's truth).

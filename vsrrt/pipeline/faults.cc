@@ -1,5 +1,6 @@
 #include "vsrrt/pipeline/faults.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "vsrrt/common/error.h"
@@ -27,6 +28,16 @@ void FaultParams::Validate() const {
   CheckFinite(actuator_bias_deg, "actuator_bias_deg");
   if (!(actuator_lag_s >= 0) || !std::isfinite(actuator_lag_s))
     Throw("faults.actuator_lag_s = {} must be >= 0", actuator_lag_s);
+  if (depth_frames_dropped < 0) Throw("faults.depth_frames_dropped = {} must be >= 0", depth_frames_dropped);
+  const WristOccluderFault& o = wrist_occluder;
+  CheckFinite(o.start_s, "wrist_occluder.start_s");
+  if (!(o.transit_s > 0) || !std::isfinite(o.transit_s))
+    Throw("faults.wrist_occluder.transit_s = {} must be > 0", o.transit_s);
+  if (!(o.duration_s >= 2 * o.transit_s) || !std::isfinite(o.duration_s))
+    Throw("faults.wrist_occluder.duration_s = {} must be >= 2 x transit_s ({})", o.duration_s, 2 * o.transit_s);
+  if (!(o.coverage > 0 && o.coverage <= 1)) Throw("faults.wrist_occluder.coverage = {} must be in (0, 1]", o.coverage);
+  if (!(o.distance_m > 0.02) || !std::isfinite(o.distance_m))
+    Throw("faults.wrist_occluder.distance_m = {} must be > 0.02", o.distance_m);
 }
 
 FaultParams FaultParams::FromYaml(const YAML::Node& node, const std::string& context) {
@@ -34,7 +45,8 @@ FaultParams FaultParams::FromYaml(const YAML::Node& node, const std::string& con
   if (!node || node.IsNull()) return f;
   CheckFields(node,
               {"pedestal_camera_pose_error", "depth_noise_scale", "depth_dropout", "wrist_intrinsics_error",
-               "wrist_image_frozen_after", "actuator_bias_deg", "actuator_lag_s", "stuck_joint", "unreachable_goal"},
+               "wrist_image_frozen_after", "actuator_bias_deg", "actuator_lag_s", "stuck_joint", "unreachable_goal",
+               "wrist_occluder", "texture_less_target", "depth_frames_dropped"},
               context);
   const auto pose_error = ReadFieldOr<std::vector<double>>(node, "pedestal_camera_pose_error", context, {});
   if (!pose_error.empty() && pose_error.size() != 6)
@@ -49,6 +61,18 @@ FaultParams FaultParams::FromYaml(const YAML::Node& node, const std::string& con
   f.actuator_lag_s = ReadFieldOr(node, "actuator_lag_s", context, f.actuator_lag_s);
   f.stuck_joint = ReadFieldOr(node, "stuck_joint", context, f.stuck_joint);
   f.unreachable_goal = ReadFieldOr(node, "unreachable_goal", context, f.unreachable_goal);
+  f.texture_less_target = ReadFieldOr(node, "texture_less_target", context, f.texture_less_target);
+  f.depth_frames_dropped = ReadFieldOr(node, "depth_frames_dropped", context, f.depth_frames_dropped);
+  if (const YAML::Node o = node["wrist_occluder"]; o && !o.IsNull()) {
+    const std::string c = context + ": wrist_occluder";
+    CheckFields(o, {"start_s", "duration_s", "transit_s", "coverage", "distance_m"}, c);
+    WristOccluderFault& w = f.wrist_occluder;
+    w.start_s = ReadFieldOr(o, "start_s", c, 0.0);
+    w.duration_s = ReadFieldOr(o, "duration_s", c, w.duration_s);
+    w.transit_s = ReadFieldOr(o, "transit_s", c, w.transit_s);
+    w.coverage = ReadFieldOr(o, "coverage", c, w.coverage);
+    w.distance_m = ReadFieldOr(o, "distance_m", c, w.distance_m);
+  }
   WithErrorContext(context, [&] { f.Validate(); });
   return f;
 }
@@ -62,7 +86,14 @@ nlohmann::json FaultParams::ToJson() const {
           {"actuator_bias_deg", actuator_bias_deg},
           {"actuator_lag_s", actuator_lag_s},
           {"stuck_joint", stuck_joint},
-          {"unreachable_goal", unreachable_goal}};
+          {"unreachable_goal", unreachable_goal},
+          {"wrist_occluder", {{"start_s", wrist_occluder.start_s},
+                              {"duration_s", wrist_occluder.duration_s},
+                              {"transit_s", wrist_occluder.transit_s},
+                              {"coverage", wrist_occluder.coverage},
+                              {"distance_m", wrist_occluder.distance_m}}},
+          {"texture_less_target", texture_less_target},
+          {"depth_frames_dropped", depth_frames_dropped}};
 }
 
 ActuatorFaults FaultParams::actuator() const {
@@ -84,6 +115,45 @@ void ApplySceneFaults(const FaultParams& faults, Scene* scene) {
     noise.dropout = faults.depth_dropout;
   }
   if (faults.unreachable_goal) scene->goal_X_WC.translation().z() += 2.0;
+  if (faults.texture_less_target) {
+    bool found = false;
+    for (SceneObject& o : scene->objects)
+      if (o.name == scene->target) o.flat_colour = found = true;
+    if (!found) Throw("faults.texture_less_target: the scene has no target object ('{}')", scene->target);
+  }
+  if (faults.wrist_occluder.enabled()) {
+    scene->occluder.enabled = true;
+    scene->occluder.size = OccluderSize(faults.wrist_occluder, scene->wrist_camera.intrinsics);
+    scene->occluder.texture_seed = std::uint32_t(scene->seed * 7919u + 104729u);
+  }
+}
+
+namespace {
+// Half the view's width and height [m] at `distance` in front of a camera (the larger side of the
+// principal point).
+Eigen::Vector2d HalfView(const CameraIntrinsics& k, double distance) {
+  const double half_w = std::max(k.cx, k.width - k.cx) / k.fx, half_h = std::max(k.cy, k.height - k.cy) / k.fy;
+  return distance * Eigen::Vector2d(half_w, half_h);
+}
+}  // namespace
+
+Vector3 OccluderSize(const WristOccluderFault& fault, const CameraIntrinsics& intrinsics) {
+  const Eigen::Vector2d half = HalfView(intrinsics, fault.distance_m);
+  return {2.8 * half.x(), 3.2 * half.y(), 0.005};
+}
+
+std::optional<Pose> OccluderPoseAt(const WristOccluderFault& fault, const Pose& X_WG, const CameraIntrinsics& intrinsics,
+                                   double t) {
+  if (!fault.enabled()) return std::nullopt;
+  const double u = t - fault.start_s;
+  if (u < 0 || u > fault.duration_s) return std::nullopt;
+  const double c = fault.coverage * std::clamp(std::min(u, fault.duration_s - u) / fault.transit_s, 0.0, 1.0);
+  const double hv = HalfView(intrinsics, fault.distance_m).x();
+  const double leading_edge = hv * (2.6 * c - 1.3);
+  const double width = OccluderSize(fault, intrinsics).x();
+  Pose X_GO = Pose::Identity();
+  X_GO.translation() = Vector3(leading_edge - width / 2, 0, fault.distance_m);
+  return X_WG * X_GO;
 }
 
 CameraIntrinsics BelievedWristIntrinsics(const FaultParams& faults, const CameraIntrinsics& truth) {

@@ -7,6 +7,7 @@
 // biased or stick from the first command on. A mission on a robot over ROS does not apply them.
 
 #include <array>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -17,6 +18,19 @@
 #include "vsrrt/sim/simulator.h"
 
 namespace vsrrt {
+
+/// An object passing between the wrist camera and what it looks at (issue 15 (d), the fault matrix's
+/// "object entering the wrist view"): scene.occluder, a thin textured slab, slides in across the goal
+/// view along the goal camera's x axis at distance_m in front of it, covers `coverage` of the image
+/// width, and slides out again. Times are from the first image of the servo's wrist stream.
+struct WristOccluderFault {
+  double start_s = -1;     ///< When it starts to slide in [s]; < 0: no occluder.
+  double duration_s = 1.0; ///< From the start of its slide in to the end of its slide out [s]; @pre >= 2 transit_s.
+  double transit_s = 0.2;  ///< Each slide, in and out [s]; @pre > 0.
+  double coverage = 1.0;   ///< Fraction of the goal view's width it covers at most (1: all of it); @pre in (0, 1].
+  double distance_m = 0.1; ///< In front of the goal camera along its optical axis [m]; @pre > 0.02.
+  bool enabled() const { return start_s >= 0; }
+};
 
 /// The faults of one run; the defaults are none.
 struct FaultParams {
@@ -39,6 +53,13 @@ struct FaultParams {
   std::string stuck_joint;
   /// The goal moved 2 m above where it was: out of the arm's reach.
   bool unreachable_goal = false;
+  /// The object passing through the wrist view (`wrist_occluder: {start_s, duration_s, transit_s,
+  /// coverage, distance_m}`); none by default.
+  WristOccluderFault wrist_occluder;
+  /// The target object (scene.target) painted one flat colour: its texture gone.
+  bool texture_less_target = false;
+  /// The first n pedestal frames are lost: every depth pixel NaN (no return), as a dropped frame.
+  int depth_frames_dropped = 0;
 
   /// @throws vsrrt::Error naming the field when a value is out of range.
   void Validate() const;
@@ -49,8 +70,20 @@ struct FaultParams {
   ActuatorFaults actuator() const;
 };
 
-/// Applies the scene faults (pedestal camera pose error, depth noise and dropout, unreachable goal).
+/// Applies the scene faults (pedestal camera pose error, depth noise and dropout, unreachable goal, the
+/// texture-less target, and the occluder's slab for wrist_occluder).
 void ApplySceneFaults(const FaultParams& faults, Scene* scene);
+
+/// The occluder's full extents [m] for a camera of `intrinsics`: 2.8 x 3.2 times the view's half width
+/// and height at distance_m, 5 mm thick.
+Vector3 OccluderSize(const WristOccluderFault& fault, const CameraIntrinsics& intrinsics);
+
+/// Where the occluder is `t` [s] after the wrist stream's start, in world, for the goal camera pose
+/// X_WG: centred on the goal camera's optical axis at distance_m (its leading edge at x = hv (2.6 c - 1.3),
+/// hv the view's half width there, c the coverage now: 0 outside the view, 1 past its far side); nullopt
+/// before start_s and after start_s + duration_s (it is parked).
+std::optional<Pose> OccluderPoseAt(const WristOccluderFault& fault, const Pose& X_WG, const CameraIntrinsics& intrinsics,
+                                   double t);
 
 /// The intrinsics the software believes: fx, fy off by wrist_intrinsics_error.
 CameraIntrinsics BelievedWristIntrinsics(const FaultParams& faults, const CameraIntrinsics& truth);

@@ -1,5 +1,6 @@
 #include "vsrrt/pipeline/mission.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <set>
@@ -90,6 +91,24 @@ VectorX MovableVelocityLimits(const RobotModel& model) {
   return v;
 }
 
+// Whether a pedestal frame has any depth: a lost frame has none.
+bool HasDepth(const PedestalFrame& frame) {
+  if (!frame.depth.empty())
+    return std::any_of(frame.depth.data.begin(), frame.depth.data.end(), [](float z) { return std::isfinite(z); });
+  return CountFinite(frame.cloud_C) > 0;
+}
+
+// The first of up to `attempts` pedestal frames that has depth; the lost ones before it are counted.
+// @throws vsrrt::Error when every one was lost.
+PedestalFrame CaptureFrameWithDepth(RobotInterface& robot, int attempts, int* lost) {
+  for (int i = 0; i < attempts; ++i) {
+    PedestalFrame frame = robot.CapturePedestalFrame();
+    if (HasDepth(frame)) return frame;
+    ++*lost;
+  }
+  Throw("frames_lost: none of {} pedestal frames had depth (execution.pedestal_frame_attempts)", attempts);
+}
+
 }  // namespace
 
 std::string to_string(MissionStage stage) {
@@ -129,6 +148,8 @@ void MissionParams::Validate() const {
   positive(execution_settle_time, "execution.settle_time_s");
   positive(servo_step_resolution_m, "execution.servo_step_resolution_m");
   positive(servo_handover_distance_m, "execution.servo_handover_distance_m");
+  if (pedestal_frame_attempts < 1)
+    Throw("execution.pedestal_frame_attempts = {} must be >= 1", pedestal_frame_attempts);
   if (!std::isfinite(servo_guard_link_padding) || servo_guard_link_padding < 0)
     Throw("execution.servo_guard_link_padding = {} m must be >= 0", servo_guard_link_padding);
   positive(success_position_mm, "success.max_position_error_mm");
@@ -162,7 +183,8 @@ MissionParams MissionParams::FromYaml(const YAML::Node& given, const std::string
     const std::string c = where("execution");
     CheckFields(s,
                 {"settle_time_s", "guard_servo_steps", "servo_step_resolution_m", "servo_guard_link_padding",
-                 "servo_depth_from_perception", "servo_during_execution", "servo_handover_distance_m"},
+                 "servo_depth_from_perception", "servo_during_execution", "servo_handover_distance_m",
+                 "pedestal_frame_attempts"},
                 c);
     p.execution_settle_time = ReadFieldOr(s, "settle_time_s", c, p.execution_settle_time);
     p.guard_servo_steps = ReadFieldOr(s, "guard_servo_steps", c, p.guard_servo_steps);
@@ -171,6 +193,7 @@ MissionParams MissionParams::FromYaml(const YAML::Node& given, const std::string
     p.servo_depth_from_perception = ReadFieldOr(s, "servo_depth_from_perception", c, p.servo_depth_from_perception);
     p.servo_during_execution = ReadFieldOr(s, "servo_during_execution", c, p.servo_during_execution);
     p.servo_handover_distance_m = ReadFieldOr(s, "servo_handover_distance_m", c, p.servo_handover_distance_m);
+    p.pedestal_frame_attempts = ReadFieldOr(s, "pedestal_frame_attempts", c, p.pedestal_frame_attempts);
   }
   if (section("faults")) p.faults = FaultParams::FromYaml(section("faults"), where("faults"));
   if (const YAML::Node s = section("success")) {
@@ -206,7 +229,8 @@ nlohmann::json MissionParams::ToJson() const {
                          {"servo_guard_link_padding", servo_guard_link_padding},
                          {"servo_depth_from_perception", servo_depth_from_perception},
                          {"servo_during_execution", servo_during_execution},
-                         {"servo_handover_distance_m", servo_handover_distance_m}}},
+                         {"servo_handover_distance_m", servo_handover_distance_m},
+                         {"pedestal_frame_attempts", pedestal_frame_attempts}}},
           {"success", {{"max_position_error_mm", success_position_mm},
                        {"max_orientation_error_deg", success_orientation_deg}}},
           {"faults", faults.ToJson()}};
@@ -262,7 +286,9 @@ MissionResult RunMission(RobotInterface& robot, const MissionRobot& mission_robo
   if (ok)
     ok = stages.Run(MissionStage::kPerception, [&] {
       Segmenter segmenter(params.segmentation);
-      result.perception = SegmentPedestalFrame(robot.CapturePedestalFrame(), segmenter, *model, params.scoring);
+      result.perception = SegmentPedestalFrame(CaptureFrameWithDepth(robot, params.pedestal_frame_attempts,
+                                                                     &result.pedestal_frames_lost),
+                                               segmenter, *model, params.scoring);
       const PerceptionSimulationResult& p = *result.perception;
       result.segmentation_image =
           DrawSegmentation(p.cloud, p.segmentation, DrawingCamera{p.intrinsics, p.X_WC_used});
@@ -391,11 +417,14 @@ MissionResult RunMission(RobotInterface& robot, const MissionRobot& mission_robo
       result.collisions += servo.robot_contacts;
       result.final_position_error_mm = servo.final_position_error_mm;
       result.final_orientation_error_deg = servo.final_orientation_error_deg;
+      const int held = servo.held_images();
+      const std::string images =
+          held > 0 ? fmt::format("{} images ({} held)", servo.iterations, held) : fmt::format("{} images", servo.iterations);
       const std::string summary =
           std::isfinite(servo.final_position_error_mm)
-              ? fmt::format("{} after {} images: {:.2f} mm, {:.3f} deg from the goal", servo.status_name(),
-                            servo.iterations, servo.final_position_error_mm, servo.final_orientation_error_deg)
-              : fmt::format("{} after {} images: image error {:.2f} px", servo.status_name(), servo.iterations,
+              ? fmt::format("{} after {}: {:.2f} mm, {:.3f} deg from the goal", servo.status_name(), images,
+                            servo.final_position_error_mm, servo.final_orientation_error_deg)
+              : fmt::format("{} after {}: image error {:.2f} px", servo.status_name(), images,
                             servo.history.empty() ? NAN : servo.history.back().mean_error_px);
       if (!servo.refused_step.empty()) Throw("step_refused after {} images: {}", servo.iterations, servo.refused_step);
       if (!servo.camera_lost.empty()) Throw("camera_lost: {}", servo.camera_lost);
@@ -459,9 +488,11 @@ nlohmann::json MissionRunJson(const MissionResult& r, const MissionParams& param
   j["servo_status"] = servo ? nlohmann::json(servo->status_name()) : nlohmann::json(nullptr);
   j["servo_iterations"] = servo ? nlohmann::json(servo->iterations) : nlohmann::json(nullptr);
   j["servo_time_s"] = servo ? nlohmann::json(servo->iterations * servo->control_period) : nlohmann::json(nullptr);
+  j["servo_held_images"] = servo ? nlohmann::json(servo->held_images()) : nlohmann::json(nullptr);
   j["time_to_converge_s"] = OrNull(r.time_to_converge_s);
   j["servo_during_execution"] = params.servo_during_execution;
   j["handover_time_s"] = OrNull(r.handover_time_s);
+  j["pedestal_frames_lost"] = r.pedestal_frames_lost;
   j["final_position_error_mm"] = OrNull(r.final_position_error_mm);
   j["final_orientation_error_deg"] = OrNull(r.final_orientation_error_deg);
   j["collisions"] = r.ground_truth ? nlohmann::json(r.collisions) : nlohmann::json(nullptr);
@@ -482,7 +513,7 @@ nlohmann::json MissionRunJson(const MissionResult& r, const MissionParams& param
   if (servo) {
     history = nlohmann::json::object();
     for (const char* key : {"iteration", "time_s", "mean_error_px", "normalized_error", "position_error_mm",
-                            "orientation_error_deg", "matches", "inliers"})
+                            "orientation_error_deg", "matches", "inliers", "status"})
       history[key] = nlohmann::json::array();
     for (const ServoIterationRecord& h : servo->history) {
       const bool matched = h.inliers > 0;
@@ -494,6 +525,7 @@ nlohmann::json MissionRunJson(const MissionResult& r, const MissionParams& param
       history["orientation_error_deg"].push_back(h.orientation_error_deg);
       history["matches"].push_back(h.matches);
       history["inliers"].push_back(h.inliers);
+      history["status"].push_back(to_string(h.status));
     }
   }
   j["servo_history"] = history;

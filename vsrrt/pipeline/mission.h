@@ -72,6 +72,9 @@ struct MissionParams {
   /// features are in view (the IBVS handles the error the open loop would leave anyway) while most of
   /// the trajectory's deceleration, and all of its settling, is skipped; @pre > 0.
   double servo_handover_distance_m = 0.05;
+  /// Perception takes up to this many pedestal frames until one has depth (a lost frame has none:
+  /// every pixel NaN); after that many lost ones the stage fails by name; @pre >= 1.
+  int pedestal_frame_attempts = 3;
   double success_position_mm = 2.0;     ///< Success: final position error at most this [mm]; @pre > 0.
   double success_orientation_deg = 0.5; ///< ...and final orientation error at most this [deg]; @pre > 0.
 
@@ -85,7 +88,8 @@ struct MissionParams {
   void Validate() const;
   /// Reads the sections `perception`, `perception_scoring`, `collision`, `planner`, `timing`, `servo`,
   /// `execution` {settle_time_s, guard_servo_steps, servo_step_resolution_m, servo_guard_link_padding,
-  /// servo_depth_from_perception, servo_during_execution, servo_handover_distance_m} and `success`
+  /// servo_depth_from_perception, servo_during_execution, servo_handover_distance_m,
+  /// pedestal_frame_attempts} and `success`
   /// {max_position_error_mm, max_orientation_error_deg}; absent ones keep their defaults. `base` (a
   /// robot config's mission section) is read first: `node`'s fields are merged over it (MergeYaml).
   /// @throws vsrrt::Error naming `context`, the section and the field on an unknown or bad value.
@@ -160,6 +164,7 @@ struct MissionResult {
   double open_loop_position_error_mm = NAN;  ///< X_open_loop vs the goal [mm].
   double open_loop_orientation_error_deg = NAN;
   int execution_contacts = 0;                ///< Robot-world contact records during execution.
+  int pedestal_frames_lost = 0;              ///< Pedestal frames without depth perception skipped.
   std::string execution_contact_summary;
 
   /// servo_during_execution: the servo took over at trajectory time handover_time_s [s] (NaN: it did not);
@@ -208,8 +213,9 @@ MissionResult RunMission(Simulator& sim, const MissionRobot& robot, const Missio
 
 /// run.json: the fields (status, seed, scene, obstacles_detected, planner, planning_time_s,
 /// path_length_rad, execution_time_s, open_loop_*_error, servo_status, servo_iterations, final_*_error,
-/// collisions, wall_time_s, parameters) plus stages, servo_history (per-image arrays), and the details of
-/// each stage (perception metrics, plan, servo). Fields of stages not reached are null.
+/// collisions, wall_time_s, parameters) plus stages, servo_history (per-image arrays, with each image's
+/// servo status), servo_held_images (images with too few matches: the arm held), pedestal_frames_lost,
+/// and the details of each stage (perception metrics, plan, servo). Fields of stages not reached are null.
 /// `seed`: the scene's seed (nullopt: the scene file as it is); `scene`: its name or file.
 nlohmann::json MissionRunJson(const MissionResult& result, const MissionParams& params,
                               std::optional<std::uint64_t> seed, const std::string& scene);

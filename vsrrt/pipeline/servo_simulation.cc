@@ -186,6 +186,11 @@ std::string ServoSimulationResult::status_name() const {
   return to_string(status);
 }
 
+int ServoSimulationResult::held_images() const {
+  return int(std::count_if(history.begin(), history.end(),
+                           [](const ServoIterationRecord& h) { return h.status == ServoStatus::kTooFewMatches; }));
+}
+
 GoalSolutions SolveGoalInBothModels(const Simulator& sim) {
   const Scene& scene = sim.scene();
   const std::string& base = scene.robot.arm_chain_base;

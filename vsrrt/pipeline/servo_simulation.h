@@ -111,6 +111,8 @@ struct ServoSimulationResult {
   /// to_string(status), "step_refused" when the step guard refused a step, "camera_lost" when the
   /// camera stopped.
   std::string status_name() const;
+  /// Images in the history with too few matches: the arm held still (an occlusion, or the target lost).
+  int held_images() const;
   /// {status, iterations, the errors, per-iteration arrays error_px / normalized_error / matches / inliers /
   /// position_error_mm / orientation_error_deg, joints, contacts, ...} (no images).
   nlohmann::json ToJson() const;

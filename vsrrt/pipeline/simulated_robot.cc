@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "vsrrt/common/error.h"
+#include "vsrrt/sim/mjcf_builder.h"
 
 #include "vsrrt/pipeline/perception_simulation.h"
 #include "vsrrt/pipeline/servo_simulation.h"
@@ -16,6 +17,8 @@ SimulatedRobot::SimulatedRobot(Simulator& sim, const FaultParams& faults) : sim_
   if (!faults_.stuck_joint.empty() && std::find(joints.begin(), joints.end(), faults_.stuck_joint) == joints.end())
     Throw("faults.stuck_joint: '{}' is not a movable joint of the robot", faults_.stuck_joint);
   const Scene& scene = sim.scene();
+  if (faults_.wrist_occluder.enabled() && !scene.occluder.enabled)
+    Throw("faults.wrist_occluder: the scene has no occluder (the scene faults were not applied: ApplySceneFaults)");
   task_ = ArmTask{scene.robot.arm_chain_base, scene.robot.arm_chain_tip, scene.goal_X_WC};
 }
 
@@ -46,12 +49,20 @@ bool SimulatedRobot::SettleAt(const VectorX& q, double max_time, double* elapsed
   return r.settled;
 }
 
-PedestalFrame SimulatedRobot::CapturePedestalFrame() { return vsrrt::CapturePedestalFrame(sim_); }
+PedestalFrame SimulatedRobot::CapturePedestalFrame() {
+  PedestalFrame frame = vsrrt::CapturePedestalFrame(sim_);
+  if (pedestal_frames_++ < faults_.depth_frames_dropped) {
+    std::fill(frame.depth.data.begin(), frame.depth.data.end(), NAN);
+    for (Eigen::Vector3f& p : frame.cloud_C.points) p.setConstant(NAN);
+  }
+  return frame;
+}
 
 WristStream SimulatedRobot::StartWristImages(double period) {
   image_steps_ = std::max(1, int(std::lround(period / sim_.timestep())));
   image_taken_ = false;
   images_ = 0;
+  stream_start_ = sim_.time();
   frozen_image_ = ImageU8();
   return {image_steps_ * sim_.timestep(), image_steps_};
 }
@@ -59,6 +70,12 @@ WristStream SimulatedRobot::StartWristImages(double period) {
 std::optional<WristImage> SimulatedRobot::NextWristImage() {
   if (image_taken_) sim_.Step(image_steps_);
   image_taken_ = true;
+  if (faults_.wrist_occluder.enabled()) {
+    const std::optional<Pose> X_WO = OccluderPoseAt(faults_.wrist_occluder, task_.goal_X_WC,
+                                                    sim_.Intrinsics(SimCamera::kWrist), sim_.time() - stream_start_);
+    if (X_WO) sim_.SetOccluderPose(*X_WO);
+    else sim_.SetOccluderPose(Pose(Eigen::Translation3d(OccluderParkedPosition(sim_.scene()))));
+  }
   WristImage w;
   const int frozen_after = faults_.wrist_image_frozen_after;
   if (frozen_after >= 0 && images_ >= frozen_after) {

@@ -20,7 +20,8 @@ class SimulatedRobot : public RobotInterface {
  public:
   /// The task from sim.scene(): robot.arm_chain_base .. arm_chain_tip, goal_X_WC; `faults`' robot
   /// faults (none by default; its scene faults are not applied here).
-  /// @throws vsrrt::Error on invalid faults or a stuck joint the robot does not have.
+  /// @throws vsrrt::Error on invalid faults, a stuck joint the robot does not have, or a wrist occluder
+  /// fault on a scene without its occluder (ApplySceneFaults adds it).
   explicit SimulatedRobot(Simulator& sim, const FaultParams& faults = {});
 
   Simulator& sim() { return sim_; }  ///< The simulator it drives.
@@ -38,12 +39,15 @@ class SimulatedRobot : public RobotInterface {
   /// Steps the physics by the period of the last CommandPeriod call.
   void WaitCommandPeriod(double period) override;
   bool SettleAt(const VectorX& q, double max_time, double* elapsed = nullptr) override;
+  /// The pedestal camera's frame; with faults.depth_frames_dropped = n, the first n are lost (every
+  /// depth pixel NaN).
   PedestalFrame CapturePedestalFrame() override;
   /// `period` rounded to whole physics steps (at least one).
   WristStream StartWristImages(double period) override;
   /// Renders the wrist camera, after stepping the physics by one image period (not for the first);
   /// with faults.wrist_image_frozen_after = n, image n of the stream and all after it are the same
-  /// picture (q, pose and time still advance).
+  /// picture (q, pose and time still advance); with faults.wrist_occluder, the scene's occluder is put
+  /// where it is at this image's time since the stream's start (OccluderPoseAt) before the render.
   std::optional<WristImage> NextWristImage() override;
   /// The intrinsics the robot reports: the true ones with faults.wrist_intrinsics_error.
   CameraIntrinsics WristIntrinsics() override;
@@ -66,6 +70,8 @@ class SimulatedRobot : public RobotInterface {
   bool actuator_faults_on_ = false;
   int images_ = 0;        // images of the current stream so far
   ImageU8 frozen_image_;  // the frozen camera's picture, once it froze
+  double stream_start_ = 0;  // robot time of the stream's first image
+  int pedestal_frames_ = 0;  // pedestal frames delivered so far (lost ones included)
 };
 
 }  // namespace vsrrt

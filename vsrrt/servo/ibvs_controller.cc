@@ -68,6 +68,7 @@ void IbvsController::Reset(const VectorX& q_command) {
   status_ = ServoStatus::kRunning;
   iteration_ = 0;
   too_few_in_a_row_ = 0;
+  held_images_ = 0;
   growing_in_a_row_ = 0;
   first_error_px_ = -1;
   best_error_px_ = -1;
@@ -112,6 +113,18 @@ ServoStep IbvsController::Step(const ImageU8& image, const VectorX& q_measured) 
     return Hold(step);
   };
 
+  // Too few matches: the arm holds; the run ends after the patience (an occlusion's hold, when set).
+  auto too_few = [&] {
+    ++too_few_in_a_row_;
+    ++held_images_;
+    ServoStep held = finish(ServoStatus::kTooFewMatches);
+    if (too_few_in_a_row_ >= TooFewMatchesPatience(params_)) {
+      finished_ = true;
+      held.finished = true;
+    }
+    return held;
+  };
+
   // Features of the live image, matched to the reference (live = query, reference = train).
   const Features live = extractor_.Extract(image, reference_.mask);
   step.live_keypoints = int(live.keypoints.size());
@@ -119,13 +132,7 @@ ServoStep IbvsController::Step(const ImageU8& image, const VectorX& q_measured) 
   step.match_counts = matched.counts;
   step.matches = matched.ok() ? int(matched.matches.size()) : 0;
   if (!matched.ok()) {
-    ++too_few_in_a_row_;
-    ServoStep held = finish(ServoStatus::kTooFewMatches);
-    if (too_few_in_a_row_ >= params_.too_few_matches_patience) {
-      finished_ = true;
-      held.finished = true;
-    }
-    return held;
+    return too_few();
   }
 
   // Image errors of the matches, and the outlier rule on them.
@@ -163,13 +170,12 @@ ServoStep IbvsController::Step(const ImageU8& image, const VectorX& q_measured) 
   }
   step.inliers = int(pairs.size());
   if (step.inliers < params_.matching.min_matches) {
-    ++too_few_in_a_row_;
-    ServoStep held = finish(ServoStatus::kTooFewMatches);
-    if (too_few_in_a_row_ >= params_.too_few_matches_patience) {
-      finished_ = true;
-      held.finished = true;
-    }
-    return held;
+    return too_few();
+  }
+  if (too_few_in_a_row_ > 0 && params_.occlusion_hold_s > 0) {
+    // Resumed after a hold: the view it resumes on is not the one the divergence rule measured.
+    first_error_px_ = best_error_px_ = -1;
+    growing_in_a_row_ = 0;
   }
   too_few_in_a_row_ = 0;
   const double n = double(pairs.size());
@@ -184,7 +190,9 @@ ServoStep IbvsController::Step(const ImageU8& image, const VectorX& q_measured) 
   if (step.mean_error_px > params_.divergence_blowup * first_error_px_) return finish(ServoStatus::kDiverging);
   growing_in_a_row_ = step.mean_error_px > params_.divergence_growth * best_error_px_ ? growing_in_a_row_ + 1 : 0;
   if (growing_in_a_row_ >= params_.divergence_patience) return finish(ServoStatus::kDiverging);
-  if (iteration_ >= params_.max_iterations) return finish(ServoStatus::kIterationLimit);
+  // Held images (an occlusion) do not count towards the limit when the servo holds through occlusion.
+  const int moving = params_.occlusion_hold_s > 0 ? iteration_ - held_images_ : iteration_;
+  if (moving >= params_.max_iterations) return finish(ServoStatus::kIterationLimit);
 
   // The law, its speed caps (uniform, so the direction is kept), and the joints.
   step.law = ComputeIbvsLaw(pairs, params_);

@@ -96,6 +96,7 @@ class IbvsController {
   ServoStatus status_ = ServoStatus::kRunning;
   int iteration_ = 0;
   int too_few_in_a_row_ = 0;
+  int held_images_ = 0;  // images with too few matches in this run
   int growing_in_a_row_ = 0;
   double first_error_px_ = -1;
   double best_error_px_ = -1;

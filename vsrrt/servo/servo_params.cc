@@ -1,5 +1,6 @@
 #include "vsrrt/servo/servo_params.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -24,7 +25,7 @@ const std::set<std::string>& KnownFields() {
       "gain_at_zero", "gain_at_infinity", "gain_slope_at_zero", "control_period", "max_linear_speed",
       "max_angular_speed", "joint_velocity_fraction", "singular_value_threshold", "max_damping",
       "joint_limit_margin", "convergence_threshold_px", "max_iterations", "too_few_matches_patience",
-      "divergence_patience", "divergence_growth", "divergence_blowup"};
+      "occlusion_hold_s", "divergence_patience", "divergence_growth", "divergence_blowup"};
   return kFields;
 }
 
@@ -100,6 +101,7 @@ void ServoParams::Validate() const {
   RequirePositive(convergence_threshold_px, "convergence_threshold_px");
   if (max_iterations < 1) Throw("max_iterations = {} must be >= 1", max_iterations);
   if (too_few_matches_patience < 1) Throw("too_few_matches_patience = {} must be >= 1", too_few_matches_patience);
+  RequireNonNegative(occlusion_hold_s, "occlusion_hold_s");
   if (divergence_patience < 1) Throw("divergence_patience = {} must be >= 1", divergence_patience);
   if (!std::isfinite(divergence_growth) || divergence_growth <= 1)
     Throw("divergence_growth = {} must be finite and > 1", divergence_growth);
@@ -137,6 +139,7 @@ ServoParams ServoParams::FromYaml(const YAML::Node& node, const std::string& con
   p.convergence_threshold_px = ReadFieldOr(node, "convergence_threshold_px", context, p.convergence_threshold_px);
   p.max_iterations = ReadFieldOr(node, "max_iterations", context, p.max_iterations);
   p.too_few_matches_patience = ReadFieldOr(node, "too_few_matches_patience", context, p.too_few_matches_patience);
+  p.occlusion_hold_s = ReadFieldOr(node, "occlusion_hold_s", context, p.occlusion_hold_s);
   p.divergence_patience = ReadFieldOr(node, "divergence_patience", context, p.divergence_patience);
   p.divergence_growth = ReadFieldOr(node, "divergence_growth", context, p.divergence_growth);
   p.divergence_blowup = ReadFieldOr(node, "divergence_blowup", context, p.divergence_blowup);
@@ -168,9 +171,17 @@ nlohmann::json ServoParams::ToJson() const {
           {"convergence_threshold_px", convergence_threshold_px},
           {"max_iterations", max_iterations},
           {"too_few_matches_patience", too_few_matches_patience},
+          {"occlusion_hold_s", occlusion_hold_s},
           {"divergence_patience", divergence_patience},
           {"divergence_growth", divergence_growth},
           {"divergence_blowup", divergence_blowup}};
+}
+
+int TooFewMatchesPatience(const ServoParams& params) {
+  if (!(params.occlusion_hold_s > 0)) return params.too_few_matches_patience;
+  // Rounded up, but not past a whole number of periods by rounding error (1.0 s at 1/30 s: 30 images).
+  const double periods = params.occlusion_hold_s / params.control_period;
+  return std::max(params.too_few_matches_patience, int(std::ceil(periods - 1e-9 * periods)));
 }
 
 }  // namespace vsrrt

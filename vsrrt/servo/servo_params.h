@@ -83,6 +83,11 @@ struct ServoParams {
   /// Consecutive images with too few matches (the arm holds still meanwhile) before kTooFewMatches ends
   /// the run; @pre >= 1.
   int too_few_matches_patience = 3;
+  /// Servoing through occlusion (issue 15 (d)): when > 0, too few matches holds the arm (zero velocity)
+  /// for up to this long [s] before kTooFewMatches ends the run (TooFewMatchesPatience), the held images
+  /// do not count towards max_iterations, and when enough matches come back the divergence rule starts
+  /// again from the view it resumes on. 0 (the default): too_few_matches_patience alone; @pre >= 0.
+  double occlusion_hold_s = 0;
   /// kDiverging when the mean error stays above divergence_growth x its best so far for this many
   /// consecutive images; @pre >= 1.
   int divergence_patience = 20;
@@ -104,5 +109,9 @@ struct ServoParams {
   /// All fields, for run records (FromYaml reads it back).
   nlohmann::json ToJson() const;
 };
+
+/// Consecutive images with too few matches before kTooFewMatches ends a run: too_few_matches_patience,
+/// or occlusion_hold_s / control_period (rounded up) when that is longer.
+int TooFewMatchesPatience(const ServoParams& params);
 
 }  // namespace vsrrt

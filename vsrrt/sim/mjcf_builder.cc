@@ -129,6 +129,8 @@ struct Builder {
 
 }  // namespace
 
+Vector3 OccluderParkedPosition(const Scene& scene) { return Vector3(0, 0, scene.floor_z - 30); }
+
 MjcfModel BuildMjcf(const Scene& scene, const RobotModel& robot, const SimOptions& options, int offscreen_width,
                     int offscreen_height) {
   if (robot.links().empty()) Throw("robot model '{}' has no links", robot.name());
@@ -179,9 +181,12 @@ MjcfModel BuildMjcf(const Scene& scene, const RobotModel& robot, const SimOption
   model.textures.push_back({"tex_table", false, table_w, table_h, scene.table.texture_seed, TextureStyle::kWood});
   model.textures.push_back({"tex_floor", false, 512, 512, scene.table.texture_seed + 7919u, TextureStyle::kFloor});
   for (size_t i = 0; i < scene.objects.size(); ++i) {
+    if (scene.objects[i].flat_colour) continue;
     model.textures.push_back({fmt::format("tex_object_{}", i), true, face, face, scene.objects[i].texture_seed,
                               TextureStyle::kObject});
   }
+  if (scene.occluder.enabled)
+    model.textures.push_back({"tex_occluder", true, face, face, scene.occluder.texture_seed, TextureStyle::kObject});
   for (int l = 0; l < static_cast<int>(robot.links().size()); ++l) {
     const auto& shapes = robot.links()[l].collision;
     for (std::size_t i = 0; i < shapes.size(); ++i)
@@ -196,8 +201,13 @@ MjcfModel BuildMjcf(const Scene& scene, const RobotModel& robot, const SimOption
   b.Line(2, "<material name=\"mat_table_leg\" rgba=\"0.36 0.25 0.16 1\" specular=\"0.1\"/>");
   b.Line(2, "<material name=\"mat_floor\" texture=\"tex_floor\" texuniform=\"true\" texrepeat=\"1 1\" specular=\"0.05\"/>");
   for (size_t i = 0; i < scene.objects.size(); ++i) {
-    b.Line(2, fmt::format("<material name=\"mat_object_{0}\" texture=\"tex_object_{0}\" specular=\"0.2\" shininess=\"0.3\"/>", i));
+    if (scene.objects[i].flat_colour)  // one flat, matte colour: nothing for a feature detector
+      b.Line(2, fmt::format("<material name=\"mat_object_{}\" rgba=\"0.62 0.58 0.52 1\" specular=\"0\" shininess=\"0\"/>", i));
+    else
+      b.Line(2, fmt::format("<material name=\"mat_object_{0}\" texture=\"tex_object_{0}\" specular=\"0.2\" shininess=\"0.3\"/>", i));
   }
+  if (scene.occluder.enabled)
+    b.Line(2, "<material name=\"mat_occluder\" texture=\"tex_occluder\" specular=\"0.2\" shininess=\"0.3\"/>");
   b.Line(1, "</asset>");
 
   b.Line(1, "<worldbody>");
@@ -233,6 +243,17 @@ MjcfModel BuildMjcf(const Scene& scene, const RobotModel& robot, const SimOption
     b.Line(2, fmt::format("<geom name=\"{}{}\" type=\"{}\" size=\"{}\" {} material=\"mat_object_{}\" contype=\"2\" "
                           "conaffinity=\"1\"/>",
                           kObjectGeomPrefix, EscapeXml(o.name), type, size, PoseAttributes(o.X_WO), i));
+  }
+
+  // The occluder: moved by the simulator (mocap), touching nothing.
+  if (scene.occluder.enabled) {
+    if (!(scene.occluder.size.minCoeff() > 0) || !scene.occluder.size.allFinite())
+      Throw("the occluder has a non-positive size {}", ToString(scene.occluder.size));
+    b.Line(2, fmt::format("<body name=\"{0}\" mocap=\"true\" pos=\"{1}\">", kOccluder, Vec(OccluderParkedPosition(scene))));
+    b.Line(3, fmt::format("<geom name=\"{}\" type=\"box\" size=\"{}\" material=\"mat_occluder\" contype=\"0\" "
+                          "conaffinity=\"0\"/>",
+                          kOccluder, Vec(scene.occluder.size / 2)));
+    b.Line(2, "</body>");
   }
 
   // The pedestal camera, fixed in the world.

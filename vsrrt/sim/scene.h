@@ -25,6 +25,8 @@ struct SceneObject {
   Vector3 size = Vector3::Constant(0.1);  ///< box: full extents [m]; cylinder: (diameter, diameter, height) [m].
   Pose X_WO = Pose::Identity();           ///< Pose of the object's centre in world.
   std::uint32_t texture_seed = 0;         ///< Seed of its generated texture.
+  /// Painted one flat colour instead of its texture (the fault matrix's texture-less target).
+  bool flat_colour = false;
 };
 
 /// The table: a box whose top face is at X_WT.translation().z() + size.z() / 2.
@@ -76,6 +78,15 @@ struct RobotSpec {
   RobotDescriptionSource Source() const { return {urdf, "", package_path, added_links}; }
 };
 
+/// A thin textured slab that can pass between the wrist camera and what it looks at (the fault
+/// matrix's occluder): a MuJoCo mocap body, rendered by every camera, colliding with nothing (it is
+/// moved by Simulator::SetOccluderPose, not by physics), parked out of every camera's range until then.
+struct OccluderSpec {
+  bool enabled = false;
+  Vector3 size{0.2, 0.1, 0.005};  ///< Full extents [m] in its own frame (z: its thickness).
+  std::uint32_t texture_seed = 0;
+};
+
 /// A whole scene. World frame = the robot's root link frame (x forward, z up); the floor is at floor_z.
 struct Scene {
   std::string name = "tabletop";
@@ -89,6 +100,7 @@ struct Scene {
   Pose goal_X_WC = Pose::Identity();  ///< Goal pose of the wrist camera optical frame in world.
   DepthCameraSpec depth_camera;
   WristCameraSpec wrist_camera;
+  OccluderSpec occluder;  ///< None unless a fault adds it.
 };
 
 /// Loads a scene file over `base` (a robot config's scene, or the struct defaults): fields absent from

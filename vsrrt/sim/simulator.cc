@@ -125,6 +125,7 @@ struct Simulator::Impl {
   int table_geom = -1;
   int camera_id[2] = {-1, -1};
   int tip_body = -1;
+  int occluder_mocap = -1;  // the occluder's mocap index, -1: the scene has none
 
   CollisionMonitor monitor;
   bool fresh = true;  // d's kinematics, cameras and contacts match qpos
@@ -231,6 +232,7 @@ struct Simulator::Impl {
     table_geom = mj_name2id(m, mjOBJ_GEOM, kTableGeom);
     camera_id[0] = mj_name2id(m, mjOBJ_CAMERA, kDepthCamera);
     camera_id[1] = mj_name2id(m, mjOBJ_CAMERA, kWristCamera);
+    if (scene.occluder.enabled) occluder_mocap = m->body_mocapid[mj_name2id(m, mjOBJ_BODY, kOccluder)];
     tip_body = mj_name2id(m, mjOBJ_BODY, scene.robot.arm_chain_tip.c_str());
     if (tip_body < 0) Throw("arm chain tip link '{}' is not a link of the robot", scene.robot.arm_chain_tip);
   }
@@ -704,6 +706,18 @@ std::vector<RobotContact> Simulator::CurrentRobotContacts() const {
 
 const CollisionMonitor& Simulator::collision_monitor() const { return impl_->monitor; }
 void Simulator::ResetCollisionMonitor() { impl_->monitor.Reset(); }
+
+void Simulator::SetOccluderPose(const Pose& X_WO) {
+  Impl& s = *impl_;
+  if (s.occluder_mocap < 0) Throw("SetOccluderPose: the scene has no occluder (scene.occluder.enabled is false)");
+  const Vector3 p = X_WO.translation();
+  const Eigen::Quaterniond q(X_WO.rotation());
+  double* pos = s.d->mocap_pos + 3 * s.occluder_mocap;
+  double* quat = s.d->mocap_quat + 4 * s.occluder_mocap;
+  for (int i = 0; i < 3; ++i) pos[i] = p[i];
+  quat[0] = q.w(), quat[1] = q.x(), quat[2] = q.y(), quat[3] = q.z();
+  s.fresh = false;  // the next render or query runs the kinematics, which place mocap bodies
+}
 
 std::optional<RayHit> Simulator::CastRay(const Vector3& p_W, const Vector3& dir_W, const std::string& exclude_link) const {
   const Impl& s = *impl_;

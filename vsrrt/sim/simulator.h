@@ -177,6 +177,9 @@ class Simulator {
   const CollisionMonitor& collision_monitor() const;
   /// Clears the collision monitor.
   void ResetCollisionMonitor();
+  /// Moves scene.occluder (a rendered mocap body that collides with nothing) to X_WO, its centre in world.
+  /// @throws vsrrt::Error when the scene has no occluder.
+  void SetOccluderPose(const Pose& X_WO);
   /// First visible surface along the ray p_W + t * dir_W (t >= 0, dir need not be unit) with MuJoCo's
   /// mj_ray; bodies of `exclude_link` are skipped when given. nullopt when nothing is hit.
   std::optional<RayHit> CastRay(const Vector3& p_W, const Vector3& dir_W, const std::string& exclude_link = "") const;

@@ -135,6 +135,30 @@ TEST(MissionTest, AGoalOutOfReachFailsAtCalibrationWithAStatusNotAnException) {
   for (int k = 1; k < 6; ++k) EXPECT_EQ(j["stages"][k]["status"], "skipped");
 }
 
+TEST(MissionTest, LostPedestalFramesAreSkippedAndOnlyAllOfThemLostFailsPerceptionByName) {
+  MissionParams params = BaxterParams();
+  params.pedestal_frame_attempts = 3;
+  params.faults.depth_frames_dropped = 3;  // every frame perception may take
+  {
+    Simulator sim(DefaultScene());
+    const MissionResult r = RunMission(sim, BaxterMission(), params);
+    ASSERT_TRUE(r.failed_stage);
+    EXPECT_EQ(*r.failed_stage, MissionStage::kPerception);
+    EXPECT_EQ(r.status.rfind("perception: frames_lost: none of 3 pedestal frames had depth", 0), 0u) << r.status;
+    EXPECT_EQ(r.pedestal_frames_lost, 3);
+    EXPECT_FALSE(r.plan);
+    EXPECT_EQ(MissionRunJson(r, params, 0, "default")["pedestal_frames_lost"], 3);
+  }
+  params.faults.depth_frames_dropped = 2;  // the third one comes
+  Simulator sim(DefaultScene());
+  const MissionResult r = RunMission(sim, BaxterMission(), params);
+  ASSERT_TRUE(r.success) << r.status;
+  EXPECT_EQ(r.pedestal_frames_lost, 2);
+  EXPECT_EQ(r.perception->metrics.objects_matched, r.perception->metrics.objects_total);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_LE(r.max_step_velocity_ratio, 1.0);
+}
+
 TEST(MissionTest, APlanningFailureReachesTheStatusAndKeepsWhatCameBefore) {
   Simulator sim(DefaultScene());
   MissionParams params = BaxterParams();

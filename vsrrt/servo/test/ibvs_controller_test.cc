@@ -180,6 +180,86 @@ TEST(IbvsControllerTest, ATransientLossOfMatchesResumes) {
   EXPECT_FALSE(controller.finished());
 }
 
+// The image with its columns [0, x_end) painted grey: an object between the camera and the plane.
+ImageU8 Covered(ImageU8 image, int x_end) {
+  for (int v = 0; v < image.height; ++v)
+    for (int u = 0; u < x_end; ++u)
+      for (int c = 0; c < image.channels; ++c) image.at(u, v, c) = 90;
+  return image;
+}
+
+TEST(IbvsControllerTest, ThroughAnOcclusionItServoesOnWhatIsSeenHoldsWhileNothingIsAndResumes) {
+  const PlaneWorld world;
+  ServoParams params;
+  params.occlusion_hold_s = 1.0;  // 30 images at 30 Hz
+  ASSERT_EQ(TooFewMatchesPatience(params), 30);
+  // Without the occlusion it converges in n images; the limit leaves 10 more, fewer than the hold.
+  int n = 0;
+  {
+    IbvsController clear(world.Reference(params), world.nominal, params);
+    const LoopOutcome out = RunLoop(world, clear, world.q_start);
+    ASSERT_EQ(out.last.status, ServoStatus::kConverged);
+    n = out.steps;
+  }
+  params.max_iterations = n + 10;
+  IbvsController controller(world.Reference(params), world.nominal, params);
+  VectorX q = world.q_start;
+  const ServoStep full = controller.Step(world.See(q), q);
+  ASSERT_EQ(full.status, ServoStatus::kRunning);
+  q = full.q_command;
+
+  // Half the view covered: it goes on with the features still seen, towards the goal.
+  const double before = PositionError(world.truth.ForwardKinematics(q), world.X_goal);
+  for (int k = 0; k < 5; ++k) {
+    const ServoStep half = controller.Step(Covered(world.See(q), 320), q);
+    ASSERT_EQ(half.status, ServoStatus::kRunning) << "image " << k;
+    EXPECT_LT(half.inliers, 0.7 * full.inliers);
+    EXPECT_GE(half.inliers, params.matching.min_matches);
+    q = half.q_command;
+  }
+  EXPECT_LT(PositionError(world.truth.ForwardKinematics(q), world.X_goal), before);
+
+  // All of it covered for 29 images (one fewer than the hold): the arm holds, the run goes on.
+  for (int k = 0; k < 29; ++k) {
+    const ServoStep held = controller.Step(Covered(world.See(q), 640), q);
+    ASSERT_EQ(held.status, ServoStatus::kTooFewMatches) << "image " << k;
+    ASSERT_FALSE(held.finished) << "image " << k;
+    EXPECT_EQ(held.q_command, q);
+    EXPECT_EQ(held.motion.q_dot.norm(), 0.0);
+    EXPECT_EQ(held.camera_twist.norm(), 0.0);
+  }
+  // Cleared: it resumes and converges; the held images did not count towards max_iterations.
+  const LoopOutcome out = RunLoop(world, controller, q);
+  EXPECT_EQ(out.last.status, ServoStatus::kConverged) << to_string(out.last.status);
+  EXPECT_GT(controller.iterations(), params.max_iterations);
+  EXPECT_LT(out.position_error, 0.002);
+  EXPECT_LT(out.orientation_error, 0.5 * kDeg);
+
+  // The 30th image in a row without the target ends the run by name, holding still.
+  IbvsController again(world.Reference(params), world.nominal, params);
+  again.Reset(world.q_start);
+  ServoStep step;
+  for (int k = 0; k < 30; ++k) {
+    step = again.Step(Covered(world.See(world.q_start), 640), world.q_start);
+    ASSERT_EQ(step.finished, k == 29) << "image " << k;
+  }
+  EXPECT_EQ(step.status, ServoStatus::kTooFewMatches);
+  EXPECT_EQ(step.q_command, world.q_start);
+}
+
+TEST(IbvsControllerTest, WithoutAnOcclusionHoldHeldImagesCountTowardsTheLimit) {
+  const PlaneWorld world;
+  ServoParams params;
+  params.too_few_matches_patience = 5;
+  params.max_iterations = 6;
+  ASSERT_EQ(TooFewMatchesPatience(params), 5);
+  IbvsController controller(world.Reference(params), world.nominal, params);
+  VectorX q = world.q_start;
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(controller.Step(Covered(world.See(q), 640), q).status, ServoStatus::kTooFewMatches);
+  EXPECT_EQ(controller.Step(world.See(q), q).status, ServoStatus::kRunning);
+  EXPECT_EQ(controller.Step(world.See(q), q).status, ServoStatus::kIterationLimit);
+}
+
 TEST(IbvsControllerTest, AnErrorThatKeepsGrowingStopsWithDiverging) {
   // The world ignores the commands and drifts the arm away from the goal: the error grows image after
   // image, and after divergence_patience images above divergence_growth x the best, the servo stops.

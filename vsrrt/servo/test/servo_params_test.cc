@@ -41,6 +41,7 @@ TEST(ServoParamsTest, JsonRoundTripsThroughYaml) {
   p.adaptive_gain = true;
   p.max_iterations = 77;
   p.divergence_growth = 1.5;
+  p.occlusion_hold_s = 2.5;
   const ServoParams q = ServoParams::FromYaml(ToYaml(p.ToJson()), "round trip");
   EXPECT_EQ(q.ToJson(), p.ToJson());
 }
@@ -65,8 +66,20 @@ TEST(ServoParamsTest, BadValuesNameTheFileAndField) {
   EXPECT_NE(ErrorOf("features: {detector: sirf}").find("sirf"), std::string::npos);
   EXPECT_NE(ErrorOf("joint_velocity_fraction: 1.5").find("joint_velocity_fraction"), std::string::npos);
   EXPECT_NE(ErrorOf("gain_at_zero: 1\ngain_at_infinity: 2").find("gain_at_zero"), std::string::npos);
+  EXPECT_NE(ErrorOf("occlusion_hold_s: -1").find("occlusion_hold_s = -1"), std::string::npos);
   EXPECT_NE(ErrorOf("[1, 2]").find("must be a map"), std::string::npos);
   EXPECT_EQ(ErrorOf(""), "");  // empty: the defaults
+}
+
+TEST(ServoParamsTest, TheOcclusionHoldIsInImagesOfTheControlPeriod) {
+  ServoParams p;
+  EXPECT_EQ(TooFewMatchesPatience(p), 3) << "no hold: too_few_matches_patience";
+  p.occlusion_hold_s = 3.0;
+  EXPECT_EQ(TooFewMatchesPatience(p), 90) << "3 s at 30 Hz";
+  p.control_period = 0.034;  // 17 physics steps of 2 ms
+  EXPECT_EQ(TooFewMatchesPatience(p), 89) << "3 s is 88.2 periods: rounded up";
+  p.occlusion_hold_s = 0.05;
+  EXPECT_EQ(TooFewMatchesPatience(p), 3) << "never shorter than the patience";
 }
 
 TEST(ServoParamsTest, EnumNamesRoundTrip) {
