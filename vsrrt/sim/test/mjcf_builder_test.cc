@@ -59,6 +59,27 @@ TEST(MjcfBuilderTest, WritesBodiesJointsServosCamerasAndTextures) {
   EXPECT_TRUE(model.textures[2].cube);
 }
 
+TEST(MjcfBuilderTest, AFlatObjectHasNoTextureAndTheOccluderIsAMocapBodyThatTouchesNothing) {
+  const RobotModel robot = RobotModel::FromUrdfString(kUrdf, "mini.urdf");
+  Scene scene = MiniScene();
+  EXPECT_EQ(BuildMjcf(scene, robot, SimOptions{}, 640, 480).xml.find("occluder"), std::string::npos) << "none by default";
+  scene.objects[0].flat_colour = true;
+  scene.occluder.enabled = true;
+  scene.occluder.size = {0.2, 0.1, 0.005};
+  const MjcfModel model = BuildMjcf(scene, robot, SimOptions{}, 640, 480);
+  // Textures: the table's, the floor's and the occluder's; none for the flat object.
+  ASSERT_EQ(model.textures.size(), 3u);
+  EXPECT_EQ(model.textures[2].name, "tex_occluder");
+  EXPECT_EQ(model.xml.find("tex_object_0"), std::string::npos);
+  EXPECT_NE(model.xml.find("<material name=\"mat_object_0\" rgba="), std::string::npos) << model.xml;
+  EXPECT_NE(model.xml.find("<body name=\"occluder\" mocap=\"true\" pos="), std::string::npos) << model.xml;
+  EXPECT_NE(model.xml.find("<geom name=\"occluder\" type=\"box\" size=\"0.10000000000000001 0.050000000000000003 "
+                           "0.0025000000000000001\" material=\"mat_occluder\" contype=\"0\" conaffinity=\"0\"/>"),
+            std::string::npos) << model.xml;
+  scene.occluder.size.z() = 0;
+  EXPECT_THROW(BuildMjcf(scene, robot, SimOptions{}, 640, 480), Error);
+}
+
 TEST(MjcfBuilderTest, RejectsBadScenes) {
   const RobotModel robot = RobotModel::FromUrdfString(kUrdf, "mini.urdf");
   Scene scene = MiniScene();
