@@ -49,6 +49,7 @@ foreach(case bad_input_limits determinism faults)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/reliability_test.cmake)
   set_tests_properties(vsrrt.Reliability.${case} PROPERTIES TIMEOUT 300)
 endforeach()
+set_tests_properties(vsrrt.Reliability.faults PROPERTIES TIMEOUT 600)  # 8 missions
 
 # Robots from their files: MoveIt's Panda through --urdf/--srdf and through its robot config; bad robots.
 foreach(case moveit_panda panda_stages bad_robot)

@@ -7,8 +7,11 @@
 #   determinism:      seeds 0-2 through `vsrrt batch --jobs 1` and `--jobs 2`, and seed 1 through `vsrrt run`,
 #                     give the same run.json, wall-clock times aside.
 #   faults:           seed 0 without faults, with a stuck joint and a lagging, biased arm, with an
-#                     unreachable goal and with the wrist image frozen from image 5 (a `faults:` config
-#                     section; the frozen camera must fail the servo): each ends in success or a named stage
+#                     unreachable goal, with the wrist image frozen from image 5, with an object passing
+#                     through the whole wrist view (without and with the servo's occlusion hold), with a
+#                     texture-less target and with every pedestal frame lost (a `faults:` config section;
+#                     the frozen camera and the occluder without a hold must fail the servo, the hold must
+#                     succeed, the lost frames fail perception): each ends in success or a named stage
 #                     status (exit 0 or 1, run.json written), touches nothing, and no commanded joint step
 #                     is over its velocity limit x the control period (never a jump).
 cmake_minimum_required(VERSION 3.19)  # string(JSON)
@@ -138,18 +141,28 @@ elseif(CASE STREQUAL "determinism")
   endforeach()
 
 elseif(CASE STREQUAL "faults")
-  # name ! faults section ! the status the run must end in (a regular expression)
+  # name ! faults section ! the status the run must end in (a regular expression) [! more config]
+  set(occluder "{wrist_occluder: {start_s: 0.5, duration_s: 1.0, coverage: 1.0}}")
   set(cases
       "none!{}!^(success|servo: .*|scoring: .*)$"
       "stuck_lagging_biased!{stuck_joint: left_w1, actuator_lag_s: 0.05, actuator_bias_deg: 0.5}!^(success|servo: .*|scoring: .*)$"
       "unreachable_goal!{unreachable_goal: true}!^calibration: "
-      "frozen_wrist_image!{wrist_image_frozen_after: 5}!^servo: ")
+      "frozen_wrist_image!{wrist_image_frozen_after: 5}!^servo: "
+      "occluder_no_hold!${occluder}!^servo: too_few_matches after "
+      "occluder_hold!${occluder}!^success$!servo: {servo: {occlusion_hold_s: 3.0}}"
+      "texture_less_target!{texture_less_target: true}!^(success|servo: .*|scoring: .*)$"
+      "depth_frames_all_lost!{depth_frames_dropped: 3}!^perception: frames_lost: none of 3 pedestal frames had depth")
   foreach(entry IN LISTS cases)
     string(REPLACE "!" ";" parts "${entry}")
     list(GET parts 0 name)
     list(GET parts 1 faults)
     list(GET parts 2 expected)
-    file(WRITE "${OUT}/${name}.yaml" "faults: ${faults}\n")
+    set(more "")
+    list(LENGTH parts n)
+    if(n GREATER 3)
+      list(GET parts 3 more)
+    endif()
+    file(WRITE "${OUT}/${name}.yaml" "faults: ${faults}\n${more}\n")
     execute_process(COMMAND "${VSRRT}" run --seed 0 --quiet --no-report --config "${OUT}/${name}.yaml"
                             --out "${OUT}/${name}" RESULT_VARIABLE code ERROR_VARIABLE err)
     if(NOT code EQUAL 0 AND NOT code EQUAL 1)
@@ -175,6 +188,25 @@ elseif(CASE STREQUAL "faults")
     endif()
     if(name STREQUAL "stuck_lagging_biased" AND NOT recorded MATCHES "\"stuck_joint\" *: *\"left_w1\"")
       fail("${name}: the faults are not in run.json's parameters: ${recorded}")
+    endif()
+    # The occlusion: the fault and the hold recorded, the servo held (and, with the hold, resumed).
+    if(name MATCHES "^occluder")
+      string(JSON start GET "${json}" parameters faults wrist_occluder start_s)
+      string(JSON hold GET "${json}" parameters servo servo occlusion_hold_s)
+      string(JSON held GET "${json}" servo_held_images)
+      message(STATUS "${name}: wrist_occluder.start_s ${start}, occlusion_hold_s ${hold}, ${held} images held")
+      if(NOT start EQUAL 0.5 OR held LESS 3)
+        fail("${name}: run.json records start_s ${start} and ${held} held images (expected 0.5 and >= 3)")
+      endif()
+      if(name STREQUAL "occluder_hold" AND (NOT hold EQUAL 3 OR held LESS 10))
+        fail("${name}: occlusion_hold_s ${hold}, ${held} held images: the hold did not hold through the occlusion")
+      endif()
+    endif()
+    if(name STREQUAL "depth_frames_all_lost")
+      string(JSON lost GET "${json}" pedestal_frames_lost)
+      if(NOT lost EQUAL 3)
+        fail("${name}: pedestal_frames_lost = ${lost}, expected 3")
+      endif()
     endif()
   endforeach()
 
