@@ -4,6 +4,7 @@
 # statuses the others ended in, collisions, and the largest commanded joint step over velocity limit x
 # control period (run.json's max_step_velocity_ratio). Exits 1 when a run crashed, collided or jumped
 # (ratio > 1): every run must end in success or a named status, touch nothing, never jump.
+# A row may add more of the config after its faults (e.g. the servo's occlusion hold).
 # Usage: scripts/reliability/fault-matrix.sh [BUILD_DIR] [OUT_DIR] [FAULT...] (the faults by name, in
 # that order; default all); JOBS=2 by default.
 set -euo pipefail
@@ -15,7 +16,7 @@ seeds=${SEEDS:-10000-10019}
 jobs=${JOBS:-2}
 mkdir -p "$out"
 
-# name | faults section (YAML flow map)
+# name | faults section (YAML flow map) [| more of the config, a YAML line]
 faults=(
   "none|{}"
   "pedestal camera 1 cm|{pedestal_camera_pose_error: [0.01, 0, 0, 0, 0, 0]}"
@@ -34,6 +35,12 @@ faults=(
   "actuator bias 0.5 deg|{actuator_bias_deg: 0.5}"
   "stuck joint left_w1|{stuck_joint: left_w1}"
   "unreachable goal|{unreachable_goal: true}"
+  "object entering the wrist view, half of it|{wrist_occluder: {start_s: 0.5, duration_s: 1.0, coverage: 0.5}}"
+  "object entering the wrist view, all of it|{wrist_occluder: {start_s: 0.5, duration_s: 1.0, coverage: 1.0}}"
+  "object entering the wrist view, all of it, hold 3 s|{wrist_occluder: {start_s: 0.5, duration_s: 1.0, coverage: 1.0}}|servo: {servo: {occlusion_hold_s: 3.0}}"
+  "texture-less target|{texture_less_target: true}"
+  "dropped depth frames 2 of 3|{depth_frames_dropped: 2}"
+  "dropped depth frames 3 of 3|{depth_frames_dropped: 3}"
 )
 
 bad=0
@@ -48,10 +55,9 @@ for want in "$@"; do
   [ $found = 1 ] || { echo "$0: unknown fault '$want'" >&2; exit 2; }
 done
 for entry in "${chosen[@]}"; do
-  name=${entry%%|*}
-  section=${entry#*|}
-  dir="$out/$(echo "$name" | tr ' %+' '___')"
-  printf 'faults: %s\n' "$section" > "$dir.yaml"
+  IFS='|' read -r name section more <<< "$entry"
+  dir="$out/$(echo "$name" | tr ' %+,' '____')"
+  printf 'faults: %s\n%s\n' "$section" "$more" > "$dir.yaml"
   # A fault whose batch finished before (summary.json, not interrupted) is tabulated again, not rerun.
   if ! grep -qs '"interrupted": false' "$dir/summary.json"; then
     "$build/apps/vsrrt/vsrrt" batch --seeds "$seeds" -j "$jobs" --no-report --config "$dir.yaml" --out "$dir" \
