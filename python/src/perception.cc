@@ -1,6 +1,8 @@
 // vsrrt.read_pcd, vsrrt.segment and what they return (vsrrt/perception).
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include <yaml-cpp/yaml.h>
 
@@ -24,40 +26,58 @@ std::vector<py::ssize_t> CloudShape(const PointCloud& cloud, py::ssize_t per_poi
   return shape;
 }
 
-// Fills `cloud` (its buffer reused) from an (H, W, 3) or (N, 3) float array (float32 or float64; NaN = no point).
-void CloudFromArray(py::handle value, PointCloud* out) {
+// Index of the first point with an infinite coordinate among n packed x, y, z floats, or n when none: a
+// branch-free pass first (vectorized; the points are read once more by the segmentation right after).
+std::size_t FirstInfinitePoint(const float* xyz, std::size_t n) {
+  std::uint32_t any = 0;
+  for (std::size_t i = 0; i < 3 * n; ++i) {
+    std::uint32_t bits;
+    std::memcpy(&bits, xyz + i, sizeof bits);
+    any |= std::uint32_t((bits & 0x7fffffffu) == 0x7f800000u);
+  }
+  if (!any) return n;
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::isinf(xyz[3 * i]) || std::isinf(xyz[3 * i + 1]) || std::isinf(xyz[3 * i + 2])) return i;
+  return n;
+}
+
+// The points of `value` read in place: a PointCloud's, or an (H, W, 3) / (N, 3) float array's. A float32
+// C-contiguous array is not copied; any other float array is converted once by numpy. `keep` holds what the
+// view reads (the cloud or the array) for as long as the view is used.
+PointCloudView ViewOfPoints(py::handle value, py::object* keep) {
+  if (py::isinstance<PointCloud>(value)) {
+    *keep = py::reinterpret_borrow<py::object>(value);
+    return PointCloudView(value.cast<const PointCloud&>());
+  }
   py::array array = py::array::ensure(value);
   if (!array) Throw("points: expected a numpy array (H, W, 3) or (N, 3), got {}", std::string(py::str(py::type::of(value))));
   if (array.dtype().kind() != 'f')
     Throw("points: expected dtype float32 or float64, got {}", std::string(py::str(array.dtype())));
   if (!((array.ndim() == 2 || array.ndim() == 3) && array.shape(array.ndim() - 1) == 3))
     Throw("points: expected shape (H, W, 3) or (N, 3), got ({})", ShapeString(array));
-  const auto points = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(array);
-  PointCloud& cloud = *out;
-  cloud.rgb.clear();
-  cloud.labels.clear();
-  cloud.sensor_origin = Vector3::Zero();
+  // ensure() returns the array itself when it is already float32 and C-contiguous; a misaligned buffer (e.g.
+  // np.frombuffer at an odd offset) is copied once more, since the points are read as floats in place.
+  using Floats = py::array_t<float, py::array::c_style | py::array::forcecast>;
+  Floats points = Floats::ensure(array);
+  if (!points) Throw("points: could not read the array as float32");
+  if (reinterpret_cast<std::uintptr_t>(points.data()) % alignof(float) != 0) points = Floats::ensure(points.attr("copy")());
   const std::size_t n = static_cast<std::size_t>(points.size() / 3);
-  // The one copy: the C++ cloud owns its points (pass a vsrrt.PointCloud to segment to avoid it).
-  cloud.points.resize(n);
-  const float* in = points.data();
-  for (std::size_t i = 0; i < n; ++i, in += 3) {
-    if (std::isinf(in[0]) || std::isinf(in[1]) || std::isinf(in[2]))
-      Throw("points: point {} has an infinite coordinate (NaN marks no point)", i);
-    cloud.points[i] = Eigen::Vector3f(in[0], in[1], in[2]);
-  }
-  if (array.ndim() == 3) {
-    cloud.height = static_cast<int>(array.shape(0));
-    cloud.width = static_cast<int>(array.shape(1));
-  } else {
-    cloud.height = 1;
-    cloud.width = static_cast<int>(n);
-  }
+  const std::size_t bad = FirstInfinitePoint(points.data(), n);
+  if (bad < n) Throw("points: point {} has an infinite coordinate (NaN marks no point)", bad);
+  *keep = points;
+  const bool organized = array.ndim() == 3;
+  return PointCloudView(PointsOfFloats(points.data(), n), organized ? int(array.shape(1)) : int(n),
+                        organized ? int(array.shape(0)) : 1);
 }
 
+// A PointCloud owning a copy of the points (PointCloud(points), draw_segmentation).
 PointCloud CloudFromArray(py::handle value) {
+  py::object keep;
+  const PointCloudView view = ViewOfPoints(value, &keep);
   PointCloud cloud;
-  CloudFromArray(value, &cloud);
+  cloud.points.assign(view.points.begin(), view.points.end());
+  cloud.width = view.width;
+  cloud.height = view.height;
   return cloud;
 }
 
@@ -99,7 +119,7 @@ void BindPerception(py::module_& m) {
                                    "A point cloud: organized (H, W) or not (N), NaN where nothing was seen, with "
                                    "optional colour and labels. np.asarray(cloud) is its points (no copy).")
       .def(py::init([](py::handle points) { return std::make_shared<PointCloud>(CloudFromArray(points)); }),
-           py::arg("points"), "From (H, W, 3) or (N, 3) float32/float64 points [m] (copied once).")
+           py::arg("points"), "From (H, W, 3) or (N, 3) float32/float64 points [m] (copied once; segment() reads an array in place too).")
       .def_property_readonly(
           "points", [](py::object self) {
             const PointCloud& c = self.cast<const PointCloud&>();
@@ -240,14 +260,9 @@ void BindPerception(py::module_& m) {
   m.def(
       "segment",
       [](py::handle points, py::handle params, py::handle camera_pose, py::handle robot, py::handle q) {
-        // A numpy cloud goes into a per-thread buffer that keeps its capacity between calls: a fresh one per
-        // call (3.7 MB at 640 x 480) made the allocator map and fault in new pages every time, which cost up to
-        // 10x the segmentation itself on a loaded machine (bench/python_overhead.py).
-        thread_local PointCloud numpy_cloud;
-        CloudPtr given;
-        if (py::isinstance<PointCloud>(points)) given = points.cast<CloudPtr>();
-        else CloudFromArray(points, &numpy_cloud);
-        const PointCloud* cloud = given ? given.get() : &numpy_cloud;
+        // The points are read in place (a PointCloud's, or a float32 C-contiguous array's: no copy).
+        py::object keep;
+        const PointCloudView cloud = ViewOfPoints(points, &keep);
         // In the cloud's own frame (a camera's) as `vsrrt segment --cloud`; in the world with camera_pose.
         const bool world = !camera_pose.is_none();
         const SegmentationParams p =
@@ -266,8 +281,8 @@ void BindPerception(py::module_& m) {
           py::gil_scoped_release release;
           Segmenter segmenter(p);
           PointCloud moved;  // only with camera_pose; the caller's points are read in place otherwise
-          if (X_WC) moved = TransformCloud(*cloud, *X_WC);
-          const PointCloud& input = X_WC ? moved : *cloud;
+          if (X_WC) moved = TransformCloud(cloud, *X_WC);
+          const PointCloudView input = X_WC ? PointCloudView(moved) : cloud;
           *result = model ? segmenter.Segment(input, *model, q_full) : segmenter.Segment(input);
         }
         return result;

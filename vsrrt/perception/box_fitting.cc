@@ -12,7 +12,7 @@ namespace {
 // Footprint rectangle of points[indices] in the plane frame's (x, y) (p_P = R_PF (p - t_F)):
 // orientation from the hull of per-bucket extremes (within `bin` of the hull) of an even subsample,
 // extents exact over all points. Streams over the points (no per-point storage).
-Rectangle2 Footprint(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& indices,
+Rectangle2 Footprint(PointSpan points, const std::vector<int>& indices,
                      const Eigen::Matrix3f& R_PF, const Eigen::Vector3f& t_F, double bin) {
   const Eigen::Vector3f ex = R_PF.row(0).transpose(), ey = R_PF.row(1).transpose();
   const float ox = ex.dot(t_F), oy = ey.dot(t_F);
@@ -84,7 +84,7 @@ Pose PlaneFrame(const Plane& plane) {
   return X;
 }
 
-ObjectCluster FitObjectBoxes(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& indices,
+ObjectCluster FitObjectBoxes(PointSpan points, const std::vector<int>& indices,
                              const Plane& table, const BoxParams& params) {
   ObjectCluster c;
   c.num_points = int(indices.size());
@@ -165,7 +165,7 @@ ObjectCluster FitObjectBoxes(const std::vector<Eigen::Vector3f>& points, const s
   return c;
 }
 
-OrientedBox FitTableBox(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& inliers,
+OrientedBox FitTableBox(PointSpan points, const std::vector<int>& inliers,
                         const Plane& table, const TableParams& params, double hull_bin) {
   const Pose X_FP = PlaneFrame(table);
   Rectangle2 rect = Footprint(points, inliers, X_FP.linear().transpose().cast<float>(),
@@ -174,7 +174,7 @@ OrientedBox FitTableBox(const std::vector<Eigen::Vector3f>& points, const std::v
   return BoxOnPlane(X_FP, rect, -params.thickness, 0.0);
 }
 
-std::vector<ObjectCluster> FitObjects(const std::vector<Eigen::Vector3f>& points,
+std::vector<ObjectCluster> FitObjects(PointSpan points,
                                       const std::vector<std::vector<int>>& clusters, const Plane& table,
                                       const BoxParams& params) {
   std::vector<ObjectCluster> objects;

@@ -37,16 +37,16 @@ struct ObjectCluster {
 /// at most 16384 evenly strided points (bucketed by hull_bin). The fitted box's sides and top are
 /// the trim_fraction / 1 - trim_fraction quantiles of the points along its axes (robust to depth
 /// noise); the padded box contains every point of the cluster. @pre indices not empty, points finite.
-ObjectCluster FitObjectBoxes(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& indices,
+ObjectCluster FitObjectBoxes(PointSpan points, const std::vector<int>& indices,
                              const Plane& table, const BoxParams& params);
 
 /// The table obstacle: the minimum-area rectangle of the inliers in the plane (grown by
 /// params.padding), top on the plane, `params.thickness` thick. @pre inliers not empty.
-OrientedBox FitTableBox(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& inliers,
+OrientedBox FitTableBox(PointSpan points, const std::vector<int>& inliers,
                         const Plane& table, const TableParams& params, double hull_bin);
 
 /// FitObjectBoxes of every cluster, in order; the k-th object gets id k + 1.
-std::vector<ObjectCluster> FitObjects(const std::vector<Eigen::Vector3f>& points,
+std::vector<ObjectCluster> FitObjects(PointSpan points,
                                       const std::vector<std::vector<int>>& clusters, const Plane& table,
                                       const BoxParams& params);
 

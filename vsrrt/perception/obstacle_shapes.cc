@@ -8,7 +8,7 @@
 
 namespace vsrrt {
 
-TriangleMesh ClusterHull(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& indices, const Plane& table) {
+TriangleMesh ClusterHull(PointSpan points, const std::vector<int>& indices, const Plane& table) {
   std::vector<Vector3> hull_input;
   hull_input.reserve(2 * indices.size());
   for (int i : indices) {
@@ -19,7 +19,7 @@ TriangleMesh ClusterHull(const std::vector<Eigen::Vector3f>& points, const std::
   return ConvexHullMesh(hull_input, "cluster hull");
 }
 
-OccupiedVoxels BuildOccupancyMap(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& indices,
+OccupiedVoxels BuildOccupancyMap(PointSpan points, const std::vector<int>& indices,
                                  const Vector3& sensor_origin, const OctomapParams& params) {
   octomap::OcTree tree(params.resolution);
   octomap::Pointcloud scan;

@@ -18,7 +18,7 @@ namespace vsrrt {
 /// moved along the plane's normal onto it): the side a partial view does not see is filled down to the
 /// table. @pre indices not empty, points finite, above the plane.
 /// @throws vsrrt::Error when the points and their feet span no solid (a cluster lying in the plane).
-TriangleMesh ClusterHull(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& indices, const Plane& table);
+TriangleMesh ClusterHull(PointSpan points, const std::vector<int>& indices, const Plane& table);
 
 /// An occupancy map's occupied leaves, all of one edge length.
 struct OccupiedVoxels {
@@ -30,7 +30,7 @@ struct OccupiedVoxels {
 /// Inserts points[indices] into an OctoMap OcTree of params.resolution with rays cast from
 /// `sensor_origin` (OcTree::insertPointCloud, rays cut at params.max_range), as MoveIt's occupancy map
 /// updater does for each cloud, and returns its occupied voxels.
-OccupiedVoxels BuildOccupancyMap(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& indices,
+OccupiedVoxels BuildOccupancyMap(PointSpan points, const std::vector<int>& indices,
                                  const Vector3& sensor_origin, const OctomapParams& params);
 
 /// The outer surface of a set of cubes (each face of a voxel whose neighbour there is free), two

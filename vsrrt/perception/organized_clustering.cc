@@ -36,13 +36,13 @@ Clusters CanonicalClusters(Clusters clusters, int min_size, int max_size) {
   return clusters;
 }
 
-Clusters ClusterOrganized(const std::vector<Eigen::Vector3f>& points, int width, int height,
+Clusters ClusterOrganized(PointSpan points, int width, int height,
                           const std::vector<std::uint8_t>& mask, const ClusterParams& params) {
   OrganizedClusterer clusterer;
   return clusterer.Cluster(points, width, height, mask, params);
 }
 
-Clusters OrganizedClusterer::Cluster(const std::vector<Eigen::Vector3f>& points, int width, int height,
+Clusters OrganizedClusterer::Cluster(PointSpan points, int width, int height,
                                      const std::vector<std::uint8_t>& mask, const ClusterParams& params,
                                      const std::vector<int>* masked) {
   const int n = width * height;

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "vsrrt/perception/point_span.h"
 #include "vsrrt/perception/segmentation_params.h"
 
 namespace vsrrt {
@@ -21,7 +22,7 @@ using Clusters = std::vector<std::vector<int>>;
 /// Clusters the points with mask[i] != 0 of an organized width x height cloud (row-major).
 /// Uses params.tolerance, min_size, max_size and max_pixel_gap.
 /// @pre points.size() == mask.size() == width * height; masked points are finite.
-Clusters ClusterOrganized(const std::vector<Eigen::Vector3f>& points, int width, int height,
+Clusters ClusterOrganized(PointSpan points, int width, int height,
                           const std::vector<std::uint8_t>& mask, const ClusterParams& params);
 
 /// ClusterOrganized with scratch buffers kept between calls (no per-frame allocation of the
@@ -30,7 +31,7 @@ class OrganizedClusterer {
  public:
   /// As ClusterOrganized; `masked` (optional) lists the indices with mask[i] != 0 in increasing
   /// order, so only they are visited.
-  Clusters Cluster(const std::vector<Eigen::Vector3f>& points, int width, int height,
+  Clusters Cluster(PointSpan points, int width, int height,
                    const std::vector<std::uint8_t>& mask, const ClusterParams& params,
                    const std::vector<int>* masked = nullptr);
 

@@ -91,7 +91,7 @@ class VoxelIndex {
   std::unordered_map<std::uint64_t, int> cells_;
 };
 
-Cloud::Ptr ToPcl(const std::vector<Eigen::Vector3f>& points, int width, int height) {
+Cloud::Ptr ToPcl(PointSpan points, int width, int height) {
   Cloud::Ptr cloud(new Cloud);
   cloud->resize(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) cloud->points[i].getVector3fMap() = points[i];
@@ -131,7 +131,7 @@ void LabelInputPoints(const Cloud& cloud, const pcl::Indices& kept, const std::v
 
 }  // namespace
 
-PlaneFit FitPlanePcl(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& candidates,
+PlaneFit FitPlanePcl(PointSpan points, const std::vector<int>& candidates,
                      const PlaneParams& params, const Vector3& sensor_origin, std::vector<int>* inliers_out) {
   PlaneFit fit;
   if (candidates.size() < 3) return fit;
@@ -158,7 +158,7 @@ PlaneFit FitPlanePcl(const std::vector<Eigen::Vector3f>& points, const std::vect
   return fit;
 }
 
-Clusters EuclideanClustersPcl(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& indices,
+Clusters EuclideanClustersPcl(PointSpan points, const std::vector<int>& indices,
                               double tolerance, int min_size, int max_size) {
   if (indices.empty()) return {};
   // A compact cloud of the selected points (the k-d tree is built over these only).

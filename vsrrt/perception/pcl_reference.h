@@ -23,13 +23,13 @@ namespace vsrrt {
 /// max_normal_angle_deg when constrained, else SACMODEL_PLANE; optimized coefficients; PCL's fixed
 /// seed) on points[candidates]. Normal oriented as in FitPlaneRansac. `inliers` (optional) receives
 /// the inlier indices into `points`.
-PlaneFit FitPlanePcl(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& candidates,
+PlaneFit FitPlanePcl(PointSpan points, const std::vector<int>& candidates,
                      const PlaneParams& params, const Vector3& sensor_origin = Vector3::Zero(),
                      std::vector<int>* inliers = nullptr);
 
 /// PCL EuclideanClusterExtraction (k-d tree) on points[indices], in the canonical order of
 /// CanonicalClusters; indices refer to `points`.
-Clusters EuclideanClustersPcl(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& indices,
+Clusters EuclideanClustersPcl(PointSpan points, const std::vector<int>& indices,
                               double tolerance, int min_size, int max_size);
 
 /// What a PCL baseline pipeline found and how long each step took. `segmentation` has the Segmenter's

@@ -69,7 +69,7 @@ Plane OrientPlane(Plane plane, const Vector3& up) {
   return plane;
 }
 
-Plane FitPlaneLeastSquares(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& indices, const Vector3& up) {
+Plane FitPlaneLeastSquares(PointSpan points, const std::vector<int>& indices, const Vector3& up) {
   std::vector<float> x, y, z;
   std::vector<int> use(indices.size());
   for (std::size_t k = 0; k < indices.size(); ++k) {
@@ -84,7 +84,7 @@ Plane FitPlaneLeastSquares(const std::vector<Eigen::Vector3f>& points, const std
   return OrientPlane(plane, up);
 }
 
-PlaneFit FitPlaneRansac(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& candidates,
+PlaneFit FitPlaneRansac(PointSpan points, const std::vector<int>& candidates,
                         const PlaneParams& params, const Vector3& sensor_origin) {
   PlaneFit fit;
   const std::size_t n = candidates.size();

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "vsrrt/common/geometry.h"
+#include "vsrrt/perception/point_span.h"
 #include "vsrrt/perception/segmentation_params.h"
 
 namespace vsrrt {
@@ -37,12 +38,12 @@ struct PlaneFit {
 /// subsample of params.sample_size candidates; the best is refit by least squares on its subsample
 /// inliers (params.refine_iterations times); inliers are then counted over all candidates.
 /// Deterministic for params.seed. `sensor_origin` orients the normal when unconstrained.
-PlaneFit FitPlaneRansac(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& candidates,
+PlaneFit FitPlaneRansac(PointSpan points, const std::vector<int>& candidates,
                         const PlaneParams& params, const Vector3& sensor_origin = Vector3::Zero());
 
 /// Least-squares plane (smallest principal axis of the covariance) of points[indices]; normal sign
 /// chosen with `up` (n . up >= 0). @pre at least 3 non-collinear points.
-Plane FitPlaneLeastSquares(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& indices,
+Plane FitPlaneLeastSquares(PointSpan points, const std::vector<int>& indices,
                            const Vector3& up);
 
 /// Angle [deg] between two directions, in [0, 180].

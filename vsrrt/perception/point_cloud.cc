@@ -53,14 +53,26 @@ PointCloud PointCloudFromDepth(const ImageF& depth, const CameraIntrinsics& K, c
   return cloud;
 }
 
-PointCloud TransformCloud(const PointCloud& cloud_A, const Pose& X_BA) {
+PointCloud TransformCloud(const PointCloudView& cloud_A, const Pose& X_BA) {
   if (!IsValidPose(X_BA)) Throw("TransformCloud: X_BA is not a valid pose: {}", ToString(X_BA));
-  PointCloud out = cloud_A;
+  PointCloud out;
+  out.width = cloud_A.width;
+  out.height = cloud_A.height;
+  out.points.resize(cloud_A.size());
   const Eigen::Matrix3f R = X_BA.linear().cast<float>();
   const Eigen::Vector3f t = X_BA.translation().cast<float>();
-  for (auto& p : out.points)
-    if (IsFinitePoint(p)) p = R * p + t;
+  for (std::size_t i = 0; i < cloud_A.size(); ++i) {
+    const Eigen::Vector3f& p = cloud_A.points[i];
+    out.points[i] = IsFinitePoint(p) ? Eigen::Vector3f(R * p + t) : p;
+  }
   out.sensor_origin = X_BA * cloud_A.sensor_origin;
+  return out;
+}
+
+PointCloud TransformCloud(const PointCloud& cloud_A, const Pose& X_BA) {
+  PointCloud out = TransformCloud(PointCloudView(cloud_A), X_BA);
+  out.rgb = cloud_A.rgb;
+  out.labels = cloud_A.labels;
   return out;
 }
 

@@ -12,6 +12,7 @@
 #include "vsrrt/common/camera.h"
 #include "vsrrt/common/geometry.h"
 #include "vsrrt/common/image.h"
+#include "vsrrt/perception/point_span.h"
 
 namespace vsrrt {
 
@@ -32,6 +33,27 @@ struct PointCloud {
   bool has_labels() const { return !labels.empty() && labels.size() == points.size(); }
 };
 
+/// A cloud read in place: a PointCloud's points and structure, or a caller's buffer (PointsOfFloats) that
+/// must outlive the view. What Segmenter::Segment reads (it needs neither colour nor labels).
+struct PointCloudView {
+  PointSpan points;                         ///< [m]; NaN coordinates where nothing was seen.
+  int width = 0;                            ///< As PointCloud::width.
+  int height = 0;                           ///< As PointCloud::height.
+  Vector3 sensor_origin = Vector3::Zero();  ///< As PointCloud::sensor_origin.
+
+  PointCloudView() = default;
+  PointCloudView(PointSpan p, int w, int h, const Vector3& origin = Vector3::Zero())
+      : points(p), width(w), height(h), sensor_origin(origin) {}
+  /// A view of `cloud` (implicit: a PointCloud is segmented in place).
+  PointCloudView(const PointCloud& cloud)  // NOLINT(google-explicit-constructor)
+      : points(cloud.points), width(cloud.width), height(cloud.height), sensor_origin(cloud.sensor_origin) {}
+
+  std::size_t size() const { return points.size(); }
+  bool empty() const { return points.empty(); }
+  /// As PointCloud::organized().
+  bool organized() const { return height > 1 && std::size_t(width) * std::size_t(height) == points.size(); }
+};
+
 /// True when all three coordinates of p are finite.
 inline bool IsFinitePoint(const Eigen::Vector3f& p) { return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z()); }
 
@@ -50,5 +72,7 @@ std::vector<Eigen::Vector2f> PixelRays(const CameraIntrinsics& intrinsics);
 
 /// Applies X_BA to every point of a cloud in A (NaNs stay NaN); the sensor origin moves with it.
 PointCloud TransformCloud(const PointCloud& cloud_A, const Pose& X_BA);
+/// As above for a borrowed cloud: the points, structure and sensor origin (no colour, no labels).
+PointCloud TransformCloud(const PointCloudView& cloud_A, const Pose& X_BA);
 
 }  // namespace vsrrt

@@ -76,7 +76,7 @@ nlohmann::json SegmentationResult::ToJson() const {
 
 Segmenter::Segmenter(SegmentationParams params) : params_(std::move(params)) { params_.Validate(); }
 
-SegmentationResult Segmenter::Segment(const PointCloud& cloud_W, const RobotModel& model, const VectorX& q) {
+SegmentationResult Segmenter::Segment(const PointCloudView& cloud_W, const RobotModel& model, const VectorX& q) {
   const std::size_t dof = model.movable_joints().size();
   if (std::size_t(q.size()) != dof)
     Throw("segmentation: got {} joint positions, but the robot model '{}' has {} movable joints", q.size(),
@@ -145,7 +145,7 @@ SegmentationResult Segmenter::SegmentDepth(const ImageF& depth, const CameraIntr
   return r;
 }
 
-SegmentationResult Segmenter::Segment(const PointCloud& cloud, const std::vector<Capsule>& robot_capsules) {
+SegmentationResult Segmenter::Segment(const PointCloudView& cloud, const std::vector<Capsule>& robot_capsules) {
   SegmentationResult r;
   const auto t_start = Clock::now();
   const std::size_t n = cloud.size();
@@ -190,7 +190,7 @@ std::vector<std::uint8_t> RegistrationMask(const PointCloud& cloud, const Segmen
   return mask;
 }
 
-bool Segmenter::SelectCandidates(const PointCloud& cloud, SegmentationResult& r) {
+bool Segmenter::SelectCandidates(const PointCloudView& cloud, SegmentationResult& r) {
   const auto t0 = Clock::now();
   const CropParams& crop = params_.crop;
   const auto& pts = cloud.points;
@@ -232,7 +232,7 @@ bool Segmenter::SelectCandidates(const PointCloud& cloud, SegmentationResult& r)
   return true;
 }
 
-PlaneFit Segmenter::FitTablePlane(const PointCloud& cloud, SegmentationResult& r) const {
+PlaneFit Segmenter::FitTablePlane(const PointCloudView& cloud, SegmentationResult& r) const {
   const PlaneParams& P = params_.plane;
   const auto t0 = Clock::now();
   const bool pcl = params_.method == SegmentationMethod::kPaper || P.method == PlaneMethod::kPcl;
@@ -252,7 +252,7 @@ PlaneFit Segmenter::FitTablePlane(const PointCloud& cloud, SegmentationResult& r
   return fit;
 }
 
-void Segmenter::SplitAtPlane(const std::vector<Eigen::Vector3f>& pts, const Plane& plane, SegmentationResult& r) {
+void Segmenter::SplitAtPlane(PointSpan pts, const Plane& plane, SegmentationResult& r) {
   const auto t0 = Clock::now();
   const Eigen::Vector3f nf = plane.normal.cast<float>();
   const float df = float(plane.offset);
@@ -274,7 +274,7 @@ void Segmenter::SplitAtPlane(const std::vector<Eigen::Vector3f>& pts, const Plan
   r.times.table_ms = MsSince(t0);
 }
 
-void Segmenter::RemoveRobotPoints(const std::vector<Eigen::Vector3f>& pts, const std::vector<Capsule>& robot_capsules,
+void Segmenter::RemoveRobotPoints(PointSpan pts, const std::vector<Capsule>& robot_capsules,
                                   SegmentationResult& r) {
   const auto t0 = Clock::now();
   if (params_.self_filter.enabled && !robot_capsules.empty()) {
@@ -298,7 +298,7 @@ void Segmenter::RemoveRobotPoints(const std::vector<Eigen::Vector3f>& pts, const
   r.times.self_filter_ms = MsSince(t0);
 }
 
-Clusters Segmenter::ClusterRest(const PointCloud& cloud, SegmentationResult& r) {
+Clusters Segmenter::ClusterRest(const PointCloudView& cloud, SegmentationResult& r) {
   const ClusterParams& C = params_.cluster;
   const auto t0 = Clock::now();
   const std::size_t n = cloud.size();
@@ -328,7 +328,7 @@ Clusters Segmenter::ClusterRest(const PointCloud& cloud, SegmentationResult& r) 
   return clusters;
 }
 
-void Segmenter::AddObstacles(const std::vector<Eigen::Vector3f>& pts, const Vector3& sensor_origin, const Plane& plane,
+void Segmenter::AddObstacles(PointSpan pts, const Vector3& sensor_origin, const Plane& plane,
                              const Clusters& clusters, SegmentationResult& r) const {
   const auto t0 = Clock::now();
   r.objects = FitObjects(pts, clusters, plane, params_.box);

@@ -94,14 +94,14 @@ class Segmenter {
 
   const SegmentationParams& params() const { return params_; }
 
-  /// Segments a cloud (any frame; params are in that frame). `robot_capsules` (same frame, radius
+  /// Segments a cloud, read in place (any frame; params are in that frame). `robot_capsules` (same frame, radius
   /// without padding) drive the self-filter; empty or params.self_filter.enabled == false skips it.
-  SegmentationResult Segment(const PointCloud& cloud, const std::vector<Capsule>& robot_capsules = {});
+  SegmentationResult Segment(const PointCloudView& cloud, const std::vector<Capsule>& robot_capsules = {});
 
   /// As above with the self-filter's capsules from the nominal `model` at joint positions `q` (the
   /// cloud must be in the model's root frame = world).
   /// @throws vsrrt::Error when q.size() differs from the model's movable joints or an arm link is unknown.
-  SegmentationResult Segment(const PointCloud& cloud_W, const RobotModel& model, const VectorX& q);
+  SegmentationResult Segment(const PointCloudView& cloud_W, const RobotModel& model, const VectorX& q);
 
   /// Back-projects a metric depth image [m] (NaN = none) from a camera at X_WC in the world and
   /// segments it; with `model` and `q` (both or neither) the self-filter runs. A non-finite or
@@ -116,19 +116,19 @@ class Segmenter {
  private:
   // The steps of Segment(), in order; each fills its part of `r` (labels, counts, its time).
   // Finite points in the crop box -> candidates_; false (status set) when none.
-  bool SelectCandidates(const PointCloud& cloud, SegmentationResult& r);
+  bool SelectCandidates(const PointCloudView& cloud, SegmentationResult& r);
   // The table plane among candidates_; when none is found, status kNoPlane with the reason.
-  PlaneFit FitTablePlane(const PointCloud& cloud, SegmentationResult& r) const;
+  PlaneFit FitTablePlane(const PointCloudView& cloud, SegmentationResult& r) const;
   // candidates_ -> table_ (inlier band), kBelowTable, or rest_ (everything above).
-  void SplitAtPlane(const std::vector<Eigen::Vector3f>& pts, const Plane& plane, SegmentationResult& r);
+  void SplitAtPlane(PointSpan pts, const Plane& plane, SegmentationResult& r);
   // Drops points inside the padded capsules from table_ and rest_.
-  void RemoveRobotPoints(const std::vector<Eigen::Vector3f>& pts, const std::vector<Capsule>& robot_capsules,
+  void RemoveRobotPoints(PointSpan pts, const std::vector<Capsule>& robot_capsules,
                          SegmentationResult& r);
   // Euclidean clusters of rest_ (image-space scans or PCL's k-d tree); the rest is kNoise.
-  Clusters ClusterRest(const PointCloud& cloud, SegmentationResult& r);
+  Clusters ClusterRest(const PointCloudView& cloud, SegmentationResult& r);
   // The table obstacle (when table_ is not empty), then one box (or hull) per cluster, or the occupancy
   // map of the clusters' points seen from `sensor_origin`.
-  void AddObstacles(const std::vector<Eigen::Vector3f>& pts, const Vector3& sensor_origin, const Plane& plane,
+  void AddObstacles(PointSpan pts, const Vector3& sensor_origin, const Plane& plane,
                     const Clusters& clusters, SegmentationResult& r) const;
 
   SegmentationParams params_;
