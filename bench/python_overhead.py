@@ -51,8 +51,10 @@ def main():
     calls = lambda n: max(1, int(n * args.calls))
     rows.append(compare("segment(PointCloud)", lambda: vsrrt.segment(cloud),
                         lambda n: vsrrt._vsrrt._cpp_segment_seconds(cloud, None, n), calls(300)))
+    # The C++ call reads the same buffer (alternating between two 3.7 MB clouds would charge cache misses to
+    # whichever side reads the colder one).
     rows.append(compare("segment(numpy float32 (H, W, 3))", lambda: vsrrt.segment(points),
-                        lambda n: vsrrt._vsrrt._cpp_segment_seconds(cloud, None, n), calls(300)))
+                        lambda n: vsrrt._vsrrt._cpp_segment_seconds(points, None, n), calls(300)))
 
     robot = vsrrt.Robot.baxter()
     scene = vsrrt.Scene(seed=args.seed)

@@ -2,7 +2,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 
 #include <yaml-cpp/yaml.h>
 
@@ -26,25 +25,22 @@ std::vector<py::ssize_t> CloudShape(const PointCloud& cloud, py::ssize_t per_poi
   return shape;
 }
 
-// Index of the first point with an infinite coordinate among n packed x, y, z floats, or n when none: a
-// branch-free pass first (vectorized; the points are read once more by the segmentation right after).
-std::size_t FirstInfinitePoint(const float* xyz, std::size_t n) {
-  std::uint32_t any = 0;
-  for (std::size_t i = 0; i < 3 * n; ++i) {
-    std::uint32_t bits;
-    std::memcpy(&bits, xyz + i, sizeof bits);
-    any |= std::uint32_t((bits & 0x7fffffffu) == 0x7f800000u);
-  }
-  if (!any) return n;
-  for (std::size_t i = 0; i < n; ++i)
-    if (std::isinf(xyz[3 * i]) || std::isinf(xyz[3 * i + 1]) || std::isinf(xyz[3 * i + 2])) return i;
-  return n;
+bool IsInfinitePoint(const Eigen::Vector3f& p) { return std::isinf(p.x()) || std::isinf(p.y()) || std::isinf(p.z()); }
+
+// Index of the first point with an infinite coordinate, or points.size() when none.
+std::size_t FirstInfinitePoint(PointSpan points) {
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (IsInfinitePoint(points[i])) return i;
+  return points.size();
 }
+
+void ThrowInfinitePoint(std::size_t i) { Throw("points: point {} has an infinite coordinate (NaN marks no point)", i); }
 
 // The points of `value` read in place: a PointCloud's, or an (H, W, 3) / (N, 3) float array's. A float32
 // C-contiguous array is not copied; any other float array is converted once by numpy. `keep` holds what the
-// view reads (the cloud or the array) for as long as the view is used.
-PointCloudView ViewOfPoints(py::handle value, py::object* keep) {
+// view reads (the cloud or the array) for as long as the view is used. `check_infinite` false: the caller
+// checks for infinite coordinates itself (segment() does so after segmenting, see there).
+PointCloudView ViewOfPoints(py::handle value, py::object* keep, bool check_infinite = true) {
   if (py::isinstance<PointCloud>(value)) {
     *keep = py::reinterpret_borrow<py::object>(value);
     return PointCloudView(value.cast<const PointCloud&>());
@@ -62,12 +58,12 @@ PointCloudView ViewOfPoints(py::handle value, py::object* keep) {
   if (!points) Throw("points: could not read the array as float32");
   if (reinterpret_cast<std::uintptr_t>(points.data()) % alignof(float) != 0) points = Floats::ensure(points.attr("copy")());
   const std::size_t n = static_cast<std::size_t>(points.size() / 3);
-  const std::size_t bad = FirstInfinitePoint(points.data(), n);
-  if (bad < n) Throw("points: point {} has an infinite coordinate (NaN marks no point)", bad);
+  const PointSpan span = PointsOfFloats(points.data(), n);
+  if (check_infinite)
+    if (const std::size_t bad = FirstInfinitePoint(span); bad < n) ThrowInfinitePoint(bad);
   *keep = points;
   const bool organized = array.ndim() == 3;
-  return PointCloudView(PointsOfFloats(points.data(), n), organized ? int(array.shape(1)) : int(n),
-                        organized ? int(array.shape(0)) : 1);
+  return PointCloudView(span, organized ? int(array.shape(1)) : int(n), organized ? int(array.shape(0)) : 1);
 }
 
 // A PointCloud owning a copy of the points (PointCloud(points), draw_segmentation).
@@ -214,22 +210,25 @@ void BindPerception(py::module_& m) {
           },
           py::arg("frame") = "camera", "The obstacles as `vsrrt segment` writes obstacles.json (without 'source').");
 
-  // For bench/python_overhead.py: the C++ cost of segment() on a PointCloud, timed in C++ (no Python in
-  // the loop): seconds per call, the mean of `repeats` calls.
+  // For bench/python_overhead.py: the C++ cost of segment() on the same points (a PointCloud, or an array's
+  // buffer read in place, so both calls read the same memory), timed in C++ (no Python in the loop): seconds
+  // per call, the mean of `repeats` calls.
   m.def(
       "_cpp_segment_seconds",
-      [](const CloudPtr& cloud, py::handle params, int repeats) {
+      [](py::handle points, py::handle params, int repeats) {
         const SegmentationParams p = ToSegmentationParams(params, SegmentationParams::CameraFramePreset());
+        py::object keep;
+        const PointCloudView cloud = ViewOfPoints(points, &keep);
         py::gil_scoped_release release;
         const auto t0 = std::chrono::steady_clock::now();
         for (int k = 0; k < repeats; ++k) {
           Segmenter segmenter(p);
-          const SegmentationResult r = segmenter.Segment(*cloud);
-          if (r.num_points != int(cloud->size())) Throw("segment: {} points of {}", r.num_points, cloud->size());
+          const SegmentationResult r = segmenter.Segment(cloud);
+          if (r.num_points != int(cloud.size())) Throw("segment: {} points of {}", r.num_points, cloud.size());
         }
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / repeats;
       },
-      py::arg("cloud"), py::arg("params") = py::none(), py::arg("repeats") = 10);
+      py::arg("points"), py::arg("params") = py::none(), py::arg("repeats") = 10);
 
   m.def(
       "draw_segmentation",
@@ -260,13 +259,17 @@ void BindPerception(py::module_& m) {
   m.def(
       "segment",
       [](py::handle points, py::handle params, py::handle camera_pose, py::handle robot, py::handle q) {
-        // The points are read in place (a PointCloud's, or a float32 C-contiguous array's: no copy).
-        py::object keep;
-        const PointCloudView cloud = ViewOfPoints(points, &keep);
         // In the cloud's own frame (a camera's) as `vsrrt segment --cloud`; in the world with camera_pose.
         const bool world = !camera_pose.is_none();
         const SegmentationParams p =
             ToSegmentationParams(params, world ? SegmentationParams() : SegmentationParams::CameraFramePreset());
+        // The points are read in place (a PointCloud's, or a float32 C-contiguous array's: no copy). Infinite
+        // coordinates are an error: with a finite crop box they can only be among the points segmentation
+        // labels INVALID (a point inside the box is finite, a CROPPED one too), so only those are looked at
+        // afterwards instead of a pass over every point before (as costly as the copy it replaces).
+        const bool check_after = p.crop.enabled && p.crop.min.allFinite() && p.crop.max.allFinite();
+        py::object keep;
+        const PointCloudView cloud = ViewOfPoints(points, &keep, !check_after && !py::isinstance<PointCloud>(points));
         std::optional<Pose> X_WC;
         if (world) X_WC = ToPose(camera_pose, "camera_pose");
         if (robot.is_none() != q.is_none()) Throw("give both robot and q (the self-filter), or neither");
@@ -285,6 +288,9 @@ void BindPerception(py::module_& m) {
           const PointCloudView input = X_WC ? PointCloudView(moved) : cloud;
           *result = model ? segmenter.Segment(input, *model, q_full) : segmenter.Segment(input);
         }
+        if (check_after && !py::isinstance<PointCloud>(points))
+          for (std::size_t i = 0; i < result->labels.size(); ++i)
+            if (result->labels[i] == PointLabel::kInvalid && IsInfinitePoint(cloud.points[i])) ThrowInfinitePoint(i);
         return result;
       },
       py::arg("points"), py::arg("params") = py::none(), py::arg("camera_pose") = py::none(),
