@@ -171,25 +171,22 @@ int RunPlan(const PlanOptions& o) {
     if (!collision_set("link_padding")) collision.link_padding = moveit_collision.link_padding;
     if (!collision_set("self_padding")) collision.self_padding = moveit_collision.self_padding;
     if (!collision_set("exact_confirmation") && !collision_set("exact_static_links")) {
-      exact_fallback = collision;
-      exact_fallback->exact_confirmation = moveit_collision.exact_confirmation;
-      collision.exact_confirmation = MoveItSphereParams().exact_confirmation;
-      collision.exact_static_links = MoveItSphereParams().exact_static_links;
+      const SpheresThenExact two = MoveItSpheresThenExact(collision);
+      collision = two.spheres;
+      exact_fallback = two.exact;
     } else if (!collision_set("exact_confirmation")) {
       collision.exact_confirmation = moveit_collision.exact_confirmation;
     }
     request = ToPlanRequest(mr, *model, ms.robot_state, &ignored);
-    // The fastest planner here unless told otherwise (requests name MoveIt configurations, e.g. BKPIECEGood,
-    // whose settings are not in the request; the name is kept in plan.json's inputs).
-    if (o.planner.empty() && !(section("planner") && section("planner")["planner"])) params.planner = "FastRRTConnect";
-    if (o.time <= 0 && !time_in_config && mr.allowed_planning_time > 0)
-      params.time_limit_s = mr.allowed_planning_time;
-    // OMPL's default range (a fifth of the space's extent: 4 rad for two arms) makes long extensions that
-    // the cluttered MoveIt scenes refuse; 0.5 rad is the best of 0.25 / 0.5 / 1 on both the Baxter and the
-    // Panda problems (docs/BENCHMARKS.md measures with these settings).
+    // MoveItPlannerParams where the config does not say (requests name MoveIt configurations, e.g.
+    // BKPIECEGood, whose settings are not in the request; the name is kept in plan.json's inputs;
+    // docs/BENCHMARKS.md measures with these settings).
+    const PlannerParams moveit_planner = MoveItPlannerParams(mr, params);
     const auto in_config = [&](const char* field) { return section("planner") && section("planner")[field]; };
-    if (!in_config("range")) params.range = 0.5;
-    if (!in_config("motion_resolution_m")) params.motion_resolution_m = 0.03;
+    if (o.planner.empty() && !in_config("planner")) params.planner = moveit_planner.planner;
+    if (o.time <= 0 && !time_in_config) params.time_limit_s = moveit_planner.time_limit_s;
+    if (!in_config("range")) params.range = moveit_planner.range;
+    if (!in_config("motion_resolution_m")) params.motion_resolution_m = moveit_planner.motion_resolution_m;
     inputs = {{"moveit_scene", o.moveit_scene}, {"moveit_request", o.moveit_request}, {"scene_name", ms.name},
               {"goal_constraint_sets", mr.num_goal_constraints}, {"request_planner_id", mr.planner_id}};
   } else {
@@ -222,16 +219,22 @@ int RunPlan(const PlanOptions& o) {
     Throw("no planning group: give --group (the robot's groups: {})", fmt::join(PlanningGroupNames(description.srdf, *model), ", "));
   auto scene = std::make_unique<PlanningScene>(description, collision);
   scene->SetObstacles(obstacles);
-  PlanResult result = Plan(*scene, request, params);
-  if (exact_fallback &&
-      (result.status == PlanStatus::kStartInCollision || result.status == PlanStatus::kGoalInCollision)) {
-    const std::string refused = result.message;
-    collision = *exact_fallback;
-    scene = std::make_unique<PlanningScene>(description, collision);
-    scene->SetObstacles(obstacles);
+  PlanResult result;
+  if (exact_fallback) {
+    std::unique_ptr<PlanningScene> exact;
+    const auto make_exact = [&]() -> const PlanningScene& {
+      exact = std::make_unique<PlanningScene>(description, *exact_fallback);
+      exact->SetObstacles(obstacles);
+      return *exact;
+    };
+    bool used_exact = false;
+    result = PlanSpheresThenExact(*scene, make_exact, request, params, &used_exact);
+    if (used_exact) {
+      collision = *exact_fallback;
+      scene = std::move(exact);
+    }
+  } else {
     result = Plan(*scene, request, params);
-    const std::string note = "the spheres refused it (" + refused + "); planned on MoveIt's exact geometry";
-    result.message = result.message.empty() ? note : result.message + "; " + note;
   }
   nlohmann::json record = ToJson(result, *model);
   Trajectory trajectory;

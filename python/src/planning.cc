@@ -27,12 +27,36 @@ struct SceneState {
   CollisionModelParams params;
   std::unique_ptr<PlanningScene> scene;
   std::map<std::string, double> robot_state;  ///< A MoveIt scene's robot state [rad] (may be empty).
+  /// After load_moveit: the exact model plan() falls back to when the spheres refuse the start or the goal
+  /// (as `vsrrt plan --moveit-scene`), and its scene, built on first use.
+  std::optional<CollisionModelParams> exact_params;
+  std::unique_ptr<PlanningScene> exact_scene;
 
   void Rebuild() {
     std::vector<CollisionObject> obstacles = scene ? scene->obstacles() : std::vector<CollisionObject>{};
     auto fresh = std::make_unique<PlanningScene>(robot->description, params);
     fresh->SetObstacles(std::move(obstacles));
     scene = std::move(fresh);
+    exact_scene.reset();
+  }
+  void SetObstacles(std::vector<CollisionObject> obstacles) {
+    scene->SetObstacles(std::move(obstacles));
+    exact_scene.reset();
+  }
+  const PlanningScene& ExactScene() {
+    if (!exact_scene) {
+      exact_scene = std::make_unique<PlanningScene>(robot->description, *exact_params);
+      exact_scene->SetObstacles(scene->obstacles());
+    }
+    return *exact_scene;
+  }
+  // Plan() as `vsrrt plan` does: on the spheres, then the exact model when they refuse (MoveIt scenes).
+  PlanResult PlanOn(const PlanRequest& request, const PlannerParams& p, bool* used_exact = nullptr) {
+    if (!exact_params) {
+      if (used_exact) *used_exact = false;
+      return Plan(*scene, request, p);
+    }
+    return PlanSpheresThenExact(*scene, [this]() -> const PlanningScene& { return ExactScene(); }, request, p, used_exact);
   }
 };
 using SceneStatePtr = std::shared_ptr<SceneState>;
@@ -89,6 +113,7 @@ PlanRequest ToPlanCall(const SceneState& scene, py::handle start, py::handle goa
 struct PlanHandle {
   PlanResult result;
   std::shared_ptr<const RobotModel> model;
+  bool used_exact = false;  ///< A MoveIt scene's exact model answered (the spheres refused start or goal).
 };
 
 }  // namespace
@@ -133,11 +158,11 @@ void BindPlanning(py::module_& m) {
            "defaults are `vsrrt plan`'s.")
       .def(
           "set_obstacles",
-          [](SceneState& s, py::handle obstacles) { s.scene->SetObstacles(ToCollisionObjectList(obstacles)); },
+          [](SceneState& s, py::handle obstacles) { s.SetObstacles(ToCollisionObjectList(obstacles)); },
           py::arg("obstacles"),
           "Replaces every obstacle: a list of Segmentation.obstacles, CollisionObject (Scene.obstacles) or dicts "
           "as obstacles.json's entries ({'name', 'type', 'size', 'pose': {'position', 'quaternion_wxyz'}}).")
-      .def("clear_obstacles", [](SceneState& s) { s.scene->ClearObstacles(); })
+      .def("clear_obstacles", [](SceneState& s) { s.SetObstacles({}); })
       .def_property_readonly("obstacles", [](const SceneState& s) { return s.scene->obstacles(); })
       .def_property_readonly("robot", [](const SceneState& s) { return s.robot; })
       .def_property_readonly("collision_params", [](const SceneState& s) { return ToPython(ToJson(s.params)); })
@@ -148,20 +173,27 @@ void BindPlanning(py::module_& m) {
           [](SceneState& s, const std::string& path, double padding) {
             py::gil_scoped_release release;
             const MoveItScene ms = LoadMoveItScene(path, padding);
-            // As MoveIt checks such problems: no robot padding, the exact link shapes, the scene's ACM.
+            // As `vsrrt plan --moveit-scene` checks such problems: MoveIt's (no robot padding, the scene's ACM),
+            // first on the sphere covers alone, then on the exact link shapes when they refuse start or goal.
+            CollisionModelParams base = s.params;
             const CollisionModelParams moveit = MoveItCollisionParams();
-            s.params.link_padding = moveit.link_padding;
-            s.params.self_padding = moveit.self_padding;
-            s.params.exact_confirmation = moveit.exact_confirmation;
-            for (const auto& pair : AllowedLinksIn(ms, s.robot->model())) s.params.allowed_links.push_back(pair);
+            base.link_padding = moveit.link_padding;
+            base.self_padding = moveit.self_padding;
+            for (const auto& pair : AllowedLinksIn(ms, s.robot->model())) base.allowed_links.push_back(pair);
+            SpheresThenExact two = MoveItSpheresThenExact(base);
+            s.params = std::move(two.spheres);
+            s.exact_params = std::move(two.exact);
             s.scene.reset();
             s.Rebuild();
-            s.scene->SetObstacles(ms.obstacles);
+            s.SetObstacles(ms.obstacles);
             s.robot_state = ms.robot_state;
           },
           py::arg("scene_yaml"), py::arg("padding") = 0.0,
           "Reads a MoveIt PlanningScene YAML: its obstacles replace these, its allowed collisions join the ACM, "
-          "and the collision model becomes MoveIt's (no padding, every sphere hit confirmed on the URDF shapes).")
+          "and the collision model becomes MoveIt's (no robot padding) as `vsrrt plan --moveit-scene` checks it: "
+          "plan() first on the sphere covers alone and, when they refuse the start or the goal, again on the exact "
+          "URDF shapes (PlanResult.used_exact_geometry, the message says so). Give its planner settings with "
+          "MoveItRequest.planner_params() to get the tool's answer.")
       .def(
           "is_collision_free",
           [](const SceneState& s, py::handle q) {
@@ -188,6 +220,9 @@ void BindPlanning(py::module_& m) {
                              [](const PlanHandle& h) { return PathArray(h.result.raw_path, h.model->num_movable()); })
       .def_property_readonly("goal_states",
                              [](const PlanHandle& h) { return PathArray(h.result.goal_states, h.model->num_movable()); })
+      .def_property_readonly("used_exact_geometry", [](const PlanHandle& h) { return h.used_exact; },
+                             "True when a MoveIt scene's sphere covers refused the start or the goal and the exact "
+                             "link shapes answered (PlanningScene.load_moveit).")
       .def_property_readonly("planning_time_s", [](const PlanHandle& h) { return h.result.planning_time_s; })
       .def_property_readonly("simplify_time_s", [](const PlanHandle& h) { return h.result.simplify_time_s; })
       .def_property_readonly("ik_time_s", [](const PlanHandle& h) { return h.result.ik_time_s; })
@@ -212,7 +247,7 @@ void BindPlanning(py::module_& m) {
         handle->model = scene->robot->description.model;
         {
           py::gil_scoped_release release;
-          handle->result = Plan(*scene->scene, request, p);
+          handle->result = scene->PlanOn(request, p, &handle->used_exact);
         }
         return handle;
       },
@@ -238,7 +273,7 @@ void BindPlanning(py::module_& m) {
         py::gil_scoped_release release;
         const auto t0 = std::chrono::steady_clock::now();
         for (int k = 0; k < repeats; ++k)
-          if (!Plan(*scene->scene, request, p).ok()) Throw("plan failed in the timing loop");
+          if (!scene->PlanOn(request, p).ok()) Throw("plan failed in the timing loop");
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / repeats;
       },
       py::arg("scene"), py::arg("start"), py::arg("goal_pose"), py::arg("planner") = py::none(), py::arg("seed") = 0,
@@ -262,7 +297,20 @@ void BindPlanning(py::module_& m) {
           },
           py::arg("robot"), py::arg("scene_state") = py::none(),
           "Full start q: scene_state (PlanningScene.robot_state) under the request's start state; joints named by "
-          "neither at 0 clamped into their limits.");
+          "neither at 0 clamped into their limits.")
+      .def(
+          "planner_params",
+          [](const MoveItRequest& r) {
+            const PlannerParams p = MoveItPlannerParams(r);
+            py::dict d;
+            d["planner"] = p.planner;
+            d["time_limit_s"] = p.time_limit_s;
+            d["range"] = p.range;
+            d["motion_resolution_m"] = p.motion_resolution_m;
+            return d;
+          },
+          "The planner settings `vsrrt plan --moveit-request` uses for it, as plan(params=...) takes them: "
+          "FastRRTConnect, the request's allowed_planning_time, range 0.5 rad, motion_resolution_m 0.03.");
   m.def("load_moveit_request", &LoadMoveItRequest, py::arg("path"), "Reads a MoveIt MotionPlanRequest YAML.");
 }
 

@@ -113,25 +113,40 @@ def test_planner_names():
     assert "RRTConnect" in names and "FastRRTConnect" in names
 
 
-def test_moveit_problem(shared_data, run_cli):
-    folder = shared_data / "mbm-baxter"
+# (folder, scene, request): a problem the sphere covers take, and one whose goal they refuse (arm against arm,
+# 2 mm in the covers), which both the tool and plan() then solve on the exact link shapes.
+MOVEIT_PROBLEMS = [("mbm-baxter", "medium_scene0007.yaml", "medium_request0007.yaml", False),
+                   ("mbm-baxter/dev/bookshelf_tall_both_arms_easy_baxter", "scene0002.yaml", "request0002.yaml", True)]
+
+
+@pytest.mark.parametrize("folder, scene_file, request_file, exact", MOVEIT_PROBLEMS)
+def test_moveit_problem_gives_the_cli_path(shared_data, run_cli, folder, scene_file, request_file, exact):
+    folder = shared_data / folder
     urdf, srdf = shared_data / "baxter" / "baxter.urdf", shared_data / "baxter" / "baxter.srdf"
     robot = vsrrt.Robot(str(urdf), str(srdf))
-    request = vsrrt.load_moveit_request(str(folder / "medium_request0007.yaml"))
+    request = vsrrt.load_moveit_request(str(folder / request_file))
     assert request.group in robot.groups and request.goal
     planning = vsrrt.PlanningScene(robot)
-    planning.load_moveit(str(folder / "medium_scene0007.yaml"))
+    planning.load_moveit(str(folder / scene_file))
     assert len(planning.obstacles) > 0
     start = request.start_positions(robot, planning.robot_state)
     assert planning.is_collision_free(start)
-    result = vsrrt.plan(planning, start, goal_joints=request.goal, group=request.group, time=10, range=0.5,
-                        params={"motion_resolution_m": 0.03})
+    result = vsrrt.plan(planning, start, goal_joints=request.goal, group=request.group,
+                        params=request.planner_params())
     assert result.ok, result.message
-    assert all(planning.is_collision_free(q) for q in result.path)
+    assert result.used_exact_geometry == exact
+    assert ("the spheres refused it" in result.message) == exact
+    if not exact:  # (is_collision_free asks the sphere covers, which refuse the exact path's goal)
+        assert all(planning.is_collision_free(q) for q in result.path)
     final = dict(zip(robot.joint_names, result.path[-1]))
     for name, value in request.goal.items():
         if name in final:
             assert final[name] == pytest.approx(value, abs=1e-6)
-    cli = read_json(run_cli("plan", "--urdf", urdf, "--srdf", srdf, "--moveit-scene", folder / "medium_scene0007.yaml",
-                            "--moveit-request", folder / "medium_request0007.yaml") / "plan.json")
-    assert cli["status"] == "success" and cli["group"] == result.group
+    cli = read_json(run_cli("plan", "--urdf", urdf, "--srdf", srdf, "--moveit-scene", folder / scene_file,
+                            "--moveit-request", folder / request_file) / "plan.json")
+    assert cli["status"] == "success" and cli["group"] == result.group and cli["planner"] == result.planner
+    assert cli["message"] == result.message
+    assert cli["params"]["collision"]["exact_confirmation"] == ("all" if exact else "none")
+    ours = result.to_dict()
+    assert ours["joint_names"] == cli["joint_names"]
+    np.testing.assert_array_equal(np.array(ours["waypoints"]), np.array(cli["waypoints"]))

@@ -24,6 +24,35 @@ CollisionModelParams MoveItSphereParams() {
   return p;
 }
 
+SpheresThenExact MoveItSpheresThenExact(const CollisionModelParams& base) {
+  SpheresThenExact two{base, base};
+  two.spheres.exact_confirmation = MoveItSphereParams().exact_confirmation;
+  two.spheres.exact_static_links = MoveItSphereParams().exact_static_links;
+  two.exact.exact_confirmation = MoveItCollisionParams().exact_confirmation;
+  return two;
+}
+
+PlanResult PlanSpheresThenExact(const PlanningScene& spheres, const std::function<const PlanningScene&()>& exact,
+                                const PlanRequest& request, const PlannerParams& params, bool* used_exact) {
+  PlanResult result = Plan(spheres, request, params);
+  const bool refused = result.status == PlanStatus::kStartInCollision || result.status == PlanStatus::kGoalInCollision;
+  if (used_exact) *used_exact = refused;
+  if (!refused) return result;
+  const std::string why = result.message;
+  result = Plan(exact(), request, params);
+  const std::string note = "the spheres refused it (" + why + "); planned on MoveIt's exact geometry";
+  result.message = result.message.empty() ? note : result.message + "; " + note;
+  return result;
+}
+
+PlannerParams MoveItPlannerParams(const MoveItRequest& request, PlannerParams base) {
+  base.planner = "FastRRTConnect";
+  if (request.allowed_planning_time > 0) base.time_limit_s = request.allowed_planning_time;
+  base.range = 0.5;
+  base.motion_resolution_m = 0.03;
+  return base;
+}
+
 MoveItProblem LoadMoveItProblem(const RobotDescription& description, const std::string& scene_path,
                                 const std::string& request_path, const CollisionModelParams& params) {
   MoveItScene ms = LoadMoveItScene(scene_path);

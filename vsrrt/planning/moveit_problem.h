@@ -3,9 +3,11 @@
 // to plan for any robot description, checked the way MoveIt checks it, and judged valid or not in the
 // exact model.
 
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "vsrrt/planning/motion_planner.h"
 #include "vsrrt/planning/moveit_io.h"
 #include "vsrrt/planning/planning_scene.h"
 #include "vsrrt/robot/robot_description.h"
@@ -19,6 +21,28 @@ CollisionModelParams MoveItCollisionParams();
 /// MoveIt's geometry (no padding, the same ACM) as spheres only: no confirmation of sphere hits, static links
 /// as spheres too. Conservative by the covers' excess; what BatchCollisionChecker runs in SIMD lanes.
 CollisionModelParams MoveItSphereParams();
+
+/// The two collision models `vsrrt plan` (and vsrrt.PlanningScene.load_moveit) tries on a MoveIt problem,
+/// from `base` (its paddings and allowed links kept): the sphere covers alone (as MoveItSphereParams:
+/// fast, conservative by the covers' excess), then every sphere hit confirmed on the exact link geometry
+/// (as MoveItCollisionParams: MoveIt's answer).
+struct SpheresThenExact {
+  CollisionModelParams spheres;
+  CollisionModelParams exact;
+};
+SpheresThenExact MoveItSpheresThenExact(const CollisionModelParams& base);
+
+/// Plan() on `spheres`; when the covers refuse the start or the goal (kStartInCollision, kGoalInCollision),
+/// Plan() again on the scene `exact()` returns (built only then; same obstacles, the exact model), the
+/// message saying that the spheres refused it. `*used_exact` (optional) tells which scene answered.
+PlanResult PlanSpheresThenExact(const PlanningScene& spheres, const std::function<const PlanningScene&()>& exact,
+                                const PlanRequest& request, const PlannerParams& params, bool* used_exact = nullptr);
+
+/// The planner settings `vsrrt plan` uses on a MoveIt problem where its config does not set them, over
+/// `base`: FastRRTConnect, the request's allowed_planning_time (when > 0), range 0.5 rad (OMPL's default,
+/// a fifth of the space's extent, makes long extensions the cluttered scenes refuse; 0.5 was the best of
+/// 0.25 / 0.5 / 1 on the Baxter and Panda problems) and a 0.03 m motion resolution.
+PlannerParams MoveItPlannerParams(const MoveItRequest& request, PlannerParams base = {});
 
 /// A problem ready to plan: the obstacles and the scene's ACM in a planning scene of the robot, and the
 /// request (group from group_name, start from the scene's robot state then start_state, goal from the
