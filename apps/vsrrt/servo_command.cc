@@ -28,6 +28,7 @@ struct ServoOptions {
   std::string interaction;
   bool no_mask = false;
   bool save_reference = false;
+  bool save_frames = false;
 };
 
 int RunServo(const ServoOptions& o, const CLI::App& sub) {
@@ -66,6 +67,11 @@ int RunServo(const ServoOptions& o, const CLI::App& sub) {
 
   MakeDirectories(o.scene.out);
   if (o.save_reference) SaveServoReference(result.reference, o.scene.out + "/reference");
+  if (o.save_frames) {
+    MakeDirectories(o.scene.out + "/frames");
+    for (const ServoFrame& f : result.frames)
+      WritePng(fmt::format("{}/frames/iteration_{:04d}.png", o.scene.out, f.iteration), f.image);
+  }
   WritePng(o.scene.out + "/frames.png", frames);
   WritePng(o.scene.out + "/error.png", curves);
   WriteJson(o.scene.out + "/servo.json", json);
@@ -98,13 +104,17 @@ const int kRegistered = RegisterCommand({
       sub.add_option("--interaction", o->interaction, "Interaction matrix at: desired (default), current, mean");
       sub.add_flag("--no-mask", o->no_mask, "Do not hide the gripper fingers from the detector");
       sub.add_flag("--save-reference", o->save_reference, "Also write the reference (image, mask, features) to OUT/reference");
+      sub.add_flag("--save-frames", o->save_frames,
+                   "Also write the kept live images (max_frames_kept of them, spread over the run) to "
+                   "OUT/frames/iteration_NNNN.png");
       sub.footer(
           "Calibration: the TRUE robot at the goal takes the reference wrist image. Open loop: the nominal\n"
           "model's IK solution of the goal, run on the true robot, lands 1-3 cm off. Closed loop: each wrist\n"
           "image is matched to the reference, ViSP's IBVS law gives the camera twist, the nominal Jacobian the\n"
           "joint velocities. Writes servo.json (status, errors against ground truth, per-iteration error_px,\n"
-          "normalized_error, matches), frames.png (start, middle, end: live above, reference below) and\n"
-          "error.png. Exit code 0 when converged, 1 otherwise, 2 on bad input.");
+          "normalized_error, matches, the measured q and the commanded q_dot), frames.png (start, middle,\n"
+          "end: live above, reference below) and error.png. Exit code 0 when converged, 1 otherwise, 2 on bad\n"
+          "input.");
       return [o, &sub] { return RunServo(*o, sub); };
     },
 });

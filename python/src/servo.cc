@@ -179,7 +179,7 @@ void BindServo(py::module_& m) {
                                                       "live image is matched to the reference and the IBVS law gives "
                                                       "the joint velocities.")
       .def(py::init([](py::handle reference_image, py::handle intrinsics, const RobotHandle& robot, std::string base_link,
-                       std::string camera_link, py::handle params, py::handle mask) {
+                       std::string camera_link, py::handle params, py::handle mask, py::handle depth) {
              if (robot.config) {
                if (base_link.empty()) base_link = robot.config->arm_base_link;
                if (camera_link.empty()) camera_link = robot.config->wrist_camera.link;
@@ -189,6 +189,13 @@ void BindServo(py::module_& m) {
                                                     : ServoParams::FromYaml(YAML::Load(ToJson(params, "params").dump()), "params");
              ImageU8 image = CopyImage(reference_image, "reference_image");
              ImageU8 mask_image = mask.is_none() ? ImageU8() : CopyImage(mask, "mask");
+             ImageF depth_image;
+             if (!depth.is_none()) {
+               const auto d = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(depth);
+               if (!d || d.ndim() != 2) Throw("depth: expected a float (H, W) array [m]");
+               depth_image = ImageF(int(d.shape(1)), int(d.shape(0)), 1);
+               std::copy(d.data(), d.data() + d.size(), depth_image.data.begin());
+             }
              const CameraIntrinsics k = ToIntrinsics(intrinsics);
              auto h = std::make_shared<IbvsHandle>();
              const KinematicChain chain(robot.model(), base_link, camera_link);
@@ -196,15 +203,27 @@ void BindServo(py::module_& m) {
              h->q_full = VectorX::Zero(robot.model().num_movable());
              py::gil_scoped_release release;
              h->controller = std::make_unique<IbvsController>(
-                 MakeServoReference(std::move(image), k, p.features, std::move(mask_image)), chain, p);
+                 MakeServoReference(std::move(image), k, p.features, std::move(mask_image), std::move(depth_image)),
+                 chain, p);
              return h;
            }),
            py::arg("reference_image"), py::arg("intrinsics"), py::arg("robot"), py::arg("base_link") = "",
            py::arg("camera_link") = "", py::arg("params") = py::none(), py::arg("mask") = py::none(),
+           py::arg("depth") = py::none(),
            "reference_image: uint8 RGB or grey taken at the goal; intrinsics: {width, height, fx, fy, cx, cy} (e.g. "
            "Simulator.camera('wrist')); the chain from base_link to camera_link (the optical frame; default: the "
            "robot config's); params: the servo config's `servo` fields as a dict (features, matching, gain, "
-           "desired_depth, ...).")
+           "desired_depth, ...); mask: uint8 (H, W), non-zero where features may be (e.g. not the gripper); depth: "
+           "float32 (H, W) [m] at the goal, for depth_source 'reference_depth'.")
+      .def(
+          "reset",
+          [](IbvsHandle& h, py::handle q_command) {
+            const VectorX q_full = ToVector(q_command, "q_command", static_cast<int>(h.q_full.size()));
+            h.controller->Reset(h.controller->chain().FromModelPositions(q_full));
+          },
+          py::arg("q_command"),
+          "Starts a new run from the arm's current command (full q [rad]); without it the first step() starts one "
+          "at its measured q. `vsrrt servo` resets at the command the arm holds.")
       .def(
           "step",
           [](IbvsHandle& h, py::handle image, py::handle q) {

@@ -90,3 +90,37 @@ def test_ibvs_controller_moves_towards_the_reference():
     assert errors[-1] < errors[0]
     with pytest.raises(vsrrt.Error, match="q"):
         controller.step(reference, np.zeros(3))
+
+
+def test_ibvs_controller_gives_the_cli_joint_velocities(run_cli, tmp_path):
+    # `vsrrt servo --seed 3` with every live image kept: the same reference, the same images and measured q
+    # through vsrrt.IbvsController give the joint velocities the C++ servo loop commanded, step by step.
+    config = tmp_path / "keep_all.yaml"
+    config.write_text("max_frames_kept: 100000\n")
+    out = run_cli("servo", "--seed", 3, "--config", config, "--save-reference", "--save-frames")
+    cli = read_json(out / "servo.json")
+    reference = read_json(out / "reference" / "reference.json")
+    robot = vsrrt.Robot.baxter()
+    params = dict(cli["params"]["servo"], control_period=cli["control_period_s"])  # rounded to physics steps
+    controller = vsrrt.IbvsController(vsrrt.read_image(str(out / "reference" / "reference.png")),
+                                      reference["intrinsics"], robot, params=params,
+                                      mask=vsrrt.read_image(str(out / "reference" / "mask.png"), grey=True))
+    arm = [robot.joint_names.index(name) for name in cli["arm_joints"]]
+    others = [i for i in range(robot.num_joints) if i not in arm]
+
+    def full(q_arm):
+        q = np.zeros(robot.num_joints)
+        q[arm] = q_arm
+        return q
+
+    controller.reset(full(cli["q_command_start"]))
+    frames = sorted((out / "frames").glob("iteration_*.png"))
+    assert cli["iterations"] == len(frames) == len(cli["q_dot"]) == len(cli["q_measured"]) > 3
+    for k, frame in enumerate(frames):
+        q_dot, info = controller.step(vsrrt.read_image(str(frame)), full(cli["q_measured"][k]))
+        assert info["iteration"] == k + 1 and info["matches"] == cli["matches"][k]
+        assert info["mean_error_px"] == pytest.approx(cli["error_px"][k], abs=1e-12)
+        expected = np.array(cli["q_dot"][k]) if cli["q_dot"][k] else np.zeros(len(arm))
+        np.testing.assert_allclose(q_dot[arm], expected, rtol=0, atol=1e-12)
+        assert not q_dot[others].any()
+    assert controller.finished and str(controller.status) == cli["controller_status"]

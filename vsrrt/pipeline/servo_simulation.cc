@@ -118,7 +118,9 @@ nlohmann::json ServoSimulationResult::ToJson() const {
   nlohmann::json error_px = nlohmann::json::array(), normalized = nlohmann::json::array(),
                  matches = nlohmann::json::array(), inliers = nlohmann::json::array(),
                  position = nlohmann::json::array(), orientation = nlohmann::json::array(),
-                 statuses = nlohmann::json::array(), controller_ms = nlohmann::json::array();
+                 statuses = nlohmann::json::array(), controller_ms = nlohmann::json::array(),
+                 q_measured = nlohmann::json::array(), q_dot = nlohmann::json::array();
+  auto vec = [](const VectorX& q) { return std::vector<double>(q.data(), q.data() + q.size()); };
   int limited = 0, scaled = 0;
   for (const ServoIterationRecord& r : history) {
     error_px.push_back(r.mean_error_px);
@@ -129,10 +131,11 @@ nlohmann::json ServoSimulationResult::ToJson() const {
     orientation.push_back(r.orientation_error_deg);
     statuses.push_back(to_string(r.status));
     controller_ms.push_back(r.controller_ms);
+    q_measured.push_back(vec(r.q_measured));
+    q_dot.push_back(vec(r.q_dot));
     limited += r.joint_limited;
     scaled += r.velocity_scale < 1;
   }
-  auto vec = [](const VectorX& q) { return std::vector<double>(q.data(), q.data() + q.size()); };
   return {{"status", status_name()},
           {"controller_status", to_string(status)},
           {"refused_step", refused_step},
@@ -154,6 +157,7 @@ nlohmann::json ServoSimulationResult::ToJson() const {
           {"q_reference", vec(q_reference)},
           {"q_start", vec(q_start)},
           {"q_final", vec(q_final)},
+          {"q_command_start", vec(q_command_start)},
           {"within_joint_limits", within_joint_limits},
           {"min_joint_limit_distance_rad", min_joint_limit_distance},
           {"iterations_joint_limited", limited},
@@ -169,7 +173,9 @@ nlohmann::json ServoSimulationResult::ToJson() const {
           {"position_error_mm", position},
           {"orientation_error_deg", orientation},
           {"step_status", statuses},
-          {"controller_ms", controller_ms}};
+          {"controller_ms", controller_ms},
+          {"q_measured", q_measured},
+          {"q_dot", q_dot}};
 }
 
 std::optional<VectorX> SolveGoal(const RobotModel& robot, const std::string& base, const std::string& tip,
@@ -249,7 +255,8 @@ void ServoClosedLoop(RobotInterface& robot, const ServoSimulationParams& params,
   servo.control_period = stream.period;
   result.control_period = servo.control_period;
   IbvsController controller(result.reference, nominal, servo);
-  controller.Reset(nominal.FromModelPositions(robot.CommandedJointPositions()));
+  result.q_command_start = nominal.FromModelPositions(robot.CommandedJointPositions());
+  controller.Reset(result.q_command_start);
 
   // Closed loop: one command per image.
   robot.ResetContacts();
@@ -289,6 +296,8 @@ void ServoClosedLoop(RobotInterface& robot, const ServoSimulationParams& params,
     r.velocity_scale = step.motion.velocity_scale;
     r.joint_limited = step.motion.joint_limited;
     r.controller_ms = ms;
+    r.q_measured = q;
+    r.q_dot = step.motion.q_dot;
     result.history.push_back(r);
     if (progress) progress(r);
     keeper.Offer(step.iteration, frame->image, step);

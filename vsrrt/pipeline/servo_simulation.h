@@ -61,6 +61,8 @@ struct ServoIterationRecord {
   double velocity_scale = 1;    ///< Joint-velocity-limit scaling applied.
   bool joint_limited = false;   ///< A joint limit clipped the command.
   double controller_ms = 0;     ///< Wall-clock time of IbvsController::Step [ms] (not deterministic).
+  VectorX q_measured;           ///< Arm joints [rad] (chain order) the image was taken at: the controller's input.
+  VectorX q_dot;                ///< Its joint velocities [rad/s] (chain order; zero when it held still).
 };
 
 /// A live image kept for figures, with its matches.
@@ -88,6 +90,7 @@ struct ServoSimulationResult {
   double final_position_error_mm = 0;      ///< X_final vs goal [mm].
   double final_orientation_error_deg = 0;
   VectorX q_reference, q_start, q_final;  ///< Arm joints [rad] (chain order): calibration, landing, end.
+  VectorX q_command_start;                ///< The arm's command [rad] (chain order) the controller started from.
   std::vector<std::string> arm_joints;    ///< Their names.
   bool within_joint_limits = true;        ///< Every command and every measured q inside the limits (1e-6 rad).
   double min_joint_limit_distance = 0;    ///< Smallest distance of a measured arm joint to a limit [rad].
@@ -112,7 +115,7 @@ struct ServoSimulationResult {
   /// camera stopped.
   std::string status_name() const;
   /// {status, iterations, the errors, per-iteration arrays error_px / normalized_error / matches / inliers /
-  /// position_error_mm / orientation_error_deg, joints, contacts, ...} (no images).
+  /// position_error_mm / orientation_error_deg / q_measured / q_dot, joints, contacts, ...} (no images).
   nlohmann::json ToJson() const;
 };
 
