@@ -1,4 +1,6 @@
 """Scene, Simulator and run_mission against the vsrrt program's outputs."""
+import re
+
 import numpy as np
 import pytest
 
@@ -10,11 +12,17 @@ WALL_CLOCK_KEYS = {"time_ms", "planning_time_s", "simplify_time_s", "ik_time_s",
                    "wall_time_s", "time_s", "step_time_ms", "elapsed_s"}
 
 
+# ... and inside the stages' messages ("FastRRTConnect in 7.2 ms, ..."): a number of ms is a wall clock's.
+WALL_CLOCK_IN_TEXT = re.compile(r"\b\d+(\.\d+)? ms\b")
+
+
 def without_wall_clock(value):
     if isinstance(value, dict):
         return {k: without_wall_clock(v) for k, v in value.items() if k not in WALL_CLOCK_KEYS}
     if isinstance(value, list):
         return [without_wall_clock(v) for v in value]
+    if isinstance(value, str):
+        return WALL_CLOCK_IN_TEXT.sub("<ms>", value)
     return value
 
 

@@ -230,7 +230,8 @@ class PlanningScene:
     def collision_params(self) -> Dict[str, Any]: ...
     @property
     def robot_state(self) -> Dict[str, float]: ...
-    def load_moveit(self, scene_yaml: str, padding: float = 0.0) -> None: ...
+    def load_moveit(self, scene_yaml: str, padding: float = 0.0) -> None:
+        """A MoveIt scene, checked as `vsrrt plan --moveit-scene`: sphere covers, exact shapes when they refuse."""
     def is_collision_free(self, q: ArrayLike) -> bool: ...
     def check_collision(self, q: ArrayLike) -> str: ...
 
@@ -264,6 +265,9 @@ class PlanResult:
     def path_length_rad(self) -> float: ...
     @property
     def ee_path_length_m(self) -> float: ...
+    @property
+    def used_exact_geometry(self) -> bool:
+        """A MoveIt scene's sphere covers refused start or goal and the exact link shapes answered."""
     def to_dict(self) -> Dict[str, Any]: ...
 
 def plan(scene: PlanningScene, start: JointValues, goal_pose: Optional[ArrayLike] = None,
@@ -281,6 +285,8 @@ class MoveItRequest:
     goal: Dict[str, float]
     num_goal_constraints: int
     def start_positions(self, robot: Robot, scene_state: Optional[Mapping[str, float]] = None) -> FloatArray: ...
+    def planner_params(self) -> Dict[str, Any]:
+        """`vsrrt plan --moveit-request`'s planner settings for it (plan(params=...) takes them)."""
 
 def load_moveit_request(path: str) -> MoveItRequest: ...
 
@@ -303,7 +309,9 @@ def match(d1: npt.NDArray[Any], d2: npt.NDArray[Any], ratio: float = 0.7, keypoi
 class IbvsController:
     def __init__(self, reference_image: UInt8Array, intrinsics: Mapping[str, Any], robot: Robot,
                  base_link: str = "", camera_link: str = "", params: Optional[Mapping[str, Any]] = None,
-                 mask: Optional[UInt8Array] = None) -> None: ...
+                 mask: Optional[UInt8Array] = None, depth: Optional[Float32Array] = None) -> None: ...
+    def reset(self, q_command: ArrayLike) -> None:
+        """Starts a new run from the arm's command (full q [rad]), as `vsrrt servo` does."""
     def step(self, image: UInt8Array, q: ArrayLike) -> Tuple[FloatArray, Dict[str, Any]]:
         """(q_dot [rad/s] full q order, info: status, finished, iteration, matches, inliers, mean_error_px, q_command)."""
     @property
