@@ -30,10 +30,13 @@ def compare(name, python_call, cpp_seconds, calls):
         py_times.append(time.perf_counter() - t0)
         cpp_times.append(cpp_seconds(1))
     py, cpp = statistics.median(py_times), statistics.median(cpp_times)
+    # Also the median of each call's ratio to the C++ call right after it (load that drifts over the run
+    # cancels in the pair).
+    paired = statistics.median(p / c for p, c in zip(py_times, cpp_times)) - 1
     row = {"case": name, "python_s": py, "cpp_s": cpp, "overhead": py / cpp - 1, "overhead_us": 1e6 * (py - cpp),
-           "calls": calls}
+           "paired_overhead": paired, "calls": calls}
     print(f"{name:36s} python {1e3 * py:8.4f} ms  C++ {1e3 * cpp:8.4f} ms  overhead {100 * row['overhead']:+6.2f} % "
-          f"({row['overhead_us']:+7.1f} us per call, median of {calls})")
+          f"({row['overhead_us']:+7.1f} us per call, median of {calls}; paired {100 * paired:+6.2f} %)")
     return row
 
 
