@@ -162,10 +162,10 @@ void BindPlanning(py::module_& m) {
           py::arg("obstacles"),
           "Replaces every obstacle: a list of Segmentation.obstacles, CollisionObject (Scene.obstacles) or dicts "
           "as obstacles.json's entries ({'name', 'type', 'size', 'pose': {'position', 'quaternion_wxyz'}}).")
-      .def("clear_obstacles", [](SceneState& s) { s.SetObstacles({}); })
-      .def_property_readonly("obstacles", [](const SceneState& s) { return s.scene->obstacles(); })
-      .def_property_readonly("robot", [](const SceneState& s) { return s.robot; })
-      .def_property_readonly("collision_params", [](const SceneState& s) { return ToPython(ToJson(s.params)); })
+      .def("clear_obstacles", [](SceneState& s) { s.SetObstacles({}); }, "Removes every obstacle.")
+      .def_property_readonly("obstacles", [](const SceneState& s) { return s.scene->obstacles(); }, "The obstacles (CollisionObject list).")
+      .def_property_readonly("robot", [](const SceneState& s) { return s.robot; }, "The Robot this scene is for.")
+      .def_property_readonly("collision_params", [](const SceneState& s) { return ToPython(ToJson(s.params)); }, "The collision model parameters in use, as a dict (collision: of a plan config).")
       .def_property_readonly("robot_state", [](const SceneState& s) { return s.robot_state; },
                              "The MoveIt scene's robot state {joint: value} (empty unless load_moveit read one).")
       .def(
@@ -209,25 +209,27 @@ void BindPlanning(py::module_& m) {
 
   py::class_<PlanHandle, std::shared_ptr<PlanHandle>>(m, "PlanResult", "What plan() found.")
       .def_property_readonly("status", [](const PlanHandle& h) { return h.result.status; }, "PlanStatus.")
-      .def_property_readonly("ok", [](const PlanHandle& h) { return h.result.ok(); })
-      .def_property_readonly("message", [](const PlanHandle& h) { return h.result.message; })
-      .def_property_readonly("planner", [](const PlanHandle& h) { return h.result.planner; })
-      .def_property_readonly("group", [](const PlanHandle& h) { return h.result.group; })
-      .def_property_readonly("tip_link", [](const PlanHandle& h) { return h.result.tip_link; })
+      .def_property_readonly("ok", [](const PlanHandle& h) { return h.result.ok(); }, "True when status is SUCCESS.")
+      .def_property_readonly("message", [](const PlanHandle& h) { return h.result.message; }, "Why it failed, or notes (e.g. the exact-geometry fallback); empty when plain success.")
+      .def_property_readonly("planner", [](const PlanHandle& h) { return h.result.planner; }, "The planner that ran.")
+      .def_property_readonly("group", [](const PlanHandle& h) { return h.result.group; }, "The planning group.")
+      .def_property_readonly("tip_link", [](const PlanHandle& h) { return h.result.tip_link; }, "The goal pose's link (empty for a joint goal).")
       .def_property_readonly("path", [](const PlanHandle& h) { return PathArray(h.result.path, h.model->num_movable()); },
                              "(K, num_joints) waypoints, full q [rad].")
       .def_property_readonly("raw_path",
-                             [](const PlanHandle& h) { return PathArray(h.result.raw_path, h.model->num_movable()); })
+                             [](const PlanHandle& h) { return PathArray(h.result.raw_path, h.model->num_movable()); },
+                             "The planner's path before simplification, full q [rad].")
       .def_property_readonly("goal_states",
-                             [](const PlanHandle& h) { return PathArray(h.result.goal_states, h.model->num_movable()); })
+                             [](const PlanHandle& h) { return PathArray(h.result.goal_states, h.model->num_movable()); },
+                             "The goal configurations tried (IK solutions of a goal pose), full q [rad].")
       .def_property_readonly("used_exact_geometry", [](const PlanHandle& h) { return h.used_exact; },
                              "True when a MoveIt scene's sphere covers refused the start or the goal and the exact "
                              "link shapes answered (PlanningScene.load_moveit).")
-      .def_property_readonly("planning_time_s", [](const PlanHandle& h) { return h.result.planning_time_s; })
-      .def_property_readonly("simplify_time_s", [](const PlanHandle& h) { return h.result.simplify_time_s; })
-      .def_property_readonly("ik_time_s", [](const PlanHandle& h) { return h.result.ik_time_s; })
-      .def_property_readonly("path_length_rad", [](const PlanHandle& h) { return h.result.path_length_rad; })
-      .def_property_readonly("ee_path_length_m", [](const PlanHandle& h) { return h.result.ee_path_length_m; })
+      .def_property_readonly("planning_time_s", [](const PlanHandle& h) { return h.result.planning_time_s; }, "Planning wall time [s].")
+      .def_property_readonly("simplify_time_s", [](const PlanHandle& h) { return h.result.simplify_time_s; }, "Simplification wall time [s].")
+      .def_property_readonly("ik_time_s", [](const PlanHandle& h) { return h.result.ik_time_s; }, "IK of the goal pose, wall time [s].")
+      .def_property_readonly("path_length_rad", [](const PlanHandle& h) { return h.result.path_length_rad; }, "Joint-space length of path [rad].")
+      .def_property_readonly("ee_path_length_m", [](const PlanHandle& h) { return h.result.ee_path_length_m; }, "Length of the tip's path [m].")
       .def("to_dict", [](const PlanHandle& h) { return ToPython(ToJson(h.result, *h.model)); },
            "As plan.json's planning fields (status, message, times, lengths, waypoints by joint name).")
       .def("__repr__", [](const PlanHandle& h) {
@@ -282,12 +284,12 @@ void BindPlanning(py::module_& m) {
   m.def("planner_names", &PlannerNames, "The planner names plan() accepts.");
 
   py::class_<MoveItRequest>(m, "MoveItRequest", "A MoveIt MotionPlanRequest (joint goal).")
-      .def_readonly("group", &MoveItRequest::group)
-      .def_readonly("planner_id", &MoveItRequest::planner_id)
+      .def_readonly("group", &MoveItRequest::group, "The planning group.")
+      .def_readonly("planner_id", &MoveItRequest::planner_id, "The MoveIt planner configuration named (kept, not used).")
       .def_readonly("allowed_planning_time", &MoveItRequest::allowed_planning_time, "[s]")
       .def_readonly("start", &MoveItRequest::start, "{joint: value} [rad]")
       .def_readonly("goal", &MoveItRequest::goal, "{joint: value} [rad] (the first goal constraint set)")
-      .def_readonly("num_goal_constraints", &MoveItRequest::num_goal_constraints)
+      .def_readonly("num_goal_constraints", &MoveItRequest::num_goal_constraints, "How many goal constraint sets the request has.")
       .def(
           "start_positions",
           [](const MoveItRequest& r, const RobotHandle& robot, py::handle scene_state) {

@@ -256,9 +256,9 @@ void BindServo(py::module_& m) {
           py::arg("image"), py::arg("q"),
           "One live image taken at full q [rad]: returns (joint velocities q_dot (full q order) [rad/s], info dict with "
           "status, finished, iteration, matches, inliers, mean_error_px, q_command (q + q_dot dt, full q)).")
-      .def_property_readonly("status", [](const IbvsHandle& h) { return h.controller->status(); })
-      .def_property_readonly("finished", [](const IbvsHandle& h) { return h.controller->finished(); })
-      .def_property_readonly("iterations", [](const IbvsHandle& h) { return h.controller->iterations(); });
+      .def_property_readonly("status", [](const IbvsHandle& h) { return h.controller->status(); }, "The last ServoStatus.")
+      .def_property_readonly("finished", [](const IbvsHandle& h) { return h.controller->finished(); }, "A final status was reached (further steps hold still until reset).")
+      .def_property_readonly("iterations", [](const IbvsHandle& h) { return h.controller->iterations(); }, "Images processed in this run.");
 }
 
 }  // namespace vsrrt::python

@@ -149,4 +149,7 @@ def test_moveit_problem_gives_the_cli_path(shared_data, run_cli, folder, scene_f
     assert cli["params"]["collision"]["exact_confirmation"] == ("all" if exact else "none")
     ours = result.to_dict()
     assert ours["joint_names"] == cli["joint_names"]
-    np.testing.assert_array_equal(np.array(ours["waypoints"]), np.array(cli["waypoints"]))
+    # The planner's path is the tool's; simplification runs under a wall-clock budget (simplify_time_s 0.1 s),
+    # which a loaded machine can cut short on these bookshelf paths (seen once under load 10): compare its ends.
+    np.testing.assert_array_equal(np.array(ours["raw_waypoints"]), np.array(cli["raw_waypoints"]))
+    np.testing.assert_array_equal(np.array(ours["waypoints"])[[0, -1]], np.array(cli["waypoints"])[[0, -1]])
