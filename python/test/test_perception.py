@@ -122,3 +122,19 @@ def test_draw_segmentation(mug):
     cloud = vsrrt.read_pcd(str(mug))
     image = vsrrt.draw_segmentation(cloud, vsrrt.segment(cloud))
     assert image.dtype == np.uint8 and image.ndim == 3 and image.shape[2] == 3
+
+
+def test_segment_reads_the_array_in_place_and_refuses_one_infinite_point(mug):
+    cloud = vsrrt.read_pcd(str(mug))
+    points = cloud.points.copy()
+    expected = vsrrt.segment(cloud).obstacles_dict("camera")
+    assert vsrrt.segment(np.asarray(cloud)).obstacles_dict("camera") == expected  # the cloud's own buffer
+    # An infinite coordinate anywhere (here a point the camera saw, after segmentation would keep it INVALID),
+    # with or without camera_pose, names the point; the caller's array is left as it was.
+    points[100, 200] = [0.1, np.inf, 0.5]
+    before = points.copy()
+    with pytest.raises(vsrrt.Error, match=f"point {100 * 640 + 200} has an infinite"):
+        vsrrt.segment(points)
+    with pytest.raises(vsrrt.Error, match="infinite"):
+        vsrrt.segment(points, camera_pose=np.eye(4))
+    np.testing.assert_array_equal(points, before)
