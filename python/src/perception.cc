@@ -1,6 +1,7 @@
 // vsrrt.read_pcd, vsrrt.segment and what they return (vsrrt/perception).
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 
 #include <yaml-cpp/yaml.h>
 
@@ -24,40 +25,55 @@ std::vector<py::ssize_t> CloudShape(const PointCloud& cloud, py::ssize_t per_poi
   return shape;
 }
 
-// Fills `cloud` (its buffer reused) from an (H, W, 3) or (N, 3) float array (float32 or float64; NaN = no point).
-void CloudFromArray(py::handle value, PointCloud* out) {
+bool IsInfinitePoint(const Eigen::Vector3f& p) { return std::isinf(p.x()) || std::isinf(p.y()) || std::isinf(p.z()); }
+
+// Index of the first point with an infinite coordinate, or points.size() when none.
+std::size_t FirstInfinitePoint(PointSpan points) {
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (IsInfinitePoint(points[i])) return i;
+  return points.size();
+}
+
+void ThrowInfinitePoint(std::size_t i) { Throw("points: point {} has an infinite coordinate (NaN marks no point)", i); }
+
+// The points of `value` read in place: a PointCloud's, or an (H, W, 3) / (N, 3) float array's. A float32
+// C-contiguous array is not copied; any other float array is converted once by numpy. `keep` holds what the
+// view reads (the cloud or the array) for as long as the view is used. `check_infinite` false: the caller
+// checks for infinite coordinates itself (segment() does so after segmenting, see there).
+PointCloudView ViewOfPoints(py::handle value, py::object* keep, bool check_infinite = true) {
+  if (py::isinstance<PointCloud>(value)) {
+    *keep = py::reinterpret_borrow<py::object>(value);
+    return PointCloudView(value.cast<const PointCloud&>());
+  }
   py::array array = py::array::ensure(value);
   if (!array) Throw("points: expected a numpy array (H, W, 3) or (N, 3), got {}", std::string(py::str(py::type::of(value))));
   if (array.dtype().kind() != 'f')
     Throw("points: expected dtype float32 or float64, got {}", std::string(py::str(array.dtype())));
   if (!((array.ndim() == 2 || array.ndim() == 3) && array.shape(array.ndim() - 1) == 3))
     Throw("points: expected shape (H, W, 3) or (N, 3), got ({})", ShapeString(array));
-  const auto points = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(array);
-  PointCloud& cloud = *out;
-  cloud.rgb.clear();
-  cloud.labels.clear();
-  cloud.sensor_origin = Vector3::Zero();
+  // ensure() returns the array itself when it is already float32 and C-contiguous; a misaligned buffer (e.g.
+  // np.frombuffer at an odd offset) is copied once more, since the points are read as floats in place.
+  using Floats = py::array_t<float, py::array::c_style | py::array::forcecast>;
+  Floats points = Floats::ensure(array);
+  if (!points) Throw("points: could not read the array as float32");
+  if (reinterpret_cast<std::uintptr_t>(points.data()) % alignof(float) != 0) points = Floats::ensure(points.attr("copy")());
   const std::size_t n = static_cast<std::size_t>(points.size() / 3);
-  // The one copy: the C++ cloud owns its points (pass a vsrrt.PointCloud to segment to avoid it).
-  cloud.points.resize(n);
-  const float* in = points.data();
-  for (std::size_t i = 0; i < n; ++i, in += 3) {
-    if (std::isinf(in[0]) || std::isinf(in[1]) || std::isinf(in[2]))
-      Throw("points: point {} has an infinite coordinate (NaN marks no point)", i);
-    cloud.points[i] = Eigen::Vector3f(in[0], in[1], in[2]);
-  }
-  if (array.ndim() == 3) {
-    cloud.height = static_cast<int>(array.shape(0));
-    cloud.width = static_cast<int>(array.shape(1));
-  } else {
-    cloud.height = 1;
-    cloud.width = static_cast<int>(n);
-  }
+  const PointSpan span = PointsOfFloats(points.data(), n);
+  if (check_infinite)
+    if (const std::size_t bad = FirstInfinitePoint(span); bad < n) ThrowInfinitePoint(bad);
+  *keep = points;
+  const bool organized = array.ndim() == 3;
+  return PointCloudView(span, organized ? int(array.shape(1)) : int(n), organized ? int(array.shape(0)) : 1);
 }
 
+// A PointCloud owning a copy of the points (PointCloud(points), draw_segmentation).
 PointCloud CloudFromArray(py::handle value) {
+  py::object keep;
+  const PointCloudView view = ViewOfPoints(value, &keep);
   PointCloud cloud;
-  CloudFromArray(value, &cloud);
+  cloud.points.assign(view.points.begin(), view.points.end());
+  cloud.width = view.width;
+  cloud.height = view.height;
   return cloud;
 }
 
@@ -99,7 +115,7 @@ void BindPerception(py::module_& m) {
                                    "A point cloud: organized (H, W) or not (N), NaN where nothing was seen, with "
                                    "optional colour and labels. np.asarray(cloud) is its points (no copy).")
       .def(py::init([](py::handle points) { return std::make_shared<PointCloud>(CloudFromArray(points)); }),
-           py::arg("points"), "From (H, W, 3) or (N, 3) float32/float64 points [m] (copied once).")
+           py::arg("points"), "From (H, W, 3) or (N, 3) float32/float64 points [m] (copied once; segment() reads an array in place too).")
       .def_property_readonly(
           "points", [](py::object self) {
             const PointCloud& c = self.cast<const PointCloud&>();
@@ -194,22 +210,25 @@ void BindPerception(py::module_& m) {
           },
           py::arg("frame") = "camera", "The obstacles as `vsrrt segment` writes obstacles.json (without 'source').");
 
-  // For bench/python_overhead.py: the C++ cost of segment() on a PointCloud, timed in C++ (no Python in
-  // the loop): seconds per call, the mean of `repeats` calls.
+  // For bench/python_overhead.py: the C++ cost of segment() on the same points (a PointCloud, or an array's
+  // buffer read in place, so both calls read the same memory), timed in C++ (no Python in the loop): seconds
+  // per call, the mean of `repeats` calls.
   m.def(
       "_cpp_segment_seconds",
-      [](const CloudPtr& cloud, py::handle params, int repeats) {
+      [](py::handle points, py::handle params, int repeats) {
         const SegmentationParams p = ToSegmentationParams(params, SegmentationParams::CameraFramePreset());
+        py::object keep;
+        const PointCloudView cloud = ViewOfPoints(points, &keep);
         py::gil_scoped_release release;
         const auto t0 = std::chrono::steady_clock::now();
         for (int k = 0; k < repeats; ++k) {
           Segmenter segmenter(p);
-          const SegmentationResult r = segmenter.Segment(*cloud);
-          if (r.num_points != int(cloud->size())) Throw("segment: {} points of {}", r.num_points, cloud->size());
+          const SegmentationResult r = segmenter.Segment(cloud);
+          if (r.num_points != int(cloud.size())) Throw("segment: {} points of {}", r.num_points, cloud.size());
         }
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / repeats;
       },
-      py::arg("cloud"), py::arg("params") = py::none(), py::arg("repeats") = 10);
+      py::arg("points"), py::arg("params") = py::none(), py::arg("repeats") = 10);
 
   m.def(
       "draw_segmentation",
@@ -240,18 +259,20 @@ void BindPerception(py::module_& m) {
   m.def(
       "segment",
       [](py::handle points, py::handle params, py::handle camera_pose, py::handle robot, py::handle q) {
-        // A numpy cloud goes into a per-thread buffer that keeps its capacity between calls: a fresh one per
-        // call (3.7 MB at 640 x 480) made the allocator map and fault in new pages every time, which cost up to
-        // 10x the segmentation itself on a loaded machine (bench/python_overhead.py).
-        thread_local PointCloud numpy_cloud;
-        CloudPtr given;
-        if (py::isinstance<PointCloud>(points)) given = points.cast<CloudPtr>();
-        else CloudFromArray(points, &numpy_cloud);
-        const PointCloud* cloud = given ? given.get() : &numpy_cloud;
         // In the cloud's own frame (a camera's) as `vsrrt segment --cloud`; in the world with camera_pose.
         const bool world = !camera_pose.is_none();
         const SegmentationParams p =
             ToSegmentationParams(params, world ? SegmentationParams() : SegmentationParams::CameraFramePreset());
+        // The points are read in place (a PointCloud's, or a float32 C-contiguous array's: no copy). Infinite
+        // coordinates are an error: the segmenter notes the first one in the pass it makes anyway
+        // (first_infinite_point), so there is no pass of our own. With camera_pose it sees the moved copy,
+        // where an infinite point may have become NaN: then an infinite point can only be among those
+        // labelled INVALID (inside a finite crop box is finite, CROPPED too), and only those are looked at
+        // afterwards. A crop box with an infinite bound can hold an infinite point: every point is checked
+        // before.
+        const bool check_after = !p.crop.enabled || (p.crop.min.allFinite() && p.crop.max.allFinite());
+        py::object keep;
+        const PointCloudView cloud = ViewOfPoints(points, &keep, !check_after && !py::isinstance<PointCloud>(points));
         std::optional<Pose> X_WC;
         if (world) X_WC = ToPose(camera_pose, "camera_pose");
         if (robot.is_none() != q.is_none()) Throw("give both robot and q (the self-filter), or neither");
@@ -262,13 +283,26 @@ void BindPerception(py::module_& m) {
           q_full = ToVector(q, "q", model->num_movable());
         }
         auto result = std::make_shared<SegmentationResult>();
+        std::ptrdiff_t infinite = -1;
         {
           py::gil_scoped_release release;
           Segmenter segmenter(p);
           PointCloud moved;  // only with camera_pose; the caller's points are read in place otherwise
-          if (X_WC) moved = TransformCloud(*cloud, *X_WC);
-          const PointCloud& input = X_WC ? moved : *cloud;
+          if (X_WC) moved = TransformCloud(cloud, *X_WC);
+          const PointCloudView input = X_WC ? PointCloudView(moved) : cloud;
           *result = model ? segmenter.Segment(input, *model, q_full) : segmenter.Segment(input);
+          infinite = segmenter.first_infinite_point();
+        }
+        if (check_after && !py::isinstance<PointCloud>(points)) {
+          // The segmenter looks at no point when it refuses q first: then check here.
+          if (X_WC) {
+            infinite = -1;
+            for (std::size_t i = 0; i < result->labels.size() && infinite < 0; ++i)
+              if (result->labels[i] == PointLabel::kInvalid && IsInfinitePoint(cloud.points[i])) infinite = std::ptrdiff_t(i);
+          } else if (infinite < 0 && result->status == SegmentationStatus::kInvalidJointPositions) {
+            infinite = std::ptrdiff_t(FirstInfinitePoint(cloud.points));
+          }
+          if (infinite >= 0 && std::size_t(infinite) < cloud.size()) ThrowInfinitePoint(std::size_t(infinite));
         }
         return result;
       },

@@ -76,8 +76,9 @@ nlohmann::json SegmentationResult::ToJson() const {
 
 Segmenter::Segmenter(SegmentationParams params) : params_(std::move(params)) { params_.Validate(); }
 
-SegmentationResult Segmenter::Segment(const PointCloud& cloud_W, const RobotModel& model, const VectorX& q) {
+SegmentationResult Segmenter::Segment(const PointCloudView& cloud_W, const RobotModel& model, const VectorX& q) {
   const auto t0 = Clock::now();
+  first_infinite_ = -1;  // SelectCandidates sets it, unless q is refused first
   SegmentationResult r = EmptyResult(cloud_W.size());
   std::vector<Capsule> capsules;
   if (!ArmCapsulesAt(model, q, &capsules, r)) return r;
@@ -92,6 +93,7 @@ SegmentationResult Segmenter::SegmentDepth(const ImageF& depth, const CameraIntr
   if (depth.width != K.width || depth.height != K.height || depth.channels != 1)
     Throw("depth image is {}x{}x{} but the intrinsics are {}x{} (1 channel expected)", depth.width, depth.height,
           depth.channels, K.width, K.height);
+  first_infinite_ = -1;  // back-projected depths are finite or NaN
   const auto t0 = Clock::now();
   SegmentationResult r = EmptyResult(depth.data.size());
   if (!IsValidPose(X_WC)) {
@@ -111,7 +113,7 @@ SegmentationResult Segmenter::SegmentDepth(const ImageF& depth, const CameraIntr
   return SegmentCandidates(cloud_, capsules, t0, r);
 }
 
-SegmentationResult Segmenter::Segment(const PointCloud& cloud, const std::vector<Capsule>& robot_capsules) {
+SegmentationResult Segmenter::Segment(const PointCloudView& cloud, const std::vector<Capsule>& robot_capsules) {
   const auto t_start = Clock::now();
   SegmentationResult r = EmptyResult(cloud.size());
   SelectCandidates(cloud, r);
@@ -191,7 +193,7 @@ void Segmenter::BackProjectAndCrop(const ImageF& depth, const CameraIntrinsics& 
   r.num_in_crop = int(candidates_.size());
 }
 
-SegmentationResult Segmenter::SegmentCandidates(const PointCloud& cloud, const std::vector<Capsule>& robot_capsules,
+SegmentationResult Segmenter::SegmentCandidates(const PointCloudView& cloud, const std::vector<Capsule>& robot_capsules,
                                                 Clock::time_point t_start, SegmentationResult& r) {
   // 1. Finite points inside the crop box (done); 2. the table plane; 3. table, below-table and the rest.
   const bool cropped = CheckCandidates(cloud.size(), r);
@@ -226,12 +228,18 @@ std::vector<std::uint8_t> RegistrationMask(const PointCloud& cloud, const Segmen
   return mask;
 }
 
-void Segmenter::SelectCandidates(const PointCloud& cloud, SegmentationResult& r) {
+void Segmenter::SelectCandidates(const PointCloudView& cloud, SegmentationResult& r) {
   const auto t0 = Clock::now();
   const CropParams& crop = params_.crop;
   const auto& pts = cloud.points;
   const std::size_t n = pts.size();
   candidates_.clear();
+  first_infinite_ = -1;
+  // Called only on a point that is not finite (NaN usually): is it infinite instead?
+  auto note_infinite = [&](const Eigen::Vector3f& p, std::size_t i) {
+    if (first_infinite_ < 0 && (std::isinf(p.x()) || std::isinf(p.y()) || std::isinf(p.z())))
+      first_infinite_ = std::ptrdiff_t(i);
+  };
   if (crop.enabled) {
     const Eigen::Vector3f lo = crop.min.cast<float>(), hi = crop.max.cast<float>();
     for (std::size_t i = 0; i < n; ++i) {
@@ -244,12 +252,17 @@ void Segmenter::SelectCandidates(const PointCloud& cloud, SegmentationResult& r)
       } else if (IsFinitePoint(p)) {
         r.labels[i] = PointLabel::kCropped;
         ++r.num_finite;
+      } else {
+        note_infinite(p, i);
       }
     }
     r.num_finite += int(candidates_.size());
   } else {
     for (std::size_t i = 0; i < n; ++i)
-      if (IsFinitePoint(pts[i])) candidates_.push_back(int(i));
+      if (IsFinitePoint(pts[i]))
+        candidates_.push_back(int(i));
+      else
+        note_infinite(pts[i], i);
     r.num_finite = int(candidates_.size());
   }
   r.num_in_crop = int(candidates_.size());
@@ -276,7 +289,7 @@ bool Segmenter::CheckCandidates(std::size_t n, SegmentationResult& r) const {
   return true;
 }
 
-PlaneFit Segmenter::FitTablePlane(const PointCloud& cloud, SegmentationResult& r) const {
+PlaneFit Segmenter::FitTablePlane(const PointCloudView& cloud, SegmentationResult& r) const {
   const PlaneParams& P = params_.plane;
   const auto t0 = Clock::now();
   const bool pcl = params_.method == SegmentationMethod::kPaper || P.method == PlaneMethod::kPcl;
@@ -296,7 +309,7 @@ PlaneFit Segmenter::FitTablePlane(const PointCloud& cloud, SegmentationResult& r
   return fit;
 }
 
-void Segmenter::SplitAtPlane(const std::vector<Eigen::Vector3f>& pts, const Plane& plane, SegmentationResult& r) {
+void Segmenter::SplitAtPlane(PointSpan pts, const Plane& plane, SegmentationResult& r) {
   const auto t0 = Clock::now();
   const Eigen::Vector3f nf = plane.normal.cast<float>();
   const float df = float(plane.offset);
@@ -318,7 +331,7 @@ void Segmenter::SplitAtPlane(const std::vector<Eigen::Vector3f>& pts, const Plan
   r.times.table_ms = MsSince(t0);
 }
 
-void Segmenter::RemoveRobotPoints(const std::vector<Eigen::Vector3f>& pts, const std::vector<Capsule>& robot_capsules,
+void Segmenter::RemoveRobotPoints(PointSpan pts, const std::vector<Capsule>& robot_capsules,
                                   SegmentationResult& r) {
   const auto t0 = Clock::now();
   if (params_.self_filter.enabled && !robot_capsules.empty()) {
@@ -350,7 +363,7 @@ void Segmenter::RemoveRobotPoints(const std::vector<Eigen::Vector3f>& pts, const
   r.times.self_filter_ms += MsSince(t0);
 }
 
-Clusters Segmenter::ClusterRest(const PointCloud& cloud, SegmentationResult& r) {
+Clusters Segmenter::ClusterRest(const PointCloudView& cloud, SegmentationResult& r) {
   const ClusterParams& C = params_.cluster;
   const auto t0 = Clock::now();
   const std::size_t n = cloud.size();
@@ -380,7 +393,7 @@ Clusters Segmenter::ClusterRest(const PointCloud& cloud, SegmentationResult& r) 
   return clusters;
 }
 
-void Segmenter::AddObstacles(const std::vector<Eigen::Vector3f>& pts, const Vector3& sensor_origin, const Plane& plane,
+void Segmenter::AddObstacles(PointSpan pts, const Vector3& sensor_origin, const Plane& plane,
                              const Clusters& clusters, SegmentationResult& r) const {
   const auto t0 = Clock::now();
   r.objects = FitObjects(pts, clusters, plane, params_.box);
