@@ -274,6 +274,43 @@ TEST(SegmenterTest, BadInputGivesADistinctStatusNeverACrash) {
   EXPECT_THROW(Segmenter{params}, Error);
 }
 
+TEST(SegmenterTest, InfinitePointsAreNoPointsAndTheFirstIsNoted) {
+  const SyntheticScene scene = SyntheticScene::DefaultTabletop();
+  const SyntheticCamera camera = SyntheticCamera::DefaultPedestal();
+  Segmenter segmenter;
+  const SyntheticFrame frame = RenderSynthetic(scene, camera);
+  const SegmentationResult clean_depth = segmenter.SegmentDepth(frame.depth, camera.intrinsics, camera.X_WC);
+  ASSERT_TRUE(clean_depth.ok()) << clean_depth.message;
+  EXPECT_EQ(segmenter.first_infinite_point(), -1) << "depth images give finite points or NaN";
+  PointCloud cloud = segmenter.cloud();  // world frame, organized, NaN where nothing was seen
+  const SegmentationResult clean = segmenter.Segment(cloud);
+  EXPECT_EQ(segmenter.first_infinite_point(), -1);
+  // Infinite coordinates at two indices, one NaN before them: the first infinite one is named; the
+  // segmentation treats both as no point (the same obstacles as without them, both labelled INVALID).
+  const float inf = std::numeric_limits<float>::infinity();
+  std::size_t a = 0;
+  while (!IsFinitePoint(cloud.points[a])) ++a;
+  const std::size_t b = cloud.size() - 1;
+  cloud.points[a] = Eigen::Vector3f(0.5f, inf, 0.8f);
+  cloud.points[b] = Eigen::Vector3f(-inf, 0, 0);
+  cloud.points[a - (a > 0 ? 1 : 0)] = Eigen::Vector3f::Constant(kNaN);
+  const SegmentationResult with_inf = segmenter.Segment(cloud);
+  ASSERT_TRUE(with_inf.ok()) << with_inf.message;
+  EXPECT_EQ(segmenter.first_infinite_point(), std::ptrdiff_t(a));
+  EXPECT_EQ(with_inf.labels[a], PointLabel::kInvalid);
+  EXPECT_EQ(with_inf.labels[b], PointLabel::kInvalid);
+  EXPECT_EQ(with_inf.obstacles.size(), clean.obstacles.size());
+  // Without the crop box too.
+  SegmentationParams no_crop;
+  no_crop.crop.enabled = false;
+  Segmenter uncropped(no_crop);
+  (void)uncropped.Segment(cloud);
+  EXPECT_EQ(uncropped.first_infinite_point(), std::ptrdiff_t(a));
+  // A later call forgets it.
+  (void)segmenter.Segment(segmenter.cloud());
+  EXPECT_EQ(segmenter.first_infinite_point(), -1);
+}
+
 TEST(SegmenterTest, GroundTruthFromShapesAgreesWithTheRenderedTruth) {
   const RobotModel& model = test::Baxter();
   SyntheticScene scene = SyntheticScene::DefaultTabletop();
