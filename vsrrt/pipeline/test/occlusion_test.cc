@@ -117,8 +117,9 @@ TEST(OcclusionTest, TheServoHoldsThroughAFullOcclusionResumesAndConvergesOnSeed0
   for (int i = first_held + 1; i <= last_held; ++i) {
     EXPECT_EQ(r.history[i].status, ServoStatus::kTooFewMatches) << "one hold, image " << i;
     EXPECT_NEAR(r.history[i].position_error_mm, r.history[first_held].position_error_mm, 0.5) << "image " << i;
-    if (i >= first_held + 8)
+    if (i >= first_held + 8) {
       EXPECT_NEAR(r.history[i].position_error_mm, r.history[i - 1].position_error_mm, 0.01) << "image " << i;
+    }
   }
   // Resume and converge: the servo moves again after the view cleared and ends on the goal.
   ASSERT_LT(last_held + 1, int(r.history.size()));
