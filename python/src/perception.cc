@@ -178,9 +178,9 @@ void BindPerception(py::module_& m) {
   py::class_<SegmentationResult, std::shared_ptr<SegmentationResult>>(m, "Segmentation", "What segment() found.")
       .def_readonly("status", &SegmentationResult::status, "SegmentationStatus.")
       .def_readonly("message", &SegmentationResult::message, "Why, when status is not OK.")
-      .def_property_readonly("ok", &SegmentationResult::ok)
+      .def_property_readonly("ok", &SegmentationResult::ok, "True when status is OK.")
       .def_readonly("table_plane", &SegmentationResult::table_plane, "The table's plane, oriented up.")
-      .def_readonly("table_inliers", &SegmentationResult::table_inliers)
+      .def_readonly("table_inliers", &SegmentationResult::table_inliers, "Points labelled TABLE.")
       .def_readonly("obstacles", &SegmentationResult::obstacles, "The table (id 0), then one box per object.")
       .def_property_readonly("timings", [](const SegmentationResult& r) { return ToPython(r.times.ToJson()); },
                              "Wall time of each step [ms] (dict).")
@@ -197,8 +197,8 @@ void BindPerception(py::module_& m) {
             return ViewArray<int>(r.cluster.data(), {static_cast<py::ssize_t>(r.cluster.size())}, self);
           },
           "int32 per input point: index into the objects, or -1.")
-      .def_readonly("num_points", &SegmentationResult::num_points)
-      .def_readonly("num_finite", &SegmentationResult::num_finite)
+      .def_readonly("num_points", &SegmentationResult::num_points, "Points in the input cloud, NaN ones included.")
+      .def_readonly("num_finite", &SegmentationResult::num_finite, "Input points with finite coordinates.")
       .def("to_dict", [](const SegmentationResult& r) { return ToPython(r.ToJson()); },
            "The summary as `vsrrt segment` writes it into segmentation.json (without the parameters).")
       .def(

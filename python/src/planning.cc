@@ -126,7 +126,7 @@ void BindPlanning(py::module_& m) {
                        "Outcome of plan().");
 
   py::class_<CollisionObject>(m, "CollisionObject", "A planning obstacle in the world: box, cylinder, sphere or mesh.")
-      .def_readonly("name", &CollisionObject::name)
+      .def_readonly("name", &CollisionObject::name, "The object's id (MoveIt's CollisionObject id).")
       .def_property_readonly("type", [](const CollisionObject& o) { return ShapeName(o.type); }, "'box', 'cylinder', ...")
       .def_property_readonly("size", [](const CollisionObject& o) { return VectorArray(o.size); },
                              "box: extents; cylinder: (radius, length, 0); sphere: (radius, 0, 0) [m].")

@@ -35,13 +35,13 @@ void BindRobot(py::module_& m) {
   BindEnum<IkStatus>(m, "IkStatus", {IkStatus::kSuccess, IkStatus::kNoSolution, IkStatus::kOutOfReach, IkStatus::kInvalidInput},
                      "Outcome of Robot.ik.");
   py::class_<IkResult>(m, "IkResult", "What Robot.ik found: .q is the full configuration (the chain's joints solved).")
-      .def_readonly("status", &IkResult::status)
-      .def_property_readonly("ok", &IkResult::ok)
+      .def_readonly("status", &IkResult::status, "IkStatus.")
+      .def_property_readonly("ok", &IkResult::ok, "True when status is SUCCESS.")
       .def_property_readonly("q", [](const IkResult& r) { return VectorArray(r.q); }, "Full q [rad].")
       .def_readonly("position_error", &IkResult::position_error, "[m]")
       .def_readonly("orientation_error", &IkResult::orientation_error, "[rad]")
-      .def_readonly("iterations", &IkResult::iterations)
-      .def_readonly("attempts", &IkResult::attempts);
+      .def_readonly("iterations", &IkResult::iterations, "Solver iterations over all attempts.")
+      .def_readonly("attempts", &IkResult::attempts, "Seeds tried (1 + the restarts used).");
 
   py::class_<RobotHandle, RobotPtr>(m, "Robot",
                                     "A robot as MoveIt knows it: URDF (kinematics, collision shapes) and SRDF (groups, "
@@ -65,10 +65,10 @@ void BindRobot(py::module_& m) {
       .def_static(
           "baxter", [] { return FromConfig(DefaultRobotConfigPath(), {}); },
           "The default robot (configs/robots/baxter.yaml), as the command-line tool uses it.")
-      .def_property_readonly("name", [](const RobotHandle& r) { return r.model().name(); })
+      .def_property_readonly("name", [](const RobotHandle& r) { return r.model().name(); }, "The URDF's robot name.")
       .def_property_readonly("joint_names", [](const RobotHandle& r) { return r.model().movable_joint_names(); },
                              "Movable joints in q order.")
-      .def_property_readonly("num_joints", [](const RobotHandle& r) { return r.model().num_movable(); })
+      .def_property_readonly("num_joints", [](const RobotHandle& r) { return r.model().num_movable(); }, "Movable joints (the length of q).")
       .def_property_readonly("lower", [](const RobotHandle& r) { return Limits(r, &Joint::lower); },
                              "Lower joint limits [rad].")
       .def_property_readonly("upper", [](const RobotHandle& r) { return Limits(r, &Joint::upper); },
@@ -88,8 +88,8 @@ void BindRobot(py::module_& m) {
       .def_property_readonly(
           "camera_link", [](const RobotHandle& r) { return r.config ? r.config->wrist_camera.link : std::string(); },
           "The robot config's wrist camera link ('' without a config).")
-      .def_property_readonly("urdf_path", [](const RobotHandle& r) { return r.description.urdf_path; })
-      .def_property_readonly("srdf_path", [](const RobotHandle& r) { return r.description.srdf_path; })
+      .def_property_readonly("urdf_path", [](const RobotHandle& r) { return r.description.urdf_path; }, "The URDF file read.")
+      .def_property_readonly("srdf_path", [](const RobotHandle& r) { return r.description.srdf_path; }, "The SRDF file read ('' when none).")
       .def(
           "positions",
           [](const RobotHandle& r, py::handle values, double fill) {

@@ -141,7 +141,8 @@ void BindServo(py::module_& m) {
           py::arg("image"),
           "image: uint8 (H, W) grey or (H, W, 3) RGB. Returns (keypoints float32 (N, 7): x, y [px], size [px], "
           "angle [deg], response, octave, laplacian_sign; descriptors float32 (N, 64)).")
-      .def_property_readonly("params", [](const FeatureExtractor& f) { return ToPython(f.params().ToJson()); });
+      .def_property_readonly("params", [](const FeatureExtractor& f) { return ToPython(f.params().ToJson()); },
+                             "The detector's parameters as a dict.");
 
   m.def(
       "match",

@@ -77,9 +77,9 @@ void BindSimulation(py::module_& m) {
            py::arg("path") = py::none(), py::arg("seed") = py::none(), py::arg("robot") = py::none(),
            "path: a scene file (default: the robot's default scene); seed: a random cluttered tabletop drawn on it "
            "(as `vsrrt ... --seed N`); robot: a robot config path or Robot.from_config (default Baxter's).")
-      .def_property_readonly("name", [](const SceneHandle& s) { return s.scene.name; })
+      .def_property_readonly("name", [](const SceneHandle& s) { return s.scene.name; }, "The scene's name.")
       .def_property_readonly("source", [](const SceneHandle& s) { return s.scene.source; }, "File, or 'seed N'.")
-      .def_property_readonly("seed", [](const SceneHandle& s) { return s.seed; })
+      .def_property_readonly("seed", [](const SceneHandle& s) { return s.seed; }, "The seed it was drawn from, or None for a scene file.")
       .def_property_readonly("target", [](const SceneHandle& s) { return s.scene.target; }, "The object the goal looks at.")
       .def_property_readonly("initial_q", [](const SceneHandle& s) { return s.scene.robot.initial_q; },
                              "The robot's start {joint: value} [rad].")
@@ -87,7 +87,7 @@ void BindSimulation(py::module_& m) {
                              "4x4 goal of the wrist camera's optical frame in the world.")
       .def_property_readonly("tip_link", [](const SceneHandle& s) { return s.scene.robot.arm_chain_tip; },
                              "The link goal_pose is for (the wrist camera).")
-      .def_property_readonly("planning_group", [](const SceneHandle& s) { return s.robot.planning_group; })
+      .def_property_readonly("planning_group", [](const SceneHandle& s) { return s.robot.planning_group; }, "The SRDF group the mission plans for.")
       .def(
           "obstacles", [](const SceneHandle& s, double padding) { return app::SceneObstacles(s.scene, padding); },
           py::arg("padding") = 0.0,
@@ -110,8 +110,8 @@ void BindSimulation(py::module_& m) {
            }),
            py::arg("scene") = py::none(), py::arg("seed") = py::none(), py::arg("robot") = py::none(),
            "scene: a vsrrt.Scene or a scene file (default: the robot's default scene); seed as Scene's.")
-      .def_property_readonly("scene", [](const SimHandle& h) { return h.scene; })
-      .def_property_readonly("joint_names", [](const SimHandle& h) { return h.sim->joint_names(); })
+      .def_property_readonly("scene", [](const SimHandle& h) { return h.scene; }, "The Scene simulated.")
+      .def_property_readonly("joint_names", [](const SimHandle& h) { return h.sim->joint_names(); }, "The simulated robot's joints, in the order of set_joint_targets.")
       .def_property_readonly("time", [](const SimHandle& h) { return h.sim->time(); }, "Simulated time [s].")
       .def_property_readonly("timestep", [](const SimHandle& h) { return h.sim->timestep(); }, "[s]")
       .def(
@@ -221,7 +221,8 @@ void BindSimulation(py::module_& m) {
           py::arg("link"), "4x4 pose of a link of the TRUE robot.")
       .def("contacts", [](const SimHandle& h) { return h.sim->collision_monitor().num_contacts(); },
            "Robot-world contact records since construction.")
-      .def("contact_summary", [](const SimHandle& h) { return h.sim->collision_monitor().Summary(); });
+      .def("contact_summary", [](const SimHandle& h) { return h.sim->collision_monitor().Summary(); },
+           "The robot's contacts so far, as text ('no robot contacts in N steps' when none).");
 
   m.def(
       "run_mission",
