@@ -122,7 +122,9 @@ struct TopicRobot::State {
   std::condition_variable changed;
   std::deque<JointSample> joints;
   std::string joints_error;
-  sensor_msgs::ImageConstPtr image;
+  sensor_msgs::ImageConstPtr image;                   // the newest wrist image
+  std::deque<sensor_msgs::ImageConstPtr> image_queue;  // wrist images not yet taken, oldest first
+  long images_dropped = 0;                             // pushed out of a full image_queue
   sensor_msgs::CameraInfoConstPtr image_info, cloud_info;
   sensor_msgs::PointCloud2ConstPtr cloud;
   vsrrt_msgs::ServoReferenceConstPtr reference;
@@ -140,7 +142,7 @@ struct TopicRobot::State {
   double command_period = 0.01;
   bool stream_active = false;
   ros::Time stream_start, last_image_stamp;
-  long last_image_count = 0, last_stale_count = -1;
+  long images_dropped_at_start = 0;
   vsrrt_msgs::RobotContacts contacts_baseline;
   long commands_sent = 0, servo_commands = 0, images_used = 0, images_stale = 0, images_skipped = 0;
   WallClock::time_point first_image_wall, last_image_wall;
@@ -176,7 +178,22 @@ struct TopicRobot::State {
     }
     changed.notify_all();
   }
-  void OnImage(const sensor_msgs::ImageConstPtr& msg) { Store(&image, msg, &images_received); }
+  // Every image is queued so that a burst (two arriving while the servo computes) is served in order, one
+  // command each, rather than the older one passed over; the queue holds kImageQueue images.
+  static constexpr std::size_t kImageQueue = 4;
+  void OnImage(const sensor_msgs::ImageConstPtr& msg) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      image = msg;
+      ++images_received;
+      image_queue.push_back(msg);
+      if (image_queue.size() > kImageQueue) {
+        image_queue.pop_front();
+        ++images_dropped;
+      }
+    }
+    changed.notify_all();
+  }
   void OnImageInfo(const sensor_msgs::CameraInfoConstPtr& msg) { Store(&image_info, msg); }
   void OnCloud(const sensor_msgs::PointCloud2ConstPtr& msg) { Store(&cloud, msg, &clouds_received); }
   void OnCloudInfo(const sensor_msgs::CameraInfoConstPtr& msg) { Store(&cloud_info, msg); }
@@ -215,7 +232,7 @@ struct TopicRobot::State {
 
   void SubscribeImages() {
     if (image_sub) return;
-    image_sub = node.subscribe(options.hand_camera_image, 2, &State::OnImage, this, Hints());
+    image_sub = node.subscribe(options.hand_camera_image, kImageQueue, &State::OnImage, this, Hints());
     if (!options.hand_camera_info.empty())
       image_info_sub = node.subscribe(options.hand_camera_info, 2, &State::OnImageInfo, this, Hints());
   }
@@ -563,7 +580,8 @@ WristStream TopicRobot::StartWristImages(double period) {
   s.stream_active = true;
   s.stream_start = ros::Time::now();
   s.last_image_stamp = ros::Time();
-  s.last_image_count = s.images_received;
+  s.image_queue.clear();
+  s.images_dropped_at_start = s.images_dropped;
   s.images_used = s.images_stale = s.images_skipped = s.servo_commands = 0;
   return {period, 0};
 }
@@ -572,24 +590,26 @@ std::optional<WristImage> TopicRobot::NextWristImage() {
   State& s = *state_;
   const TopicRobotOptions& o = s.options;
   std::unique_lock<std::mutex> lock(s.mutex);
-  // The newest image after the last one used, fresh enough; a stale one is counted once and passed over.
+  // The oldest queued image after the last one used that is fresh enough; stale ones are counted and
+  // passed over, so images are used in order and none twice.
   const auto usable = [&] {
-    if (!s.image) return false;
-    const ros::Time stamp = s.image->header.stamp;
-    if (stamp <= s.last_image_stamp || stamp < s.stream_start) return false;
-    if ((ros::Time::now() - stamp).toSec() > o.max_image_age) {
-      if (s.last_stale_count != s.images_received) {
-        s.last_stale_count = s.images_received;
+    while (!s.image_queue.empty()) {
+      const ros::Time stamp = s.image_queue.front()->header.stamp;
+      if (stamp <= s.last_image_stamp || stamp < s.stream_start) {
+        s.image_queue.pop_front();
+      } else if ((ros::Time::now() - stamp).toSec() > o.max_image_age) {
+        s.image_queue.pop_front();
         ++s.images_stale;
+      } else {
+        return true;
       }
-      return false;
     }
-    return true;
+    return false;
   };
   if (!s.WaitFor(lock, o.camera_timeout, usable)) return std::nullopt;
-  const sensor_msgs::ImageConstPtr msg = s.image;
-  s.images_skipped += std::max(0L, s.images_received - s.last_image_count - 1);
-  s.last_image_count = s.images_received;
+  const sensor_msgs::ImageConstPtr msg = s.image_queue.front();
+  s.image_queue.pop_front();
+  s.images_skipped = s.images_dropped - s.images_dropped_at_start;
   s.last_image_stamp = msg->header.stamp;
   s.last_image_wall = WallClock::now();
   if (s.images_used++ == 0) s.first_image_wall = s.last_image_wall;

@@ -95,8 +95,9 @@ class TopicRobot : public RobotInterface {
   PedestalFrame CapturePedestalFrame() override;
   /// Subscribes the wrist camera; the first image is the first one stamped after this call.
   WristStream StartWristImages(double period) override;
-  /// The newest image newer than the last one used and at most max_image_age old; nullopt after
-  /// camera_timeout without one (camera lost).
+  /// The oldest image not yet used, newer than the last one used and at most max_image_age old (images
+  /// are used in the order they came, none twice; a stale one is counted and passed over); nullopt
+  /// after camera_timeout without one (camera lost).
   std::optional<WristImage> NextWristImage() override;
   CameraIntrinsics WristIntrinsics() override;
   /// The newest overview picture (ground_truth only), else empty.
