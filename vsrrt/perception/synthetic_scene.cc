@@ -242,8 +242,10 @@ SyntheticFrame RenderSynthetic(const SyntheticScene& scene, const SyntheticCamer
   return frame;
 }
 
-double SignedDistance(const SyntheticShape& shape, const Vector3& p_W) {
-  const Vector3 p = shape.X_WS.inverse() * p_W;
+namespace {
+
+// The signed distance of a point given in the shape's own frame.
+double SignedDistanceInShape(const SyntheticShape& shape, const Vector3& p) {
   switch (shape.type) {
     case ShapeType::kBox: {
       const Vector3 q = p.cwiseAbs() - shape.size / 2;
@@ -259,22 +261,36 @@ double SignedDistance(const SyntheticShape& shape, const Vector3& p_W) {
   return kInf;
 }
 
+}  // namespace
+
+double SignedDistance(const SyntheticShape& shape, const Vector3& p_W) {
+  return SignedDistanceInShape(shape, shape.X_WS.inverse() * p_W);
+}
+
 SegmentationGroundTruth GroundTruthForCloud(const SyntheticScene& scene, const PointCloud& cloud_W, double margin) {
   SegmentationGroundTruth truth;
   truth.objects = scene.objects;
   truth.table_normal = scene.table_normal;
   truth.table_top_point = scene.table_top_point;
   truth.point_truth.assign(cloud_W.size(), SegmentationGroundTruth::kOther);
+  // Each shape's inverse pose once, and its bounding sphere: a point farther from the sphere than the
+  // best distance so far is farther from the shape too (|distance| >= distance to the sphere), so the
+  // shape is passed over without changing the answer.
+  struct Bound { Pose X_SW; Vector3 centre_W; double radius; };
+  std::vector<Bound> bounds;
+  for (const auto& shape : scene.shapes) bounds.push_back({shape.X_WS.inverse(), shape.X_WS.translation(), BoundingRadius(shape)});
   for (std::size_t i = 0; i < cloud_W.size(); ++i) {
     if (!IsFinitePoint(cloud_W.points[i])) continue;
     const Vector3 p = cloud_W.points[i].cast<double>();
     double best = margin;
     const SyntheticShape* nearest = nullptr;
-    for (const auto& shape : scene.shapes) {
-      const double d = std::abs(SignedDistance(shape, p));
+    for (std::size_t k = 0; k < scene.shapes.size(); ++k) {
+      const Bound& b = bounds[k];
+      if ((p - b.centre_W).norm() - b.radius > best + 1e-9) continue;
+      const double d = std::abs(SignedDistanceInShape(scene.shapes[k], b.X_SW * p));
       if (d <= best) {
         best = d;
-        nearest = &shape;
+        nearest = &scene.shapes[k];
       }
     }
     int code = nearest ? nearest->truth : SegmentationGroundTruth::kOther;

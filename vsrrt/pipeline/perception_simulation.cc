@@ -48,7 +48,7 @@ bool ShapeReachesIntoBox(const SyntheticShape& shape, const OrientedBox& box, do
         const Vector3 p_B = (Vector3(double(i) / n.x(), double(j) / n.y(), double(k) / n.z()) - Vector3::Constant(0.5))
                                 .cwiseProduct(bound.size);
         const Vector3 p_W = bound.X_FB * p_B;
-        if (SignedDistance(shape, p_W) <= 1e-9 && box.Contains(p_W)) return true;
+        if (box.Contains(p_W) && SignedDistance(shape, p_W) <= 1e-9) return true;
       }
   return false;
 }
