@@ -1,5 +1,6 @@
 // The ROS layer's figures (docs/BENCHMARKS.md, "ROS 1 layer"), each against a roscore of its own:
-//   mission: vsrrt run vs vsrrt ros-sim + vsrrt ros-mission on the same seeds: wall time and its ratio,
+//   mission: vsrrt run vs vsrrt ros-sim + vsrrt ros-mission on the same seeds: wall time and its ratio
+//            (from ros-sim's start, and of ros-mission alone: the robot already serving, as a real one is),
 //            the servo's image rate and commands per image, CPU of each node;
 //   latency: cloud in -> obstacles out through vsrrt ros-perception at 640x480 (the simulator's cloud,
 //            timed from its arrival at this program to the obstacles' arrival), CPU of each node.
@@ -30,9 +31,10 @@ double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::d
 
 void Mission(const RosMaster& master, const std::vector<std::string>& seeds, const std::string& real_time_factor,
              const std::string& out) {
-  fmt::print("| seed | status in process / over ROS | wall in process [s] | wall over ROS [s] | ratio | servo images "
-             "used / commands | servo rate [Hz] | CPU vsrrt run | CPU ros-sim | CPU ros-mission |\n");
-  fmt::print("|---|---|---|---|---|---|---|---|---|---|\n");
+  fmt::print("| seed | status in process / over ROS | wall in process [s] | wall over ROS [s] | ratio | wall of "
+             "ros-mission alone [s] | its ratio | servo images used / commands | servo rate [Hz] | CPU vsrrt run | "
+             "CPU ros-sim | CPU ros-mission |\n");
+  fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& seed : seeds) {
     const std::string dir = out + "/mission_seed" + seed;
     const auto t0 = Clock::now();
@@ -43,18 +45,21 @@ void Mission(const RosMaster& master, const std::vector<std::string>& seeds, con
     const auto t1 = Clock::now();
     const auto sim = StartSimulator(master, {"--seed", seed, "--quiet", "_real_time_factor:=" + real_time_factor},
                                     dir + "/ros_sim.log");
+    const auto t2 = Clock::now();
     ChildProcess mission(Vsrrt({"ros-mission", "--seed", seed, "--out", dir + "/ros", "--quiet", "--no-report"}),
                          master.env(), dir + "/ros_mission.log");
     mission.Wait(1e6);
-    const double ros_wall = Seconds(t1, Clock::now());
+    const double ros_wall = Seconds(t1, Clock::now()), mission_wall = Seconds(t2, Clock::now());
     sim->Stop();
     const nlohmann::json in = ReadJson(dir + "/in_process/run.json"), ros = ReadJson(dir + "/ros/run.json");
     const nlohmann::json& r = ros["ros"];
-    fmt::print("| {} | {} / {} | {:.1f} | {:.1f} | {:.2f} | {} / {} | {:.1f} | {:.0f} % | {:.0f} % | {:.0f} % |\n", seed,
-               in["status"].get<std::string>(), ros["status"].get<std::string>(), in_wall, ros_wall, ros_wall / in_wall,
+    fmt::print("| {} | {} / {} | {:.1f} | {:.1f} | {:.2f} | {:.1f} | {:.2f} | {} / {} | {:.1f} | {:.0f} % | {:.0f} % | "
+               "{:.0f} % |\n",
+               seed, in["status"].get<std::string>(), ros["status"].get<std::string>(), in_wall, ros_wall,
+               ros_wall / in_wall, mission_wall, mission_wall / in_wall,
                r.value("wrist_images_used", 0), r.value("servo_commands_sent", 0), r.value("servo_image_rate_hz", 0.0),
                100 * run.cpu_seconds() / in_wall, 100 * sim->cpu_seconds() / ros_wall,
-               100 * mission.cpu_seconds() / ros_wall);
+               100 * mission.cpu_seconds() / mission_wall);
     std::fflush(stdout);
   }
 }
