@@ -7,6 +7,7 @@
 
 #include "ros/ros_conversions.h"
 #include "ros/ros_params.h"
+#include "vsrrt/common/elapsed.h"
 #include "vsrrt/common/error.h"
 #include "vsrrt/pipeline/path_drawing.h"
 
@@ -94,7 +95,7 @@ RosMissionRun RunMissionOverRos(std::shared_ptr<const RobotModel> nominal, const
   MissionPublisher publisher(options, *nominal, topics.task(), params.timing.control_rate_hz);
   publisher.Status("", "waiting", "running", "waiting for the topics", 0);
   const std::string missing = topics.WaitForTopics();
-  const double waited = std::chrono::duration<double>(WallClock::now() - t0).count();
+  const double waited = SecondsSince(t0);
   RosMissionRun run;
   if (!missing.empty()) {
     run.result.status = std::string(kWaitingForTopics) + ": " + missing;
@@ -107,7 +108,7 @@ RosMissionRun RunMissionOverRos(std::shared_ptr<const RobotModel> nominal, const
     });
   }
   publisher.Status("", "done", run.result.status, run.result.success ? "the mission succeeded" : run.result.status,
-                   std::chrono::duration<double>(WallClock::now() - t0).count());
+                   SecondsSince(t0));
   run.ros = topics.StatsJson();
   run.ros["wait_for_topics_s"] = waited;
   return run;

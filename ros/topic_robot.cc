@@ -20,6 +20,7 @@
 
 #include "ros/ros_conversions.h"
 #include "ros/ros_params.h"
+#include "vsrrt/common/elapsed.h"
 #include "vsrrt/common/error.h"
 #include "vsrrt/pipeline/servo_simulation.h"
 #include "vsrrt/robot/kinematic_chain.h"
@@ -29,8 +30,6 @@ namespace vsrrt::ros1 {
 namespace {
 
 using WallClock = std::chrono::steady_clock;
-double WallSince(WallClock::time_point t0) { return std::chrono::duration<double>(WallClock::now() - t0).count(); }
-
 
 }  // namespace
 
@@ -302,7 +301,7 @@ struct TopicRobot::State {
       if (now != last) {
         last = now;
         still_since = WallClock::now();
-      } else if (WallSince(still_since) > options.camera_timeout) {
+      } else if (SecondsSince(still_since) > options.camera_timeout) {
         Throw("the robot's clock stopped at {:.3f} s for {} s (is /clock published?)", now.toSec(), options.camera_timeout);
       }
       std::this_thread::sleep_for(std::chrono::microseconds(200));
@@ -569,7 +568,7 @@ PedestalFrame TopicRobot::CapturePedestalFrame() {
   }
   PedestalFrame f = ToPedestalFrame(*cloud, FromCameraInfo(*info, o.cloud_camera_info), X_WC, std::move(q), o.cloud);
   f.truth = std::move(truth);
-  f.capture_ms = 1e3 * WallSince(t0);
+  f.capture_ms = 1e3 * SecondsSince(t0);
   return f;
 }
 

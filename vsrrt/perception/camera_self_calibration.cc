@@ -10,6 +10,7 @@
 #include <pcl/registration/correspondence_rejection_median_distance.h>
 #include <pcl/registration/icp.h>
 
+#include "vsrrt/common/elapsed.h"
 #include "vsrrt/common/error.h"
 #include "vsrrt/common/file_io.h"
 #include "vsrrt/perception/point_cloud.h"
@@ -214,7 +215,7 @@ CameraCalibrationResult CalibrateCameraFromRobot(const ImageF& depth, const Came
   const auto done = [&](CameraCalibrationStatus status, std::string message) {
     r.status = status;
     r.message = std::move(message);
-    r.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    r.time_ms = MsSince(t0);
     return r;
   };
 

@@ -19,6 +19,7 @@
 #include <pcl/segmentation/organized_connected_component_segmentation.h>
 #include <pcl/segmentation/organized_multi_plane_segmentation.h>
 
+#include "vsrrt/common/elapsed.h"
 #include "vsrrt/common/error.h"
 #include "vsrrt/perception/internal/pcl_sac_plane.h"
 
@@ -28,7 +29,6 @@ namespace {
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 using Clock = std::chrono::steady_clock;
 
-double MsSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 // The label the comparator joins: EuclideanClusterComparator (PCL 1.13) links two points only when
 // both labels are in its "exclude" set, so the set holds the label of the points to cluster.

@@ -17,6 +17,7 @@
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
+#include "vsrrt/common/elapsed.h"
 #include "vsrrt/perception/internal/pcl_sac_plane.h"
 
 namespace vsrrt {
@@ -56,10 +57,6 @@ namespace {
 using internal::SegmentPlane;
 
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
-
-double MsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 
 // Orients a fitted plane as FitPlaneRansac does: towards the expected normal, or towards the sensor.

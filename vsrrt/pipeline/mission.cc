@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "vsrrt/common/elapsed.h"
 #include "vsrrt/common/error.h"
 #include "vsrrt/common/file_io.h"
 #include "vsrrt/perception/segmentation_drawing.h"
@@ -23,7 +24,6 @@ namespace {
 constexpr double kRadToDeg = 180.0 / M_PI;
 
 using Clock = std::chrono::steady_clock;
-double SecondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 nlohmann::json OrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 

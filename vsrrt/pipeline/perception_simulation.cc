@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "vsrrt/common/elapsed.h"
 #include "vsrrt/common/error.h"
 #include "vsrrt/common/file_io.h"
 #include "vsrrt/pipeline/servo_simulation.h"
@@ -11,8 +12,6 @@ namespace vsrrt {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double MsSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 // A box that bounds a primitive (vsrrt::Shape conventions: box full extents; cylinder (radius,
 // length) along z; sphere (radius)).

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 
+#include "vsrrt/common/elapsed.h"
 #include "vsrrt/common/error.h"
 #include "vsrrt/common/file_io.h"
 #include "vsrrt/pipeline/faults.h"
@@ -283,7 +284,7 @@ void ServoClosedLoop(RobotInterface& robot, const ServoSimulationParams& params,
     const VectorX q = nominal.FromModelPositions(frame->q);
     const auto clock = std::chrono::steady_clock::now();
     const ServoStep step = controller.Step(frame->image, q);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - clock).count();
+    const double ms = MsSince(clock);
 
     ServoIterationRecord r;
     r.iteration = step.iteration;

@@ -45,6 +45,7 @@
 #include <spdlog/spdlog.h>
 
 #include "vsrrt/common/cpu_time.h"
+#include "vsrrt/common/elapsed.h"
 #include "vsrrt/common/error.h"
 #include "vsrrt/common/file_io.h"
 #include "vsrrt/planning/fcl_collision_checker.h"
@@ -286,10 +287,6 @@ class MotionValidator : public ob::MotionValidator {
   double resolution_;
 };
 
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
-
 void ValidateParams(const PlannerParams& p) {
   if (!(p.time_limit_s > 0) || !std::isfinite(p.time_limit_s))
     Throw("planner parameter time_limit_s = {} s must be finite and > 0", p.time_limit_s);
@@ -462,7 +459,7 @@ void PlanWithOmpl(const PlanProblem& p, const PlannerFactory& factory, PlanResul
   const double cpu_plan = ThreadCpuSeconds();
   planner->setup();
   const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(p.params.time_limit_s));
-  result->planning_time_s = Seconds(t_plan);
+  result->planning_time_s = SecondsSince(t_plan);
   result->planning_cpu_s = ThreadCpuSeconds() - cpu_plan;
 
   const auto to_full = [&](const og::PathGeometric& path) {
@@ -530,7 +527,7 @@ void PlanWithOmpl(const PlanProblem& p, const PlannerFactory& factory, PlanResul
       result->path = to_full(simplified);
       result->simplified = true;
     }
-    result->simplify_time_s = Seconds(t_simplify);
+    result->simplify_time_s = SecondsSince(t_simplify);
   }
 }
 
@@ -566,7 +563,7 @@ void PlanFast(const PlanProblem& p, PlanResult* result) {
   const double cpu_plan = ThreadCpuSeconds();
   internal::FastRrtConnectResult found =
       internal::FastRrtConnect(checker, lower, upper, p.start_group, p.goals, fast);
-  result->planning_time_s = Seconds(t_plan);
+  result->planning_time_s = SecondsSince(t_plan);
   result->planning_cpu_s = ThreadCpuSeconds() - cpu_plan;
   if (!found.solved) {
     result->status = PlanStatus::kTimeout;
@@ -598,7 +595,7 @@ void PlanFast(const PlanProblem& p, PlanResult* result) {
       result->path = to_full(shorter);
       result->simplified = true;
     }
-    result->simplify_time_s = Seconds(t_simplify);
+    result->simplify_time_s = SecondsSince(t_simplify);
   }
 }
 
@@ -693,7 +690,7 @@ PlanResult Plan(const PlanningScene& scene, const PlanRequest& request, const Pl
     ik.seed = static_cast<std::uint64_t>(std::max<std::int64_t>(params.seed, 0));
     ik.attempts_per_solution = params.ik_attempts_per_solution;
     const IkManyResult many = SolveIkMany(chain, *request.goal_pose, params.ik_solutions, ik);
-    result.ik_time_s = Seconds(t0);
+    result.ik_time_s = SecondsSince(t0);
     if (many.status != IkStatus::kSuccess || many.solutions.empty()) {
       result.status = PlanStatus::kNoIkSolution;
       const double distance = (request.goal_pose->translation() - chain.first_joint_position()).norm();

@@ -6,6 +6,8 @@
 #include <limits>
 #include <random>
 
+#include "vsrrt/common/elapsed.h"
+
 namespace vsrrt::internal {
 
 namespace {
@@ -110,7 +112,7 @@ FastRrtConnectResult FastRrtConnect(const BatchCollisionChecker& checker, const 
   std::vector<double> sample(d), target(d);
   for (std::uint64_t iter = 1;; ++iter) {
     if (iter % 32 == 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > params.time_limit_s) {
+        SecondsSince(t0) > params.time_limit_s) {
       result.iterations = iter;
       break;
     }
@@ -217,7 +219,7 @@ std::vector<VectorX> ShortcutPath(const BatchCollisionChecker& checker, std::vec
   if (path.size() < 3) return path;
   const auto t0 = std::chrono::steady_clock::now();
   const auto out_of_time = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > time_limit_s;
+    return SecondsSince(t0) > time_limit_s;
   };
   std::mt19937_64 rng(seed);
   SkipVertices(checker, &path, resolution);
