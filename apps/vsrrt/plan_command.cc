@@ -83,43 +83,56 @@ ImageU8 RenderPathImage(const Scene& scene, const RobotModel& model, const std::
                          sim.TrueCameraPose(SimCamera::kDepth), model, tip_link, start, goal_X_WT, trajectory, rate_hz);
 }
 
-int RunPlan(const PlanOptions& o) {
-  // ---- Read and check everything first: bad input writes nothing ----
-  const bool moveit = !o.moveit_scene.empty() || !o.moveit_request.empty();
-  if (moveit && (o.moveit_scene.empty() || o.moveit_request.empty()))
+// The modes and the --config file's sections, checked before anything is read.
+struct PlanSettings {
+  bool moveit = false, scene_mode = false;
+  YAML::Node config;  ///< The --config file (a map), or null.
+  std::string config_name;
+  CollisionModelParams collision;
+  std::optional<CollisionModelParams> exact_fallback;  ///< MoveIt problems: the geometry if the spheres refuse.
+  PlannerParams params;
+  TimingParams timing;
+
+  YAML::Node Section(const char* name) const { return config.IsMap() ? config[name] : YAML::Node(); }
+  /// True when the config sets section.field.
+  bool InConfig(const char* section, const char* field) const { return Section(section) && Section(section)[field]; }
+};
+
+PlanSettings ReadPlanSettings(const PlanOptions& o) {
+  PlanSettings s;
+  s.moveit = !o.moveit_scene.empty() || !o.moveit_request.empty();
+  if (s.moveit && (o.moveit_scene.empty() || o.moveit_request.empty()))
     Throw("give both --moveit-scene and --moveit-request");
-  if (moveit && !o.obstacles.empty()) Throw("give either the MoveIt files or --obstacles, not both");
+  if (s.moveit && !o.obstacles.empty()) Throw("give either the MoveIt files or --obstacles, not both");
   // Neither: the scene mode (the default scene, --scene F and/or --seed N).
-  const bool scene_mode = !moveit && o.obstacles.empty();
-  if (!scene_mode && !o.scene_file.empty()) Throw("--scene goes without --moveit-scene/--moveit-request/--obstacles");
-  if (scene_mode && (!o.goal_pose.empty() || !o.goal_joints.empty() || !o.start.empty()))
+  s.scene_mode = !s.moveit && o.obstacles.empty();
+  if (!s.scene_mode && !o.scene_file.empty()) Throw("--scene goes without --moveit-scene/--moveit-request/--obstacles");
+  if (s.scene_mode && (!o.goal_pose.empty() || !o.goal_joints.empty() || !o.start.empty()))
     Throw("--goal-pose, --goal-joints and --start go with --obstacles (a scene brings its start and goal)");
   if (o.seed && (*o.seed < 0 || *o.seed > 4294967294LL)) Throw("--seed: {} is outside [0, 4294967294]", *o.seed);
-  YAML::Node loaded;
   if (!o.config.empty()) {
-    loaded = LoadYamlFile(o.config);
-    if (!loaded.IsMap()) Throw("{}: expected a map with sections planner:, collision:, timing:", o.config);
-    for (const auto& kv : loaded) {
+    s.config = LoadYamlFile(o.config);
+    if (!s.config.IsMap()) Throw("{}: expected a map with sections planner:, collision:, timing:", o.config);
+    for (const auto& kv : s.config) {
       const std::string key = kv.first.as<std::string>();
       if (key != "planner" && key != "collision" && key != "timing")
         Throw("{}: unknown section '{}' (expected planner, collision, timing)", o.config, key);
     }
   }
-  const YAML::Node& config = loaded;
-  const std::string cfg = o.config.empty() ? "config" : o.config;
-  const auto section = [&](const char* name) { return config.IsMap() ? config[name] : YAML::Node(); };
-  CollisionModelParams collision = ParseCollisionModelParams(section("collision"), cfg + ": collision");
-  std::optional<CollisionModelParams> exact_fallback;  // MoveIt problems: the geometry if the spheres refuse
-  PlannerParams params = ParsePlannerParams(section("planner"), cfg + ": planner");
-  const TimingParams timing = ParseTimingParams(section("timing"), cfg + ": timing");
-  const bool time_in_config = section("planner") && section("planner")["time_limit_s"];
+  s.config_name = o.config.empty() ? "config" : o.config;
+  s.collision = ParseCollisionModelParams(s.Section("collision"), s.config_name + ": collision");
+  s.params = ParsePlannerParams(s.Section("planner"), s.config_name + ": planner");
+  s.timing = ParseTimingParams(s.Section("timing"), s.config_name + ": timing");
   for (const std::string& pair : o.allow) {
     const auto links = SplitList(pair, ',');
     if (links.size() != 2) Throw("--allow-collision: expected LINK_A,LINK_B, got '{}'", pair);
-    collision.allowed_links.emplace_back(links[0], links[1]);
+    s.collision.allowed_links.emplace_back(links[0], links[1]);
   }
-  // The robot: its URDF + SRDF (--urdf/--srdf), or a robot config (--robot, default Baxter's).
-  std::optional<RobotConfig> robot;
+  return s;
+}
+
+// The robot: its URDF + SRDF (--urdf/--srdf), or a robot config (--robot, default Baxter's) into *robot.
+RobotDescription LoadPlanRobot(const PlanOptions& o, bool scene_mode, std::optional<RobotConfig>* robot) {
   RobotDescription description;
   if (!o.urdf.empty()) {
     if (scene_mode) Throw("--urdf goes with --moveit-scene/--moveit-request or --obstacles; a scene takes a --robot config");
@@ -131,82 +144,131 @@ int RunPlan(const PlanOptions& o) {
     description = LoadRobotDescription(source);
   } else {
     if (!o.srdf.empty()) Throw("--srdf goes with --urdf");
-    robot = ResolveRobotConfig(o.robot);
-    description = LoadRobotConfigDescription(*robot);
+    *robot = ResolveRobotConfig(o.robot);
+    description = LoadRobotConfigDescription(**robot);
   }
   for (const std::string& w : description.srdf.warnings) fmt::print(stderr, "vsrrt plan: {}: {}\n", description.srdf_path, w);
-  const std::shared_ptr<const RobotModel> model = description.model;
+  return description;
+}
 
+// What to plan: the request, the obstacles, and for plan.json the inputs and the request's ignored joints.
+struct PlanProblemInput {
   PlanRequest request;
   std::vector<CollisionObject> obstacles;
   std::vector<std::string> ignored;
   nlohmann::json inputs;
-  Scene world;  // scene mode only
-  if (scene_mode) {
-    SceneOptions so = o.robot;
-    so.scene_file = o.scene_file;
-    if (o.seed) so.seed = static_cast<std::uint64_t>(*o.seed);
-    world = ResolveScene(so, *robot);
-    obstacles = SceneObstacles(world, o.padding);
-    request.group = robot->planning_group;
-    request.tip_link = world.robot.arm_chain_tip;
-    request.start = model->PositionsFromMap(world.robot.initial_q);
-    request.goal_pose = world.goal_X_WC;
-    inputs = {{"scene", o.scene_file.empty() ? DefaultScenePath() : o.scene_file},
-              {"scene_name", world.name},
-              {"scene_source", world.source},
-              {"scene_seed", o.seed ? nlohmann::json(*o.seed) : nlohmann::json(nullptr)},
-              {"target", world.target},
-              {"goal_X_WC", ToJson(world.goal_X_WC)}};
-  } else if (moveit) {
-    const MoveItScene ms = LoadMoveItScene(o.moveit_scene, o.padding);
-    const MoveItRequest mr = LoadMoveItRequest(o.moveit_request);
-    obstacles = ms.obstacles;
-    // As MoveIt would: the scene's ACM applies, no robot padding. Unless the config says how hits are
-    // confirmed: first the spheres alone (MoveItSphereParams: conservative, checked in SIMD lanes), and
-    // MoveIt's exact link geometry (MoveItCollisionParams) when their excess refuses the start or the goal.
-    for (const auto& p : AllowedLinksIn(ms, *model)) collision.allowed_links.push_back(p);
-    const auto collision_set = [&](const char* field) { return section("collision") && section("collision")[field]; };
-    const CollisionModelParams moveit_collision = MoveItCollisionParams();
-    if (!collision_set("link_padding")) collision.link_padding = moveit_collision.link_padding;
-    if (!collision_set("self_padding")) collision.self_padding = moveit_collision.self_padding;
-    if (!collision_set("exact_confirmation") && !collision_set("exact_static_links")) {
-      const SpheresThenExact two = MoveItSpheresThenExact(collision);
-      collision = two.spheres;
-      exact_fallback = two.exact;
-    } else if (!collision_set("exact_confirmation")) {
-      collision.exact_confirmation = moveit_collision.exact_confirmation;
-    }
-    request = ToPlanRequest(mr, *model, ms.robot_state, &ignored);
-    // MoveItPlannerParams where the config does not say (requests name MoveIt configurations, e.g.
-    // BKPIECEGood, whose settings are not in the request; the name is kept in plan.json's inputs;
-    // docs/BENCHMARKS.md measures with these settings).
-    const PlannerParams moveit_planner = MoveItPlannerParams(mr, params);
-    const auto in_config = [&](const char* field) { return section("planner") && section("planner")[field]; };
-    if (o.planner.empty() && !in_config("planner")) params.planner = moveit_planner.planner;
-    if (o.time <= 0 && !time_in_config) params.time_limit_s = moveit_planner.time_limit_s;
-    if (!in_config("range")) params.range = moveit_planner.range;
-    if (!in_config("motion_resolution_m")) params.motion_resolution_m = moveit_planner.motion_resolution_m;
-    inputs = {{"moveit_scene", o.moveit_scene}, {"moveit_request", o.moveit_request}, {"scene_name", ms.name},
-              {"goal_constraint_sets", mr.num_goal_constraints}, {"request_planner_id", mr.planner_id}};
-  } else {
-    obstacles = LoadCollisionObjectsJson(o.obstacles, o.padding);
-    if (robot) request.group = robot->planning_group;
-    // The start: --start over the robot's default scene's initial pose (a robot config), or over zeros
-    // clamped into the limits (--urdf).
-    std::map<std::string, double> start = robot ? RobotDefaultScene(*robot).robot.initial_q : std::map<std::string, double>{};
-    for (const auto& [name, value] : ParseJointValues(o.start, "--start")) start[name] = value;
-    request.start = model->PositionsFromMap(start);
-    if (!robot)
-      for (int k = 0; k < model->num_movable(); ++k) {
-        const Joint& j = model->joints()[model->movable_joints()[k]];
-        if (!start.count(j.name)) request.start[k] = std::clamp(0.0, j.lower, j.upper);
-      }
-    if (o.goal_pose.empty() == o.goal_joints.empty()) Throw("with --obstacles give exactly one of --goal-pose, --goal-joints");
-    if (!o.goal_pose.empty()) request.goal_pose = ParsePose(o.goal_pose);
-    else request.goal_joints = ParseJointValues(o.goal_joints, "--goal-joints");
-    inputs = {{"obstacles", o.obstacles}};
+  Scene world;  ///< Scene mode only.
+};
+
+PlanProblemInput ReadSceneProblem(const PlanOptions& o, const RobotConfig& robot, const RobotModel& model) {
+  PlanProblemInput in;
+  SceneOptions so = o.robot;
+  so.scene_file = o.scene_file;
+  if (o.seed) so.seed = static_cast<std::uint64_t>(*o.seed);
+  in.world = ResolveScene(so, robot);
+  in.obstacles = SceneObstacles(in.world, o.padding);
+  in.request.group = robot.planning_group;
+  in.request.tip_link = in.world.robot.arm_chain_tip;
+  in.request.start = model.PositionsFromMap(in.world.robot.initial_q);
+  in.request.goal_pose = in.world.goal_X_WC;
+  in.inputs = {{"scene", o.scene_file.empty() ? DefaultScenePath() : o.scene_file},
+               {"scene_name", in.world.name},
+               {"scene_source", in.world.source},
+               {"scene_seed", o.seed ? nlohmann::json(*o.seed) : nlohmann::json(nullptr)},
+               {"target", in.world.target},
+               {"goal_X_WC", ToJson(in.world.goal_X_WC)}};
+  return in;
+}
+
+// A MoveIt problem, planned as MoveIt would; the settings it implies go into *s where the config is silent.
+PlanProblemInput ReadMoveItProblem(const PlanOptions& o, const RobotModel& model, PlanSettings* s) {
+  PlanProblemInput in;
+  const MoveItScene ms = LoadMoveItScene(o.moveit_scene, o.padding);
+  const MoveItRequest mr = LoadMoveItRequest(o.moveit_request);
+  in.obstacles = ms.obstacles;
+  // As MoveIt would: the scene's ACM applies, no robot padding. Unless the config says how hits are
+  // confirmed: first the spheres alone (MoveItSphereParams: conservative, checked in SIMD lanes), and
+  // MoveIt's exact link geometry (MoveItCollisionParams) when their excess refuses the start or the goal.
+  CollisionModelParams& collision = s->collision;
+  for (const auto& p : AllowedLinksIn(ms, model)) collision.allowed_links.push_back(p);
+  const CollisionModelParams moveit_collision = MoveItCollisionParams();
+  if (!s->InConfig("collision", "link_padding")) collision.link_padding = moveit_collision.link_padding;
+  if (!s->InConfig("collision", "self_padding")) collision.self_padding = moveit_collision.self_padding;
+  if (!s->InConfig("collision", "exact_confirmation") && !s->InConfig("collision", "exact_static_links")) {
+    const SpheresThenExact two = MoveItSpheresThenExact(collision);
+    collision = two.spheres;
+    s->exact_fallback = two.exact;
+  } else if (!s->InConfig("collision", "exact_confirmation")) {
+    collision.exact_confirmation = moveit_collision.exact_confirmation;
   }
+  in.request = ToPlanRequest(mr, model, ms.robot_state, &in.ignored);
+  // MoveItPlannerParams where the config does not say (requests name MoveIt configurations, e.g.
+  // BKPIECEGood, whose settings are not in the request; the name is kept in plan.json's inputs;
+  // docs/BENCHMARKS.md measures with these settings).
+  PlannerParams& params = s->params;
+  const PlannerParams moveit_planner = MoveItPlannerParams(mr, params);
+  if (o.planner.empty() && !s->InConfig("planner", "planner")) params.planner = moveit_planner.planner;
+  if (o.time <= 0 && !s->InConfig("planner", "time_limit_s")) params.time_limit_s = moveit_planner.time_limit_s;
+  if (!s->InConfig("planner", "range")) params.range = moveit_planner.range;
+  if (!s->InConfig("planner", "motion_resolution_m")) params.motion_resolution_m = moveit_planner.motion_resolution_m;
+  in.inputs = {{"moveit_scene", o.moveit_scene}, {"moveit_request", o.moveit_request}, {"scene_name", ms.name},
+               {"goal_constraint_sets", mr.num_goal_constraints}, {"request_planner_id", mr.planner_id}};
+  return in;
+}
+
+PlanProblemInput ReadObstaclesProblem(const PlanOptions& o, const std::optional<RobotConfig>& robot,
+                                      const RobotModel& model) {
+  PlanProblemInput in;
+  in.obstacles = LoadCollisionObjectsJson(o.obstacles, o.padding);
+  if (robot) in.request.group = robot->planning_group;
+  // The start: --start over the robot's default scene's initial pose (a robot config), or over zeros
+  // clamped into the limits (--urdf).
+  std::map<std::string, double> start = robot ? RobotDefaultScene(*robot).robot.initial_q : std::map<std::string, double>{};
+  for (const auto& [name, value] : ParseJointValues(o.start, "--start")) start[name] = value;
+  in.request.start = model.PositionsFromMap(start);
+  if (!robot)
+    for (int k = 0; k < model.num_movable(); ++k) {
+      const Joint& j = model.joints()[model.movable_joints()[k]];
+      if (!start.count(j.name)) in.request.start[k] = std::clamp(0.0, j.lower, j.upper);
+    }
+  if (o.goal_pose.empty() == o.goal_joints.empty()) Throw("with --obstacles give exactly one of --goal-pose, --goal-joints");
+  if (!o.goal_pose.empty()) in.request.goal_pose = ParsePose(o.goal_pose);
+  else in.request.goal_joints = ParseJointValues(o.goal_joints, "--goal-joints");
+  in.inputs = {{"obstacles", o.obstacles}};
+  return in;
+}
+
+// Plans in *scene; with an exact fallback (MoveIt problems), the spheres first and the exact geometry when
+// they refuse, which then replaces *scene and s->collision.
+PlanResult PlanInScene(const RobotDescription& description, const PlanProblemInput& in, PlanSettings* s,
+                       std::unique_ptr<PlanningScene>* scene) {
+  if (!s->exact_fallback) return Plan(**scene, in.request, s->params);
+  std::unique_ptr<PlanningScene> exact;
+  const auto make_exact = [&]() -> const PlanningScene& {
+    exact = std::make_unique<PlanningScene>(description, *s->exact_fallback);
+    exact->SetObstacles(in.obstacles);
+    return *exact;
+  };
+  bool used_exact = false;
+  PlanResult result = PlanSpheresThenExact(**scene, make_exact, in.request, s->params, &used_exact);
+  if (used_exact) {
+    s->collision = *s->exact_fallback;
+    *scene = std::move(exact);
+  }
+  return result;
+}
+
+int RunPlan(const PlanOptions& o) {
+  // ---- Read and check everything first: bad input writes nothing ----
+  PlanSettings s = ReadPlanSettings(o);
+  std::optional<RobotConfig> robot;
+  const RobotDescription description = LoadPlanRobot(o, s.scene_mode, &robot);
+  const std::shared_ptr<const RobotModel> model = description.model;
+  PlanProblemInput in = s.scene_mode ? ReadSceneProblem(o, *robot, *model)
+                        : s.moveit   ? ReadMoveItProblem(o, *model, &s)
+                                     : ReadObstaclesProblem(o, robot, *model);
+  PlanRequest& request = in.request;
+  PlannerParams& params = s.params;
   if (!o.group.empty()) request.group = o.group;
   if (!o.tip_link.empty()) request.tip_link = o.tip_link;
   if (!o.planner.empty()) params.planner = o.planner;
@@ -217,66 +279,50 @@ int RunPlan(const PlanOptions& o) {
   // ---- Plan, time, check ----
   if (request.group.empty())
     Throw("no planning group: give --group (the robot's groups: {})", fmt::join(PlanningGroupNames(description.srdf, *model), ", "));
-  auto scene = std::make_unique<PlanningScene>(description, collision);
-  scene->SetObstacles(obstacles);
-  PlanResult result;
-  if (exact_fallback) {
-    std::unique_ptr<PlanningScene> exact;
-    const auto make_exact = [&]() -> const PlanningScene& {
-      exact = std::make_unique<PlanningScene>(description, *exact_fallback);
-      exact->SetObstacles(obstacles);
-      return *exact;
-    };
-    bool used_exact = false;
-    result = PlanSpheresThenExact(*scene, make_exact, request, params, &used_exact);
-    if (used_exact) {
-      collision = *exact_fallback;
-      scene = std::move(exact);
-    }
-  } else {
-    result = Plan(*scene, request, params);
-  }
+  auto scene = std::make_unique<PlanningScene>(description, s.collision);
+  scene->SetObstacles(in.obstacles);
+  const PlanResult result = PlanInScene(description, in, &s, &scene);
   nlohmann::json record = ToJson(result, *model);
   Trajectory trajectory;
   if (result.ok()) {
     std::vector<int> stops;
     trajectory = TimeParameterizeCollisionFree(
-        scene->collision_model(), result.path, timing, [&](const VectorX& q) { return scene->IsCollisionFree(q); }, &stops);
+        scene->collision_model(), result.path, s.timing, [&](const VectorX& q) { return scene->IsCollisionFree(q); }, &stops);
     record["duration_s"] = trajectory.duration();
     record["trajectory_stops"] = stops;
   } else {
     record["duration_s"] = nullptr;
   }
-  record["inputs"] = inputs;
-  record["ignored_joints"] = ignored;
-  record["num_obstacles"] = obstacles.size();
-  record["params"] = {{"planner", ToJson(params)}, {"collision", ToJson(collision)}, {"timing", ToJson(timing)},
+  record["inputs"] = in.inputs;
+  record["ignored_joints"] = in.ignored;
+  record["num_obstacles"] = in.obstacles.size();
+  record["params"] = {{"planner", ToJson(params)}, {"collision", ToJson(s.collision)}, {"timing", ToJson(s.timing)},
                       {"obstacle_padding_m", o.padding}, {"urdf", description.urdf_path}, {"srdf", description.srdf_path},
                       {"robot", robot ? ToJson(*robot) : nlohmann::json(nullptr)}};
   // The picture is made before anything is written (a render failure leaves nothing behind).
   ImageU8 path_image;
-  if (scene_mode) {
+  if (s.scene_mode) {
     const std::string tip =
         request.tip_link.empty() ? MakePlanningGroup(*model, description.srdf, request.group).tip_link : request.tip_link;
-    path_image = RenderPathImage(world, *model, tip, request.start, *request.goal_pose, trajectory,
-                                 timing.control_rate_hz);
+    path_image = RenderPathImage(in.world, *model, tip, request.start, *request.goal_pose, trajectory,
+                                 s.timing.control_rate_hz);
   }
 
   // ---- Write ----
   MakeDirectories(o.out);
   WriteJson(o.out + "/plan.json", record);
   if (result.ok()) {
-    nlohmann::json traj = ToJson(trajectory, timing.control_rate_hz);
+    nlohmann::json traj = ToJson(trajectory, s.timing.control_rate_hz);
     traj["joint_names"] = model->movable_joint_names();
     WriteJson(o.out + "/trajectory.json", traj);
   }
-  if (scene_mode) WritePng(o.out + "/path.png", path_image);
+  if (s.scene_mode) WritePng(o.out + "/path.png", path_image);
   fmt::print("{} {} ({}): {}, planning {:.2f} ms, simplify {:.2f} ms, {} waypoints, {:.3f} rad (raw {:.3f}), "
              "end effector {:.3f} m, duration {:.2f} s -> {}\n",
              result.planner, result.group,
-             scene_mode ? fmt::format("scene {}", world.source) : moveit ? o.moveit_request : o.obstacles, to_string(result.status),
-             1e3 * result.planning_time_s, 1e3 * result.simplify_time_s, result.path.size(), result.path_length_rad,
-             result.raw_path_length_rad, result.ee_path_length_m, trajectory.duration(), o.out);
+             s.scene_mode ? fmt::format("scene {}", in.world.source) : s.moveit ? o.moveit_request : o.obstacles,
+             to_string(result.status), 1e3 * result.planning_time_s, 1e3 * result.simplify_time_s, result.path.size(),
+             result.path_length_rad, result.raw_path_length_rad, result.ee_path_length_m, trajectory.duration(), o.out);
   if (!result.ok()) {
     fmt::print(stderr, "vsrrt plan: {}: {}\n", to_string(result.status), result.message);
     return result.status == PlanStatus::kInvalidInput ? kExitBadInput : kExitFailure;
