@@ -18,8 +18,9 @@ add_executable(vsrrt main.cc ${VSRRT_COMMAND_SOURCES})
 target_compile_definitions(vsrrt PRIVATE VSRRT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(vsrrt PRIVATE vsrrt_app_support opencv_core opencv_imgproc)
 
-# vsrrt batch, end to end (two seeds in two worker processes, ~15-30 s) and its bad-input exits.
-foreach(case end_to_end bad_input)
+# vsrrt batch, end to end (two seeds in two worker processes, ~15-30 s), its program replaced on disk
+# mid-batch, and its bad-input exits.
+foreach(case end_to_end program_replaced bad_input)
   add_test(NAME vsrrt.BatchCommand.${case}
            COMMAND ${CMAKE_COMMAND} -DVSRRT=$<TARGET_FILE:vsrrt> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/batch_test_${case}
                    -DCASE=${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/batch_test.cmake)

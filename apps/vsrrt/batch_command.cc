@@ -169,8 +169,10 @@ std::vector<std::string> WorkerArguments(const BatchOptions& o, std::uint64_t se
   return args;
 }
 
-// Starts `exe run --seed N ...` with stdin from /dev/null and stdout+stderr into DIR/log.txt.
-// Returns the pid, or an error message.
+// Starts `vsrrt run --seed N ...` with stdin from /dev/null and stdout+stderr into DIR/log.txt.
+// Returns the pid, or an error message. The worker is this very program (/proc/self/exe, the file this
+// process was started from even when a rebuild has replaced it on disk since), so a batch never mixes
+// two builds and a rebuild during a long batch does not break its workers; `exe` names it in messages.
 std::variant<pid_t, std::string> SpawnWorker(const std::string& exe, const std::vector<std::string>& args,
                                              const std::string& log_path) {
   posix_spawn_file_actions_t actions;
@@ -192,7 +194,7 @@ std::variant<pid_t, std::string> SpawnWorker(const std::string& exe, const std::
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, exe.c_str(), &actions, &attributes, argv.data(), environ);
+  const int rc = posix_spawn(&pid, "/proc/self/exe", &actions, &attributes, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attributes);
   if (rc != 0) return fmt::format("could not start '{}': {}", exe, std::strerror(rc));

@@ -1,6 +1,8 @@
 # CTest driver for `vsrrt batch` (cmake -P): -DVSRRT=<the vsrrt program> -DOUT=<a scratch folder> -DCASE=<case>.
 #   end_to_end: two seeds in two workers; checks the exit code against the summary, summary.json's counts
 #               and per-run rows, summary.md's sections, and each seed's run.json and log.txt.
+#   program_replaced: the program's file replaced on disk (as a rebuild does) while the batch runs: its
+#               workers still run the build the batch started from and both seeds succeed.
 #   bad_input:  bad seed lists, --jobs 0, an unknown option and a forwarded option every worker rejects
 #               all exit 2 and leave no output folder behind.
 cmake_minimum_required(VERSION 3.19)  # string(JSON)
@@ -89,6 +91,38 @@ elseif(CASE STREQUAL "bad_input")
       fail("'vsrrt batch ${shown}' left ${OUT} behind")
     endif()
   endforeach()
+
+elseif(CASE STREQUAL "program_replaced")
+  # A copy of the program, replaced (unlinked and rewritten, as the linker does) once the first of two
+  # workers has started: the second worker must still start from the batch's own build.
+  file(MAKE_DIRECTORY "${OUT}/bin")
+  file(COPY "${VSRRT}" DESTINATION "${OUT}/bin")
+  get_filename_component(name "${VSRRT}" NAME)
+  set(copy "${OUT}/bin/${name}")
+  execute_process(
+    COMMAND "${copy}" batch --seeds 0-1 --jobs 1 --no-report --out "${OUT}/batch"
+    COMMAND sh -c "until [ -e '${OUT}/batch/seed_0000/log.txt' ]; do sleep 0.05; done; rm -f '${copy}'; printf 'not a program' > '${copy}'; chmod +x '${copy}'; cat"
+    RESULT_VARIABLE codes OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 170)
+  message(STATUS "exit codes ${codes}\nstdout: ${out}\nstderr: ${err}")
+  file(READ "${copy}" replaced)
+  if(NOT replaced STREQUAL "not a program")
+    fail("the program's copy was not replaced during the batch")
+  endif()
+  if(NOT EXISTS "${OUT}/batch/summary.json")
+    fail("no summary.json")
+  endif()
+  file(READ "${OUT}/batch/summary.json" json)
+  string(JSON crashed GET "${json}" crashed)
+  string(JSON runs GET "${json}" runs)
+  foreach(seed 0000 0001)
+    if(NOT EXISTS "${OUT}/batch/seed_${seed}/run.json")
+      file(READ "${OUT}/batch/seed_${seed}/log.txt" log)
+      fail("seed ${seed} has no run.json after the program was replaced (crashed ${crashed}): ${log}")
+    endif()
+  endforeach()
+  if(NOT runs EQUAL 2 OR NOT crashed EQUAL 0)
+    fail("summary.json: runs ${runs}, crashed ${crashed}")
+  endif()
 
 else()
   fail("unknown CASE")
