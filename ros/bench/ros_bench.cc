@@ -1,15 +1,18 @@
 // The ROS layer's figures (docs/BENCHMARKS.md, "ROS 1 layer"), each against a roscore of its own:
 //   mission: vsrrt run vs vsrrt ros-sim + vsrrt ros-mission on the same seeds: wall time and its ratio
-//            (from ros-sim's start, and of ros-mission alone: the robot already serving, as a real one is),
+//            (from ros-sim's start to ros-mission's exit, and of ros-mission alone), the two nodes started
+//            together as the launch file starts them (--launch together) or ros-sim first, ros-mission once
+//            it serves (--launch sim-first: "alone" is then the mission against a robot already serving),
 //            the servo's image rate and commands per image, CPU of each node;
 //   latency: cloud in -> obstacles out through vsrrt ros-perception at 640x480 (the simulator's cloud,
 //            timed from its arrival at this program to the obstacles' arrival), CPU of each node.
-// Usage: ros_bench [--seeds 0,1,2] [--latency-seconds 20] [--real-time-factor 1] [--out DIR]
+// Usage: ros_bench [--seeds 0,1,2] [--latency-seconds 20] [--real-time-factor 1] [--launch together] [--out DIR]
 //   (prints Markdown tables; --real-time-factor is ros-sim's _real_time_factor in the mission runs)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -30,7 +33,7 @@ using Clock = std::chrono::steady_clock;
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
 void Mission(const RosMaster& master, const std::vector<std::string>& seeds, const std::string& real_time_factor,
-             const std::string& out) {
+             bool sim_first, const std::string& out) {
   fmt::print("| seed | status in process / over ROS | wall in process [s] | wall over ROS [s] | ratio | wall of "
              "ros-mission alone [s] | its ratio | servo images used / commands | servo rate [Hz] | CPU vsrrt run | "
              "CPU ros-sim | CPU ros-mission |\n");
@@ -43,8 +46,15 @@ void Mission(const RosMaster& master, const std::vector<std::string>& seeds, con
     run.Wait(1e6);
     const double in_wall = Seconds(t0, Clock::now());
     const auto t1 = Clock::now();
-    const auto sim = StartSimulator(master, {"--seed", seed, "--quiet", "_real_time_factor:=" + real_time_factor},
-                                    dir + "/ros_sim.log");
+    const std::vector<std::string> sim_args = {"--seed", seed, "--quiet", "_real_time_factor:=" + real_time_factor};
+    std::unique_ptr<ChildProcess> sim;
+    if (sim_first) {
+      sim = StartSimulator(master, sim_args, dir + "/ros_sim.log");
+    } else {  // as roslaunch does: both at once, the mission waits for the robot's topics
+      std::vector<std::string> argv = {"ros-sim"};
+      argv.insert(argv.end(), sim_args.begin(), sim_args.end());
+      sim = std::make_unique<ChildProcess>(Vsrrt(argv), master.env(), dir + "/ros_sim.log");
+    }
     const auto t2 = Clock::now();
     ChildProcess mission(Vsrrt({"ros-mission", "--seed", seed, "--out", dir + "/ros", "--quiet", "--no-report"}),
                          master.env(), dir + "/ros_mission.log");
@@ -129,10 +139,13 @@ int main(int argc, char** argv) {
   std::vector<std::string> seeds = {"0", "1", "2"};
   double latency_seconds = 20;
   std::string out = "ros_bench_out", real_time_factor = "1";
+  bool sim_first = false;
   constexpr const char* kUsage =
-      "Usage: ros_bench [--seeds 0,1,2] [--latency-seconds 20] [--real-time-factor 1] [--out DIR]\n"
+      "Usage: ros_bench [--seeds 0,1,2] [--latency-seconds 20] [--real-time-factor 1] [--launch together] [--out DIR]\n"
       "  Starts its own roscore, measures cloud -> obstacles latency over ROS for --latency-seconds (0 skips it),\n"
-      "  then runs each seed in process and over ROS (ros-sim at --real-time-factor) and prints Markdown tables.\n";
+      "  then runs each seed in process and over ROS (ros-sim at --real-time-factor) and prints Markdown tables.\n"
+      "  --launch together: ros-sim and ros-mission started at once, as the launch file starts them (default);\n"
+      "  --launch sim-first: ros-mission started once ros-sim serves (a robot already running).\n";
   for (int i = 1; i < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--help" || flag == "-h") {
@@ -154,6 +167,12 @@ int main(int argc, char** argv) {
       latency_seconds = std::stod(value);
     } else if (flag == "--real-time-factor") {
       real_time_factor = value;
+    } else if (flag == "--launch") {
+      if (value != "together" && value != "sim-first") {
+        fmt::print(stderr, "ros_bench: --launch: '{}' is not together or sim-first\n{}", value, kUsage);
+        return 2;
+      }
+      sim_first = value == "sim-first";
     } else if (flag == "--out") {
       out = value;
     } else {
@@ -166,6 +185,6 @@ int main(int argc, char** argv) {
   vsrrt::ros1::test::InitTestNode(master, "ros_bench");
   if (latency_seconds > 0) vsrrt::ros1::test::Latency(master, latency_seconds, out);
   fmt::print("\n");
-  vsrrt::ros1::test::Mission(master, seeds, real_time_factor, out);
+  vsrrt::ros1::test::Mission(master, seeds, real_time_factor, sim_first, out);
   return 0;
 }
