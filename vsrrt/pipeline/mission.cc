@@ -134,6 +134,12 @@ TimingParams MissionParams::DefaultTiming() {
 CollisionModelParams MissionParams::DefaultCollision() {
   CollisionModelParams c;
   c.self_padding = 0.01;
+  // The plan is made on the nominal model and run open loop on the true one, whose gripper fingers are
+  // 22 mm (median over the path; p95 40 mm) from where the model puts them at the same joints (tuning
+  // seeds 0-99, docs/RELIABILITY.md "Soak"): 2 cm of link padding keeps the typical error clear of the
+  // obstacles (1 cm let a finger touch the table or the target in 2 of 1,000 soak runs) at no cost in
+  // success on seeds 0-99; 3 cm refused a goal there.
+  c.link_padding = 0.02;
   return c;
 }
 

@@ -82,7 +82,8 @@ struct MissionParams {
   /// trajectory within a few mrad at this speed), 30 Hz like the servo's images.
   static TimingParams DefaultTiming();
   /// Planning's collision model: the defaults plus 1 cm of self-collision padding, so the goal state
-  /// keeps clearance between the arm and the body for the servo's corrections.
+  /// keeps clearance between the arm and the body for the servo's corrections, and 2 cm of link padding
+  /// against obstacles, for the true robot's kinematic error (see DefaultCollision in mission.cc).
   static CollisionModelParams DefaultCollision();
   /// @throws vsrrt::Error naming the field and value.
   void Validate() const;
