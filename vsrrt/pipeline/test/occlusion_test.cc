@@ -109,6 +109,8 @@ TEST(OcclusionTest, TheServoHoldsThroughAFullOcclusionResumesAndConvergesOnSeed0
       EXPECT_EQ(r.history[i].camera_twist.norm(), 0.0);
     }
   ASSERT_GE(first_held, 0) << "the occluder must have hidden the target";
+  // history[].time is the image's simulated time since the servo's first image (deterministic, not the
+  // wall clock): the held images lie inside the occluder's window of the fault, 0.5-1.5 s.
   EXPECT_GE(r.history[first_held].time, 0.5);
   EXPECT_LE(r.history[last_held].time, 1.5 + 1e-6);
   EXPECT_GE(last_held - first_held + 1, 10) << "covered 0.6 s: about 18 images";
