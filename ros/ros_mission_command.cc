@@ -36,7 +36,7 @@ int RunRosMission(const RosMissionOptions& o, const std::vector<std::string>& ro
   return WriteMissionOutputs(run.result, in, o.run, extra);
 }
 
-const int kRegistered = RegisterCommand({
+const int kRosMissionRegistered = RegisterCommand({
     "ros-mission",
     "The whole mission against a robot's ROS 1 topics (vsrrt ros-sim or a real Baxter)",
     61,

@@ -25,7 +25,7 @@ int RunRosPerception(const RosPerceptionOptions& o, const std::vector<std::strin
   return kExitOk;
 }
 
-const int kRegistered = RegisterCommand({
+const int kRosPerceptionRegistered = RegisterCommand({
     "ros-perception",
     "Perception as a ROS 1 node: every PointCloud2 in, its obstacles out as a MarkerArray (until Ctrl-C)",
     62,

@@ -25,7 +25,7 @@ int RunRosSim(const RosSimOptions& o, const std::vector<std::string>& ros_args) 
   return kExitOk;
 }
 
-const int kRegistered = RegisterCommand({
+const int kRosSimRegistered = RegisterCommand({
     "ros-sim",
     "The simulated Baxter served as a ROS 1 robot on the Baxter SDK's topics (until Ctrl-C)",
     60,

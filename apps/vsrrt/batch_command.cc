@@ -459,7 +459,7 @@ int RunBatch(const BatchOptions& o) {
   return summary.succeeded == static_cast<int>(seeds.size()) ? kExitOk : kExitFailure;
 }
 
-const int kRegistered = RegisterCommand({
+const int kBatchRegistered = RegisterCommand({
     "batch",
     "Many runs in parallel worker processes: success rate, collisions, error percentiles (summary.md)",
     16,

@@ -60,7 +60,7 @@ int RunCollisionPairs(const CollisionPairsOptions& o) {
   return kExitOk;
 }
 
-const int kRegistered = RegisterCommand({
+const int kCollisionPairsRegistered = RegisterCommand({
     "collision-pairs",
     "The self-collision pairs to disable (as MoveIt's setup assistant finds them), as SRDF elements",
     60,

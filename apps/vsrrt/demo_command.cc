@@ -7,7 +7,7 @@
 namespace vsrrt::app {
 namespace {
 
-const int kRegistered = RegisterCommand({
+const int kDemoRegistered = RegisterCommand({
     "demo",
     "The whole mission on the built-in default scene (scenes/tabletop.yaml): vsrrt run with its defaults",
     1,

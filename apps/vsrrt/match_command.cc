@@ -147,7 +147,7 @@ int RunMatch(const MatchOptions& o, const CLI::App& sub) {
   return result.ok() ? kExitOk : kExitFailure;
 }
 
-const int kRegistered = RegisterCommand({
+const int kMatchRegistered = RegisterCommand({
     "match",
     "Match keypoints of two images (SURF, SIFT, ORB, AKAZE, BRISK; kNN + Lowe ratio), check them with a homography",
     50,

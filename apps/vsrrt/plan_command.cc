@@ -330,7 +330,7 @@ int RunPlan(const PlanOptions& o) {
   return kExitOk;
 }
 
-const int kRegistered = RegisterCommand({
+const int kPlanRegistered = RegisterCommand({
     "plan",
     "Plan a collision-free joint path with OMPL (RRT, RRT*, RRT-Connect, ...) and time it",
     40,

@@ -9,7 +9,7 @@
 namespace vsrrt::app {
 namespace {
 
-const int kRegistered = RegisterCommand({
+const int kRenderRegistered = RegisterCommand({
     "render",
     "Render a scene: overview.png, rgb.png, depth.png, depth_mm.png, wrist.png, ground_truth.json",
     10,

@@ -7,7 +7,7 @@
 namespace vsrrt::app {
 namespace {
 
-const int kRegistered = RegisterCommand({
+const int kRunRegistered = RegisterCommand({
     "run",
     "The whole mission on one scene: sense, plan, execute open-loop, servo, score against ground truth",
     15,

@@ -140,7 +140,7 @@ int RunSegmentSimulation(const SegmentOptions& options) {
   return kExitOk;
 }
 
-const int kRegistered = RegisterCommand({
+const int kSegmentRegistered = RegisterCommand({
     "segment",
     "Turn a view of the table into obstacles (RANSAC table plane, self-filter, clusters, boxes)",
     30,

@@ -86,7 +86,7 @@ int RunServo(const ServoOptions& o, const CLI::App& sub) {
   return result.converged() ? kExitOk : kExitFailure;
 }
 
-const int kRegistered = RegisterCommand({
+const int kServoRegistered = RegisterCommand({
     "servo",
     "Visual servoing in simulation: reference at the goal, open-loop landing, IBVS to the goal",
     40,

@@ -2,6 +2,7 @@
 // Geometry types shared by every stage (Eigen), and small conversions between them.
 // Conventions: X_AB is the pose of frame B in frame A; p_AP a point P in A; angles in [rad].
 
+#include <cmath>
 #include <string>
 
 #include <Eigen/Core>
@@ -14,6 +15,9 @@ using Vector3 = Eigen::Vector3d;
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 using VectorX = Eigen::VectorXd;
 using Matrix6X = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+
+inline constexpr double kRadToDeg = 180.0 / M_PI;  ///< Degrees per radian.
+inline constexpr double kDegToRad = M_PI / 180.0;  ///< Radians per degree.
 
 /// Rotation from roll-pitch-yaw [rad], URDF convention: R = Rz(yaw) Ry(pitch) Rx(roll).
 Eigen::Matrix3d RotationFromRpy(const Vector3& rpy);

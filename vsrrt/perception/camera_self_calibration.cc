@@ -18,8 +18,6 @@
 namespace vsrrt {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
-
 // Points and outward normals on one primitive's surface (shape frame), about `s` apart.
 void SampleShape(const Shape& shape, double s, std::vector<Vector3>* p, std::vector<Vector3>* n) {
   const auto add = [&](const Vector3& point, const Vector3& normal) {

@@ -21,8 +21,6 @@
 namespace vsrrt {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
-
 using Clock = std::chrono::steady_clock;
 
 nlohmann::json OrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }

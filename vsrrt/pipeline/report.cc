@@ -81,7 +81,7 @@ std::optional<double> FindNumber(const json& j, const std::string& key) {
 
 // ---- where the run stopped ----
 
-struct RunOutcome {
+struct ReportedOutcome {
   bool success = false;
   bool known = false;  // a status was recorded
   std::string status;  // as recorded
@@ -89,8 +89,8 @@ struct RunOutcome {
   std::string reason;
 };
 
-RunOutcome Outcome(const json& run) {
-  RunOutcome o;
+ReportedOutcome Outcome(const json& run) {
+  ReportedOutcome o;
   if (const auto status = String(run, "status")) {
     o.known = true;
     o.status = *status;
@@ -131,7 +131,7 @@ std::string StageMessage(const json& run, const std::string& name) {
 
 // Why a section of stage `stage` has nothing to show, as escaped HTML.
 std::string MissingNote(const json& run, const std::string& stage, const std::string& what) {
-  const RunOutcome o = Outcome(run);
+  const ReportedOutcome o = Outcome(run);
   const std::string status = StageStatus(run, stage);
   std::string text;
   if (status == "failed" || (!o.success && o.stage == stage)) {
@@ -209,7 +209,7 @@ std::string Section(const std::string& id, const std::string& heading, const std
 // ---- sections ----
 
 std::string SummarySection(const json& run) {
-  const RunOutcome o = Outcome(run);
+  const ReportedOutcome o = Outcome(run);
   const std::string cls = !o.known ? "unknown" : o.success ? "ok" : "failed";
   const std::string badge = !o.known     ? "status not recorded"
                             : o.success   ? "success"
@@ -383,7 +383,7 @@ pre { background: #f6f8fa; padding: 10px; overflow-x: auto; font-size: 13px; }
 }  // namespace
 
 std::string RenderReportHtml(const json& run, const ReportFigures& figures) {
-  const RunOutcome o = Outcome(run);
+  const ReportedOutcome o = Outcome(run);
   std::string html;
   html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
   html += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";

@@ -14,8 +14,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
-
 // A path of the config: package:// URIs as they are, others against the config's folder.
 std::string ConfigPath(const std::string& value, const std::string& dir) {
   if (value.rfind("package://", 0) == 0 || fs::path(value).is_absolute()) return value;
@@ -29,7 +27,7 @@ AddedLink ReadMount(const YAML::Node& node, const std::string& link, const std::
   added.name = link;
   added.parent = ReadField<std::string>(node, "parent", context);
   const Vector3 xyz = node["xyz"] ? ReadVector3(node, "xyz", context) : Vector3::Zero();
-  const Vector3 rpy = node["rpy_deg"] ? Vector3(ReadVector3(node, "rpy_deg", context) * kDeg) : Vector3::Zero();
+  const Vector3 rpy = node["rpy_deg"] ? Vector3(ReadVector3(node, "rpy_deg", context) * kDegToRad) : Vector3::Zero();
   added.X_PL = MakePose(xyz, rpy);
   return added;
 }

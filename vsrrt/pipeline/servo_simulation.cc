@@ -18,7 +18,6 @@
 namespace vsrrt {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
 constexpr double kLimitTolerance = 1e-6;  // [rad] measured joints may overshoot a limit by this much
 
 // The arm entries of a full q replaced by the chain's.

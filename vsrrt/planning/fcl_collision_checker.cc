@@ -390,12 +390,6 @@ struct FclCollisionChecker::Impl {
 
 namespace {
 
-std::vector<int> AllJoints(int n) {
-  std::vector<int> all(n);
-  std::iota(all.begin(), all.end(), 0);
-  return all;
-}
-
 // The active joints, checked against the robot (in range, each once) and q_fixed (full, finite).
 std::vector<int> ValidActiveJoints(std::vector<int> active, const VectorX& q_fixed, int nq) {
   if (q_fixed.size() != nq || !q_fixed.allFinite())

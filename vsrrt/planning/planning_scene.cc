@@ -51,13 +51,11 @@ void PlanningScene::AddObstacle(const CollisionObject& obstacle) {
   ++version_;
 }
 
-namespace {
 std::vector<int> AllJoints(int n) {
   std::vector<int> all(n);
   std::iota(all.begin(), all.end(), 0);
   return all;
 }
-}  // namespace
 
 bool PlanningScene::IsCollisionFree(const VectorX& q) const {
   if (q.size() != robot().num_movable())

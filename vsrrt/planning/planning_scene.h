@@ -76,4 +76,7 @@ class PlanningScene {
   std::uint64_t version_ = 0;
 };
 
+/// 0, 1, ..., n - 1: every movable joint of a robot with n of them, as a checker's group.
+std::vector<int> AllJoints(int n);
+
 }  // namespace vsrrt

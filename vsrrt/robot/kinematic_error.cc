@@ -10,8 +10,6 @@
 namespace vsrrt {
 namespace {
 
-constexpr double kDeg = M_PI / 180;
-
 // Standard normal by Box-Muller from the raw bits of mt19937_64 (whose output the C++ standard fixes),
 // so that a seed draws the same robot with every standard library.
 double StandardNormal(std::mt19937_64& rng) {
@@ -59,7 +57,7 @@ KinematicErrorParams DefaultKinematicError() {
   KinematicErrorParams params;
   params.enabled = true;
   params.seed = 1;
-  params.joint_offset_std = 0.9 * kDeg;
+  params.joint_offset_std = 0.9 * kDegToRad;
   params.link_length_std = 0.004;
   return params;
 }
@@ -72,15 +70,15 @@ KinematicErrorParams ParseKinematicError(const YAML::Node& node, const std::stri
               context);
   params.enabled = ReadFieldOr<bool>(node, "enabled", context, params.enabled);
   params.seed = ReadFieldOr<std::uint64_t>(node, "seed", context, params.seed);
-  const double offset_deg = ReadFieldOr<double>(node, "joint_offset_std_deg", context, params.joint_offset_std / kDeg);
+  const double offset_deg = ReadFieldOr<double>(node, "joint_offset_std_deg", context, params.joint_offset_std / kDegToRad);
   const double length_mm = ReadFieldOr<double>(node, "link_length_std_mm", context, params.link_length_std * 1000);
   if (!std::isfinite(offset_deg) || offset_deg < 0)
     Throw("{}: field 'joint_offset_std_deg' = {} must be a finite number >= 0", context, offset_deg);
   if (!std::isfinite(length_mm) || length_mm < 0)
     Throw("{}: field 'link_length_std_mm' = {} must be a finite number >= 0", context, length_mm);
-  params.joint_offset_std = offset_deg * kDeg;
+  params.joint_offset_std = offset_deg * kDegToRad;
   params.link_length_std = length_mm / 1000;
-  params.joint_offsets = ReadJointMap(node, "joint_offsets_deg", context, kDeg);
+  params.joint_offsets = ReadJointMap(node, "joint_offsets_deg", context, kDegToRad);
   params.link_length_changes = ReadJointMap(node, "link_length_changes_mm", context, 1e-3);
   return params;
 }
@@ -135,11 +133,11 @@ RobotModel ApplyKinematicError(const RobotModel& nominal, const KinematicErrorPa
 
 nlohmann::json ToJson(const KinematicErrorParams& params) {
   nlohmann::json offsets = nlohmann::json::object(), lengths = nlohmann::json::object();
-  for (const auto& [name, value] : params.joint_offsets) offsets[name] = value / kDeg;
+  for (const auto& [name, value] : params.joint_offsets) offsets[name] = value / kDegToRad;
   for (const auto& [name, value] : params.link_length_changes) lengths[name] = value * 1000;
   return {{"enabled", params.enabled},
           {"seed", params.seed},
-          {"joint_offset_std_deg", params.joint_offset_std / kDeg},
+          {"joint_offset_std_deg", params.joint_offset_std / kDegToRad},
           {"link_length_std_mm", params.link_length_std * 1000},
           {"joint_offsets_deg", offsets},
           {"link_length_changes_mm", lengths}};

@@ -9,9 +9,6 @@
 namespace vsrrt {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
-
-
 double ReadPositive(const YAML::Node& node, const std::string& key, const std::string& context, double fallback) {
   const double value = ReadFieldOr<double>(node, key, context, fallback);
   if (!std::isfinite(value) || value <= 0) Throw("{}: field '{}' must be a positive number, got {}", context, key, value);
@@ -43,7 +40,7 @@ Pose LookAt(const Vector3& eye, const Vector3& target, const std::string& contex
 Pose ReadPose(const YAML::Node& node, const std::string& context) {
   CheckFields(node, {"position", "rpy_deg"}, context);
   const Vector3 p = ReadVector3(node, "position", context);
-  const Vector3 rpy = node["rpy_deg"] ? Vector3(ReadVector3(node, "rpy_deg", context) * kDeg) : Vector3::Zero();
+  const Vector3 rpy = node["rpy_deg"] ? Vector3(ReadVector3(node, "rpy_deg", context) * kDegToRad) : Vector3::Zero();
   return MakePose(p, rpy);
 }
 
@@ -52,7 +49,7 @@ void ReadTable(const YAML::Node& node, const std::string& context, TableSpec* ta
   CheckFields(node, {"center", "size", "yaw_deg", "leg_height", "texture_seed"}, context);
   if (node["size"]) table->size = ReadPositive3(node, "size", context);
   const Vector3 center = node["center"] ? ReadVector3(node, "center", context) : Vector3(table->X_WT.translation());
-  const double yaw = ReadFieldOr<double>(node, "yaw_deg", context, 0.0) * kDeg;
+  const double yaw = ReadFieldOr<double>(node, "yaw_deg", context, 0.0) * kDegToRad;
   table->X_WT = MakePose(center, {0, 0, yaw});
   table->leg_height = ReadPositive(node, "leg_height", context, table->leg_height);
   table->texture_seed = ReadFieldOr<std::uint32_t>(node, "texture_seed", context, table->texture_seed);
@@ -88,7 +85,7 @@ SceneObject ReadObject(const YAML::Node& node, const std::string& context, const
     if (!std::isfinite(p[i])) Throw("{}: field 'position' has a non-finite value", context);
   }
   if (pos.size() == 2) p.z() = table.top_z() + object.size.z() / 2;
-  object.X_WO = MakePose(p, {0, 0, ReadFieldOr<double>(node, "yaw_deg", context, 0.0) * kDeg});
+  object.X_WO = MakePose(p, {0, 0, ReadFieldOr<double>(node, "yaw_deg", context, 0.0) * kDegToRad});
   object.texture_seed = ReadFieldOr<std::uint32_t>(node, "texture_seed", context, 0);
   return object;
 }
@@ -103,15 +100,15 @@ void ReadDepthCamera(const YAML::Node& node, const std::string& context, DepthCa
   const int height = ReadFieldOr<int>(node, "height", context, camera->intrinsics.height);
   if (width < 16 || height < 16 || width > 4096 || height > 4096)
     Throw("{}: image size {}x{} is outside 16..4096", context, width, height);
-  const double hfov = ReadFieldOr<double>(node, "hfov_deg", context, camera->intrinsics.horizontal_fov() / kDeg);
+  const double hfov = ReadFieldOr<double>(node, "hfov_deg", context, camera->intrinsics.horizontal_fov() / kDegToRad);
   if (!(hfov > 1 && hfov < 170)) Throw("{}: field 'hfov_deg' = {} is outside (1, 170)", context, hfov);
-  camera->intrinsics = CameraIntrinsics::FromHorizontalFov(width, height, hfov * kDeg);
+  camera->intrinsics = CameraIntrinsics::FromHorizontalFov(width, height, hfov * kDegToRad);
   if (node["position"]) {
     const Vector3 eye = ReadVector3(node, "position", context);
     if (node["look_at"])
       camera->X_WC = LookAt(eye, ReadVector3(node, "look_at", context), context);
     else if (node["rpy_deg"])
-      camera->X_WC = MakePose(eye, ReadVector3(node, "rpy_deg", context) * kDeg);
+      camera->X_WC = MakePose(eye, ReadVector3(node, "rpy_deg", context) * kDegToRad);
     else
       Throw("{}: give 'look_at' or 'rpy_deg' with 'position'", context);
   }
@@ -136,7 +133,7 @@ void ReadDepthCamera(const YAML::Node& node, const std::string& context, DepthCa
     const std::string c = context + ".calibration_error";
     CheckFields(e, {"translation_mm", "rotation_deg"}, c);
     const Vector3 t = e["translation_mm"] ? Vector3(ReadVector3(e, "translation_mm", c) * 1e-3) : Vector3::Zero();
-    const Vector3 r = e["rotation_deg"] ? Vector3(ReadVector3(e, "rotation_deg", c) * kDeg) : Vector3::Zero();
+    const Vector3 r = e["rotation_deg"] ? Vector3(ReadVector3(e, "rotation_deg", c) * kDegToRad) : Vector3::Zero();
     camera->calibration_error = MakePose(t, r);
   }
 }
@@ -242,7 +239,7 @@ Scene LoadScene(const std::string& path, const Scene& base) try {
       CheckFields(look, {"standoff", "yaw_deg"}, c + ".look_at_target");
       if (!target) Throw("{}: 'look_at_target' needs a 'target' object", c);
       const double standoff = ReadPositive(look, "standoff", c + ".look_at_target", 0.3);
-      const double yaw = ReadFieldOr<double>(look, "yaw_deg", c + ".look_at_target", 0.0) * kDeg;
+      const double yaw = ReadFieldOr<double>(look, "yaw_deg", c + ".look_at_target", 0.0) * kDegToRad;
       scene.goal_X_WC = TopDownView(*target, standoff, yaw);
     } else {
       scene.goal_X_WC = ReadPose(goal, c);
