@@ -19,6 +19,13 @@ if(VSRRT_WERROR)
   add_compile_options(-Werror)
 endif()
 
+# Eigen's classes the way Debian's PCL (C++14) and FCL (C++11) were compiled: EIGEN_MAKE_ALIGNED_OPERATOR_NEW gives
+# them a class operator new/delete. Under C++17 Eigen would leave those out, so a PCL object made inside
+# libpcl (the class's operator new) and destroyed through a destructor instantiated here (the global
+# operator delete) mixes the two: AddressSanitizer's alloc-dealloc-mismatch in ICP's
+# CorrespondenceRejectorMedianDistance (docs/RELIABILITY.md, Sanitizers). One ABI for both sides.
+add_compile_definitions(EIGEN_HAS_CXX17_OVERALIGN=0)
+
 # Sanitizers (make sanitize: address,undefined) and libFuzzer instrumentation (make fuzz, with clang); see
 # docs/RELIABILITY.md. Eigen uses its own aligned allocator under ASan while Debian's PCL does not, so a
 # cloud allocated in libpcl and freed here looks like a heap-buffer-overflow: EIGEN_MALLOC_ALREADY_ALIGNED.
