@@ -401,6 +401,7 @@ nlohmann::json ToJson(const PlanResult& r, const RobotModel& model) {
   return j;
 }
 
+namespace {
 // What every planner gets: the scene, the parameters, the checker, the start and the goal states (group values).
 struct PlanProblem {
   const PlanningScene& scene;
@@ -409,6 +410,7 @@ struct PlanProblem {
   const VectorX& start_group;
   const std::vector<VectorX>& goals;
 };
+}  // namespace
 
 // An OMPL planner (seeded before any OMPL generator is created), then OMPL's PathSimplifier.
 void PlanWithOmpl(const PlanProblem& p, const PlannerFactory& factory, PlanResult* result) {
