@@ -29,6 +29,9 @@ void InitRosNode(const std::vector<std::string>& ros_args, const std::string& de
       Throw("no ROS master at {} within {} s (start roscore, or set ROS_MASTER_URI)", ros::master::getURI(), master_timeout);
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
+  // Started here, not by the first NodeHandle: else the last NodeHandle going out of scope (a
+  // temporary one reading parameters) shuts the node down and the next one starts it again (~0.2 s).
+  ros::start();
 }
 
 void LogToRos(LogLevel level, const std::string& message) {

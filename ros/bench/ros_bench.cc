@@ -50,7 +50,8 @@ void Mission(const RosMaster& master, const std::vector<std::string>& seeds, con
     std::unique_ptr<ChildProcess> sim;
     if (sim_first) {
       sim = StartSimulator(master, sim_args, dir + "/ros_sim.log");
-    } else {  // as roslaunch does: both at once, the mission waits for the robot's topics
+    } else {  // as roslaunch does: /use_sim_time set, then both at once, the mission waits for the robot's topics
+      ros::param::set("/use_sim_time", true);
       std::vector<std::string> argv = {"ros-sim"};
       argv.insert(argv.end(), sim_args.begin(), sim_args.end());
       sim = std::make_unique<ChildProcess>(Vsrrt(argv), master.env(), dir + "/ros_sim.log");
