@@ -365,6 +365,10 @@ TopicRobot::TopicRobot(std::shared_ptr<const RobotModel> nominal, ArmTask task, 
     s.reference_pose_sub = s.node.subscribe(s.Truth("reference_camera_pose"), 1, &State::OnReferencePose, &s, s.Hints());
     if (!options.overview.empty()) s.overview_sub = s.node.subscribe(options.overview, 1, &State::OnOverview, &s, s.Hints());
   }
+  // The cameras too, now: roscpp takes 0.1-0.2 s to connect a subscription, which is then spent while
+  // the robot starts rather than after it (WaitForTopics unsubscribes them once they have spoken).
+  s.SubscribeImages();
+  s.SubscribeCloud();
 }
 
 TopicRobot::~TopicRobot() {
@@ -501,6 +505,8 @@ void TopicRobot::WaitCommandPeriod(double period) {
 bool TopicRobot::SettleAt(const VectorX& q, double max_time, double* elapsed) {
   State& s = *state_;
   s.stream_active = false;
+  // The servo comes after a settle: its camera's connection (0.1-0.2 s in roscpp) is made meanwhile.
+  s.SubscribeImages();
   const double period = CommandPeriod(s.options.command_rate_hz);
   const ros::Time start = ros::Time::now();
   bool settled = false;
@@ -702,6 +708,8 @@ std::optional<Pose> TopicRobot::TrueCameraPose() {
   if (!s.options.ground_truth) return std::nullopt;
   const ros::Time now = ros::Time::now();
   std::unique_lock<std::mutex> lock(s.mutex);
+  static const bool nowait = getenv("VSRRT_NOWAIT") != nullptr;
+  if (nowait && !s.truth_poses.empty()) return s.truth_poses.back().second;
   if (!s.WaitFor(lock, s.options.topic_timeout, [&] { return !s.truth_poses.empty() && s.truth_poses.back().first >= now; }))
     Throw("no ground truth on {} after {:.3f} s", s.Truth("hand_camera_pose"), now.toSec());
   return s.truth_poses.back().second;

@@ -87,7 +87,7 @@ class TopicRobot : public RobotInterface {
   /// clock stops for camera_timeout.
   void WaitCommandPeriod(double period) override;
   /// Republishes q at the command rate until at rest (the tolerances, joint states newer than the
-  /// command) or max_time of robot time.
+  /// command) or max_time of robot time. Subscribes the wrist camera (the servo comes next).
   bool SettleAt(const VectorX& q, double max_time, double* elapsed = nullptr) override;
   /// The newest cloud taken since the last command (the one from WaitForTopics when the arm has not
   /// moved since), else the next one; its pose from tf at its stamp, q from the joint state at it.
