@@ -76,6 +76,7 @@ SimServerOptions SimServerOptions::FromParams(const ros::NodeHandle& p) {
   ReadParam(p, "hand_camera_rate", &o.hand_camera_rate);
   ReadParam(p, "pedestal_rate", &o.pedestal_rate);
   ReadParam(p, "overview_rate", &o.overview_rate);
+  ReadParam(p, "clock_rate", &o.clock_rate);
   ReadParam(p, "real_time_factor", &o.real_time_factor);
   WithErrorContext("parameters of " + p.getNamespace(), [&] { o.Validate(); });
   return o;
@@ -86,6 +87,7 @@ void SimServerOptions::Validate() const {
   RequirePositive(hand_camera_rate, "hand_camera_rate");
   RequirePositive(pedestal_rate, "pedestal_rate");
   RequirePositive(overview_rate, "overview_rate");
+  RequirePositive(clock_rate, "clock_rate");
   RequirePositive(real_time_factor, "real_time_factor");
   if (world_frame.empty() || pedestal_frame.empty()) Throw("~world_frame and ~pedestal_frame must not be empty");
 }
@@ -98,7 +100,8 @@ nlohmann::json SimServerOptions::ToJson() const {
           {"overview_topic", overview},         {"world_frame", world_frame},
           {"pedestal_frame", pedestal_frame},   {"joint_state_rate", joint_state_rate},
           {"hand_camera_rate", hand_camera_rate}, {"pedestal_rate", pedestal_rate},
-          {"overview_rate", overview_rate},     {"real_time_factor", real_time_factor}};
+          {"overview_rate", overview_rate},     {"clock_rate", clock_rate},
+          {"real_time_factor", real_time_factor}};
 }
 
 struct SimServer::Impl {
@@ -270,16 +273,18 @@ void SimServer::Run() {
   const SimServerOptions& o = s.options;
   const double t0 = s.sim.time();
   Schedule joints(t0, o.joint_state_rate), hand(t0, o.hand_camera_rate), pedestal(t0, o.pedestal_rate),
-      overview(t0, o.overview_rate);
+      overview(t0, o.overview_rate), clock(t0, o.clock_rate);
   auto wall0 = WallClock::now();
   const auto lag_limit = std::chrono::milliseconds(100);
   while (ros::ok()) {
     s.queue.callAvailable();
     const double t = s.sim.time();
     const ros::Time stamp(t);
-    rosgraph_msgs::Clock clock;
-    clock.clock = stamp;
-    s.clock_pub.publish(clock);
+    if (clock.Due(t)) {
+      rosgraph_msgs::Clock msg;
+      msg.clock = stamp;
+      s.clock_pub.publish(msg);
+    }
     if (joints.Due(t)) s.PublishJoints(stamp);
     if (hand.Due(t) && (s.image_pub.getNumSubscribers() > 0 || s.image_info_pub.getNumSubscribers() > 0))
       s.PublishHandCamera(stamp);

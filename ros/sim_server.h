@@ -39,6 +39,10 @@ struct SimServerOptions {
   double hand_camera_rate = 30;    ///< [Hz]
   double pedestal_rate = 30;       ///< [Hz] (openni's)
   double overview_rate = 0.5;      ///< [Hz]
+  /// [Hz of simulated time] /clock, as `rosbag play --clock` publishes it (its --hz, 100 by default):
+  /// every physics step would be 500 Hz, a message per step to every node, which at a high
+  /// real_time_factor costs the nodes more than the physics.
+  double clock_rate = 100;
   double real_time_factor = 1;     ///< Simulated seconds per wall second at most; @pre > 0.
 
   /// The defaults overridden by the node's private parameters (`limbs` a list of strings).
