@@ -11,6 +11,7 @@
 #include <baxter_core_msgs/JointCommand.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
 #include <rosgraph_msgs/Log.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/JointState.h>
@@ -93,6 +94,30 @@ TEST(RosFaults, BadParametersAndArgumentsExit2NamingThemWithNothingWritten) {
     EXPECT_NE(mission.Log().find(message), std::string::npos) << argument << ": " << mission.Log();
     EXPECT_FALSE(std::filesystem::exists(dir + "/ros/run.json")) << argument;
   }
+}
+
+TEST(RosFaults, SimulatorPublishesClockAtClockRateAndABadRateExits2) {
+  const std::string dir = ScratchDir("fault_clock_rate");
+  RosMaster master(dir);
+  ChildProcess bad(Vsrrt({"ros-sim", "--seed", "0", "_clock_rate:=0"}), master.env(), dir + "/ros_sim_bad.log");
+  const std::optional<int> code = bad.Wait(120);
+  ASSERT_TRUE(code);
+  EXPECT_EQ(*code, 2) << bad.Log();
+  EXPECT_NE(bad.Log().find("~clock_rate = 0 must be > 0"), std::string::npos) << bad.Log();
+
+  InitTestNode(master, "fault_test");
+  const auto sim = StartSimulator(master, {"--seed", "0", "--quiet", "_clock_rate:=50"}, dir + "/ros_sim.log");
+  std::mutex mutex;
+  std::vector<double> stamps;
+  Latest<rosgraph_msgs::Clock> clock("/clock");
+  clock.OnMessage([&](const rosgraph_msgs::Clock& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    stamps.push_back(m.clock.toSec());
+  });
+  ASSERT_TRUE(WaitFor([&] { return clock.count() >= 30; }, 60)) << sim->Log();
+  std::lock_guard<std::mutex> lock(mutex);
+  for (std::size_t i = 1; i < stamps.size(); ++i)
+    EXPECT_NEAR(stamps[i] - stamps[i - 1], 0.02, 1e-6) << "between /clock messages " << i - 1 << " and " << i;
 }
 
 TEST(RosFaults, NoCameraMessagesEndInWaitingForTopics) {
