@@ -22,10 +22,6 @@ vsrrt_add_test(common_test
           test/seed_list_test.cc test/statistics_test.cc
   LIBS vsrrt_common opencv_imgcodecs)
 
-# SVG line charts (svg_plot.h): for the run report and the docs figures. Not in the fuzz build (clang 14
-# cannot compile a lambda capturing a structured binding, which svg_plot.cc has; no reader draws charts).
-target_sources(vsrrt_common PRIVATE xml_escape.cc)
-if(NOT VSRRT_FUZZ)
-  target_sources(vsrrt_common PRIVATE svg_plot.cc)
-endif()
+# SVG line charts (svg_plot.h): for the run report and the docs figures.
+target_sources(vsrrt_common PRIVATE xml_escape.cc svg_plot.cc)
 vsrrt_add_test(common_svg_plot_test SOURCES test/svg_plot_test.cc LIBS vsrrt_common)

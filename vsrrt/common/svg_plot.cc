@@ -265,8 +265,9 @@ std::string DrawLegend(const std::vector<PlotSeries>& series, const std::vector<
   const double lw = 44 + 6.5 * double(longest), lh = 8 + 18.0 * double(entries);
   double lx = a.right - lw - 8, ly = a.top + 8;
   size_t fewest = std::numeric_limits<size_t>::max();
-  for (const auto& [cx, cy] : {std::pair{a.right - lw - 8, a.top + 8}, std::pair{a.left + 8, a.top + 8},
-                               std::pair{a.right - lw - 8, a.bottom - lh - 8}, std::pair{a.left + 8, a.bottom - lh - 8}}) {
+  for (const auto& corner : {std::pair{a.right - lw - 8, a.top + 8}, std::pair{a.left + 8, a.top + 8},
+                             std::pair{a.right - lw - 8, a.bottom - lh - 8}, std::pair{a.left + 8, a.bottom - lh - 8}}) {
+    const double cx = corner.first, cy = corner.second;  // not a structured binding: clang 14 cannot capture one
     const size_t covered = size_t(std::count_if(drawn.begin(), drawn.end(), [&](const auto& p) {
       return p.first >= cx - 4 && p.first <= cx + lw + 4 && p.second >= cy - 4 && p.second <= cy + lh + 4;
     }));

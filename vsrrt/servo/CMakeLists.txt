@@ -21,6 +21,11 @@ target_link_libraries(vsrrt_servo
   PUBLIC vsrrt_common vsrrt_robot opencv_core opencv_features2d opencv_flann opencv_calib3d opencv_imgproc
   PRIVATE visp_core visp_visual_features visp_vs)
 set_target_properties(vsrrt_servo PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# ViSP's targets compile us with -fopenmp (Eigen's products then call the OpenMP runtime) and link
+# gcc's libgomp; under clang (the fuzz build) the runtime is clang's libomp, which -fopenmp links.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  target_link_options(vsrrt_servo INTERFACE -fopenmp)
+endif()
 
 vsrrt_add_test(servo_test
   SOURCES test/integral_image_test.cc test/surf_test.cc test/features_test.cc test/matcher_test.cc test/hamming_knn_test.cc
