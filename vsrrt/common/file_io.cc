@@ -1,5 +1,6 @@
 #include "vsrrt/common/file_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -45,8 +46,51 @@ std::string ReadTextFile(const std::string& path) {
   return ss.str();
 }
 
+std::size_t FirstInvalidUtf8(const std::string& text) {
+  const auto* b = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t n = text.size();
+  for (std::size_t i = 0; i < n;) {
+    const unsigned c = b[i];
+    // The sequence's length and the range of its second byte (no overlong forms, no surrogates, <= U+10FFFF).
+    std::size_t len = 1;
+    unsigned lo = 0x80, hi = 0xBF;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      len = 2;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      len = 3;
+      if (c == 0xE0) lo = 0xA0;
+      if (c == 0xED) hi = 0x9F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      len = 4;
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;
+    } else {
+      return i;
+    }
+    if (i + len > n || b[i + 1] < lo || b[i + 1] > hi) return i;
+    for (std::size_t k = 2; k < len; ++k)
+      if (b[i + k] < 0x80 || b[i + k] > 0xBF) return i;
+    i += len;
+  }
+  return std::string::npos;
+}
+
 YAML::Node LoadYamlFile(const std::string& path) {
   const std::string text = ReadTextFile(path);
+  // YAML is Unicode; yaml-cpp reads UTF-16/32 from their byte-order marks and passes any other bytes
+  // through, which a JSON record (run.json) of what was read cannot hold.
+  const bool utf16_or_32 = text.size() >= 2 && ((text[0] == '\xFF' && text[1] == '\xFE') ||
+                                                (text[0] == '\xFE' && text[1] == '\xFF') ||
+                                                (text.size() >= 4 && text.compare(0, 4, std::string("\0\0\xFE\xFF", 4)) == 0));
+  if (!utf16_or_32)
+    if (const std::size_t at = FirstInvalidUtf8(text); at != std::string::npos) {
+      const std::size_t line = 1 + std::size_t(std::count(text.begin(), text.begin() + std::ptrdiff_t(at), '\n'));
+      Throw("'{}' is not UTF-8 text: an invalid byte 0x{:02X} on line {} (byte {})", path,
+            unsigned(static_cast<unsigned char>(text[at])), line, at);
+    }
   try {
     YAML::Node node = YAML::Load(text);
     if (!node || node.IsNull()) Throw("'{}' is empty", path);

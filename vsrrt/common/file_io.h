@@ -22,7 +22,12 @@ void WriteJson(const std::string& path, const nlohmann::json& value);
 /// Reads a whole text file. @throws vsrrt::Error naming the file when it is missing or unreadable.
 std::string ReadTextFile(const std::string& path);
 
-/// Parses a YAML file. @throws vsrrt::Error naming the file (and line) when it is missing or malformed.
+/// The offset of the first byte of `text` that does not belong to a well-formed UTF-8 sequence
+/// (overlong forms and surrogates included), or std::string::npos when it is all UTF-8.
+std::size_t FirstInvalidUtf8(const std::string& text);
+
+/// Parses a YAML file. @throws vsrrt::Error naming the file (and line) when it is missing, malformed or
+/// not UTF-8 (without a UTF-16/32 byte-order mark).
 YAML::Node LoadYamlFile(const std::string& path);
 
 /// Parses a JSON file. @throws vsrrt::Error naming the file when it is missing or not valid JSON (a

@@ -15,6 +15,13 @@ namespace fs = std::filesystem;
 namespace {
 
 // A path of the config: package:// URIs as they are, others against the config's folder.
+// A string field that names something (a file, a link, a group): empty is bad input.
+std::string ReadName(const YAML::Node& node, const std::string& key, const std::string& context) {
+  std::string name = ReadField<std::string>(node, key, context);
+  if (name.empty()) Throw("{}: field '{}' is empty", context, key);
+  return name;
+}
+
 std::string ConfigPath(const std::string& value, const std::string& dir) {
   if (value.rfind("package://", 0) == 0 || fs::path(value).is_absolute()) return value;
   return (fs::path(dir) / value).lexically_normal().string();
@@ -60,8 +67,8 @@ RobotConfig LoadRobotConfig(const std::string& path, const std::vector<std::stri
   RobotConfig c;
   c.file = file;
   c.name = ReadFieldOr<std::string>(root, "name", file, fs::path(file).stem().string());
-  c.description.urdf = ConfigPath(ReadField<std::string>(root, "urdf", file), dir);
-  if (root["srdf"]) c.description.srdf = ConfigPath(ReadField<std::string>(root, "srdf", file), dir);
+  c.description.urdf = ConfigPath(ReadName(root, "urdf", file), dir);
+  if (root["srdf"]) c.description.srdf = ConfigPath(ReadName(root, "srdf", file), dir);
   c.description.package_path.paths = extra_package_paths;
   if (const YAML::Node paths = root["package_paths"]) {
     if (!paths.IsSequence()) Throw("{}: field 'package_paths' must be a list of folders", file);
@@ -70,22 +77,22 @@ RobotConfig LoadRobotConfig(const std::string& path, const std::vector<std::stri
       c.description.package_path.paths.push_back(ConfigPath(paths[i].as<std::string>(), dir));
     }
   }
-  c.planning_group = ReadField<std::string>(root, "planning_group", file);
-  c.arm_base_link = ReadField<std::string>(root, "arm_base_link", file);
+  c.planning_group = ReadName(root, "planning_group", file);
+  c.arm_base_link = ReadName(root, "arm_base_link", file);
 
   // The wrist camera: the struct defaults (640 x 400, fx = fy = 404), then the config's fields.
   const YAML::Node camera = root["wrist_camera"];
   const std::string camera_ctx = file + ": wrist_camera";
   if (!camera || !camera.IsMap()) Throw("{}: missing field 'wrist_camera' (its link, and its mount if the URDF lacks it)", file);
   c.wrist_camera = DefaultSceneStructs().wrist_camera;
-  c.wrist_camera.link = ReadField<std::string>(camera, "link", camera_ctx);
+  c.wrist_camera.link = ReadName(camera, "link", camera_ctx);
   YAML::Node intrinsics = YAML::Clone(camera);
   intrinsics.remove("mount");
   ReadWristCameraSpec(intrinsics, camera_ctx, &c.wrist_camera);
   if (const YAML::Node mount = camera["mount"])
     c.description.added_links.push_back(ReadMount(mount, c.wrist_camera.link, camera_ctx + ".mount"));
 
-  c.scene = ConfigPath(ReadField<std::string>(root, "scene", file), dir);
+  c.scene = ConfigPath(ReadName(root, "scene", file), dir);
   c.scene_generator = ParseSceneGeneratorParams(root["scene_generator"], file + ": scene_generator");
   c.mission = root["mission"] ? YAML::Clone(root["mission"]) : YAML::Node(YAML::NodeType::Map);
   if (!c.mission.IsMap()) Throw("{}: field 'mission' must be a map of parameter sections", file);

@@ -34,6 +34,33 @@ TEST(FileIoTest, MalformedYamlNamesFileAndLine) {
   }
 }
 
+TEST(FileIoTest, FirstInvalidUtf8FindsTheBadByte) {
+  EXPECT_EQ(FirstInvalidUtf8(""), std::string::npos);
+  EXPECT_EQ(FirstInvalidUtf8("tip_link: right_hand \xC3\xA9 \xE2\x82\xAC \xF0\x9F\x98\x80"), std::string::npos);
+  EXPECT_EQ(FirstInvalidUtf8("ri\x99\x97hand"), 2u);      // continuation bytes without a lead (the fuzz finding)
+  EXPECT_EQ(FirstInvalidUtf8("ab\xC3"), 2u);               // truncated at the end
+  EXPECT_EQ(FirstInvalidUtf8("a\xC0\xAF"), 1u);           // overlong '/'
+  EXPECT_EQ(FirstInvalidUtf8("a\xED\xA0\x80"), 1u);       // a UTF-16 surrogate
+  EXPECT_EQ(FirstInvalidUtf8("a\xF4\x90\x80\x80"), 1u);   // above U+10FFFF
+  EXPECT_EQ(FirstInvalidUtf8("a\xE2\x28\xA1"), 1u);       // a bad second byte
+}
+
+TEST(FileIoTest, YamlThatIsNotUtf8IsBadInputNamingFileAndLine) {
+  const std::string path = TempDir() + "/latin1.yaml";
+  WriteFileAtomic(path, "name: ok\ntip_link: ri\x99\x97hand\n");
+  try {
+    LoadYamlFile(path);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("latin1.yaml' is not UTF-8 text: an invalid byte 0x99 on line 2"),
+              std::string::npos)
+        << e.what();
+  }
+  // UTF-16 with its byte-order mark is YAML too (yaml-cpp converts it).
+  WriteFileAtomic(path, std::string("\xFF\xFE" "a\0:\0 \0" "1\0\n\0", 12));
+  EXPECT_EQ(LoadYamlFile(path)["a"].as<int>(), 1);
+}
+
 TEST(FileIoTest, FieldErrorsNameTheField) {
   const YAML::Node node = YAML::Load("size: [1, 2]\nname: box\nx: abc\n");
   EXPECT_THROW(ReadVector3(node, "size", "scene.yaml: objects[0]"), Error);

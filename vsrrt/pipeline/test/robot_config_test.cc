@@ -96,6 +96,11 @@ TEST(RobotConfigTest, BadFieldsAreNamedWithTheFile) {
   EXPECT_NE(package.find("package://nowhere/baxter.urdf"), std::string::npos) << package;
   const std::string scene = Thrown([&] { RobotDefaultScene(LoadRobotConfig(BaxterConfigWith("scene", "tabletop.yaml", "none.yaml"))); });
   EXPECT_NE(scene.find("none.yaml"), std::string::npos) << scene;
+  // Empty names (the fuzz finding: `planning_group: !!str` then a comment loaded as a config with no group).
+  const std::string no_group = error("no_group", "planning_group: left_arm", "planning_group: !!str");
+  EXPECT_NE(no_group.find("no_group.yaml: field 'planning_group' is empty"), std::string::npos) << no_group;
+  const std::string no_link = error("no_link", "link: left_hand_camera", "link: ''");
+  EXPECT_NE(no_link.find("wrist_camera: field 'link' is empty"), std::string::npos) << no_link;
 }
 
 }  // namespace
