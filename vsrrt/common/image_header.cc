@@ -1,5 +1,7 @@
 #include "vsrrt/common/image_header.h"
 
+#include <algorithm>
+
 #include "vsrrt/common/error.h"
 
 namespace vsrrt {
@@ -32,6 +34,22 @@ ImageHeader ReadPngHeader(std::string_view b, const std::string& source) {
     case 4: h.channels = 2; break;  // grey + alpha
     case 6: h.channels = 4; break;  // RGBA
     default: Throw("'{}': PNG colour type {} is not one of 0, 2, 3, 4, 6", source, int(std::uint8_t(b[25])));
+  }
+  // Every chunk up to IEND must fit in the file: libpng allocates a chunk's declared length before it
+  // reads it (a 65-byte file declaring a 1.9 GB zTXt chunk grew the process past 2 GB,
+  // fuzz/findings/image/chunk_longer_than_file.png). A file that ends between chunks is left to libpng.
+  for (std::size_t at = 8; at + 8 <= b.size();) {
+    const std::uint64_t length = BigEndian32(b, at);
+    const std::string_view type = b.substr(at + 4, 4);
+    const bool letters = std::all_of(type.begin(), type.end(), [](char c) {
+      return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z');
+    });
+    if (!letters) Throw("'{}': PNG chunk at byte {} has a type that is not 4 letters", source, at);
+    if (length > 0x7FFFFFFFu || at + 12 + length > b.size())
+      Throw("'{}': PNG chunk '{}' at byte {} declares {} bytes of data, more than the file's {} bytes hold", source,
+            type, at, length, b.size());
+    if (type == "IEND") break;
+    at += 12 + std::size_t(length);
   }
   return h;
 }

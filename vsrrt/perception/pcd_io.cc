@@ -2,6 +2,8 @@
 // headers and on short bodies in places, so we verify the header and the body size first).
 #include "vsrrt/perception/pcd_io.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -64,6 +66,7 @@ long long ParseInt(const std::string& path, const std::string& key, const std::s
 PcdHeader ReadHeader(const std::string& path, std::istream& in, std::uintmax_t file_size, const PcdLimits& limits) {
   PcdHeader h;
   std::string line;
+  std::vector<std::string> seen;
   bool have_data = false;
   for (int line_no = 0; line_no < 100 && std::getline(in, line); ++line_no) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -71,9 +74,18 @@ PcdHeader ReadHeader(const std::string& path, std::istream& in, std::uintmax_t f
     if (w.empty() || w[0][0] == '#') continue;
     const std::string& key = w[0];
     const std::vector<std::string> values(w.begin() + 1, w.end());
+    // Each header line once (PCL's reader, which reads the body after this check, mishandles a
+    // repeated FIELDS line: a heap use-after-free found by fuzz/pcd_fuzzer.cc).
+    const std::string line_key = key == "COLUMNS" ? "FIELDS" : key;
+    if (std::find(seen.begin(), seen.end(), line_key) != seen.end())
+      Throw("PCD file '{}': header line {} appears twice", path, line_key);
+    seen.push_back(line_key);
     if (key == "VERSION" || key == "VIEWPOINT") {
       continue;
     } else if (key == "FIELDS" || key == "COLUMNS") {
+      for (const std::string& name : values)
+        if (!std::all_of(name.begin(), name.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }))
+          Throw("PCD file '{}': field name '{}' is not letters, digits and '_'", path, name.substr(0, 40));
       h.fields = values;
     } else if (key == "SIZE") {
       for (const auto& v : values) h.sizes.push_back(int(ParseInt(path, key, v, 8)));

@@ -120,6 +120,25 @@ TEST(ImageHeaderTest, DeclaredSizesOverTheLimitsOrTheFileAreRejectedBeforeDecodi
   EXPECT_THROW(ReadImage(small, true, tight), Error);
 }
 
+TEST(ImageHeaderTest, PngChunksLongerThanTheFileAreRejectedBeforeDecoding) {
+  // The fuzz finding (fuzz/findings/image/chunk_longer_than_file.png): 65 bytes, a 5 x 3 IHDR, then a zTXt
+  // chunk declaring 1,933,723,988 bytes; libpng's reading of it grew the process past 2 GB.
+  std::string png = Encode(".png", cv::Mat(3, 5, CV_16UC1, cv::Scalar(0)));
+  const std::size_t after_ihdr = 8 + 12 + 13;
+  Put32(png, after_ihdr, 1933723988u);
+  png.replace(after_ihdr + 4, 4, "zTXt");
+  try {
+    ReadImageHeader(png, "long_chunk.png");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'long_chunk.png': PNG chunk 'zTXt' at byte 33 declares 1933723988 bytes"),
+              std::string::npos)
+        << e.what();
+  }
+  png.replace(after_ihdr + 4, 4, "zT\x01t");
+  EXPECT_THROW(ReadImageHeader(png, "bad_type.png"), Error);
+}
+
 TEST(ImageHeaderTest, ReadPng16TakesOnlyPng) {
   const std::string jpeg = WriteBytes("grey.jpg", Encode(".jpg", cv::Mat(8, 8, CV_8UC1, cv::Scalar(0))));
   try {

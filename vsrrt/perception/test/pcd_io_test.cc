@@ -118,6 +118,14 @@ TEST(PcdIoTest, MissingGarbageAndBadHeadersNameTheProblem) {
   ExpectFileError("sizes.pcd", "FIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n", "SIZE");
   ExpectFileError("type.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F Q\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n", "TYPE");
   ExpectFileError("data.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA zip\n1 2 3\n", "zip");
+  // A repeated header line, and field names that are not identifiers: refused before PCL's reader sees
+  // them (a FIELDS line twice made it read freed memory: fuzz/findings/pcd/fields_twice_use_after_free.pcd).
+  ExpectFileError("twice.pcd", "FIELDS x y z\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+                  "header line FIELDS appears twice");
+  ExpectFileError("columns.pcd", "FIELDS x y z\nCOLUMNS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+                  "header line FIELDS appears twice");
+  ExpectFileError("name.pcd", "FIELDS x y z l\xFF\nSIZE 4 4 4 4\nTYPE F F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3 4\n",
+                  "field name 'l\xFF' is not letters, digits and '_'");
 }
 
 TEST(PcdIoTest, ZeroPointsGiveAnEmptyCloud) {
