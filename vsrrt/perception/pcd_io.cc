@@ -284,7 +284,8 @@ PointCloud LoadPcd(const std::string& path, const PcdLimits& limits) {
     }
     if (flabel) {
       const double v = ReadValue(p + flabel->offset, *flabel);
-      out.labels[i] = std::isfinite(v) && v >= 0 ? std::uint32_t(v) : 0;
+      // A label outside 0 .. 2^32 - 1 (or NaN) is unlabelled, as PCL's uint32 labels cannot hold it.
+      out.labels[i] = v >= 0 && v <= 4294967295.0 ? std::uint32_t(v) : 0;
     }
   }
   return out;

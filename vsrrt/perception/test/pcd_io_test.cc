@@ -128,6 +128,16 @@ TEST(PcdIoTest, MissingGarbageAndBadHeadersNameTheProblem) {
                   "field name 'l\xFF' is not letters, digits and '_'");
 }
 
+TEST(PcdIoTest, LabelsOutsideUint32AreUnlabelled) {
+  // A float label field (fuzz/findings/pcd/label_out_of_range.pcd: 3.3e12, an undefined conversion).
+  const std::string path = TempDir() + "/float_labels.pcd";
+  WriteFileAtomic(path, "FIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F F\nWIDTH 4\nHEIGHT 1\nPOINTS 4\nDATA ascii\n"
+                        "0 0 1 3.3e12\n0 0 1 -2\n0 0 1 nan\n0 0 1 7\n");
+  const PointCloud cloud = LoadPcd(path);
+  ASSERT_EQ(cloud.labels.size(), 4u);
+  EXPECT_EQ(cloud.labels, (std::vector<std::uint32_t>{0, 0, 0, 7}));
+}
+
 TEST(PcdIoTest, ZeroPointsGiveAnEmptyCloud) {
   const std::string path = TempDir() + "/empty.pcd";
   WriteFileAtomic(path, "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 0\nHEIGHT 1\nPOINTS 0\nDATA ascii\n");
