@@ -78,6 +78,14 @@ std::size_t FirstInvalidUtf8(const std::string& text) {
   return std::string::npos;
 }
 
+void CheckUtf8Text(const std::string& text, const std::string& source) {
+  const std::size_t at = FirstInvalidUtf8(text);
+  if (at == std::string::npos) return;
+  const std::size_t line = 1 + std::size_t(std::count(text.begin(), text.begin() + std::ptrdiff_t(at), '\n'));
+  Throw("'{}' is not UTF-8 text: an invalid byte 0x{:02X} on line {} (byte {})", source,
+        unsigned(static_cast<unsigned char>(text[at])), line, at);
+}
+
 YAML::Node LoadYamlFile(const std::string& path) {
   const std::string text = ReadTextFile(path);
   // YAML is Unicode; yaml-cpp reads UTF-16/32 from their byte-order marks and passes any other bytes
@@ -85,12 +93,7 @@ YAML::Node LoadYamlFile(const std::string& path) {
   const bool utf16_or_32 = text.size() >= 2 && ((text[0] == '\xFF' && text[1] == '\xFE') ||
                                                 (text[0] == '\xFE' && text[1] == '\xFF') ||
                                                 (text.size() >= 4 && text.compare(0, 4, std::string("\0\0\xFE\xFF", 4)) == 0));
-  if (!utf16_or_32)
-    if (const std::size_t at = FirstInvalidUtf8(text); at != std::string::npos) {
-      const std::size_t line = 1 + std::size_t(std::count(text.begin(), text.begin() + std::ptrdiff_t(at), '\n'));
-      Throw("'{}' is not UTF-8 text: an invalid byte 0x{:02X} on line {} (byte {})", path,
-            unsigned(static_cast<unsigned char>(text[at])), line, at);
-    }
+  if (!utf16_or_32) CheckUtf8Text(text, path);
   try {
     YAML::Node node = YAML::Load(text);
     if (!node || node.IsNull()) Throw("'{}' is empty", path);

@@ -26,6 +26,9 @@ std::string ReadTextFile(const std::string& path);
 /// (overlong forms and surrogates included), or std::string::npos when it is all UTF-8.
 std::size_t FirstInvalidUtf8(const std::string& text);
 
+/// @throws vsrrt::Error "'`source`' is not UTF-8 text: an invalid byte 0x.. on line L (byte N)".
+void CheckUtf8Text(const std::string& text, const std::string& source);
+
 /// Parses a YAML file. @throws vsrrt::Error naming the file (and line) when it is missing, malformed or
 /// not UTF-8 (without a UTF-16/32 byte-order mark).
 YAML::Node LoadYamlFile(const std::string& path);

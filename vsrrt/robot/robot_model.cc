@@ -172,7 +172,10 @@ RobotModel RobotModel::FromUrdfFile(const std::string& path, UrdfOptions options
 }
 
 RobotModel RobotModel::FromUrdfString(const std::string& xml, const std::string& source_name, const UrdfOptions& options) {
-  // XML first, for a message with the line; also gives the document order of links and joints.
+  // UTF-8 (tinyxml reads a bad lead byte's next bytes as its sequence, a closing quote among them, so a
+  // name of such bytes loads but does not load again from ToUrdf()), then XML, for a message with the
+  // line; also gives the document order of links and joints.
+  CheckUtf8Text(xml, source_name);
   TiXmlDocument document;
   document.Parse(xml.c_str());
   if (document.Error())

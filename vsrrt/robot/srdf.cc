@@ -145,6 +145,7 @@ const SrdfGroupState* Srdf::FindGroupState(const std::string& group, const std::
 }
 
 Srdf ParseSrdf(const std::string& xml, const std::string& source_name, const RobotModel& model) {
+  CheckUtf8Text(xml, source_name);  // as the URDF's
   tinyxml2::XMLDocument document;
   if (document.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
     Throw("'{}' is not valid XML (line {}): {}", source_name, document.ErrorLineNum(), document.ErrorStr());

@@ -241,6 +241,25 @@ TEST(RobotModelTest, ToUrdfEscapesNames) {
   EXPECT_EQ(copy.joints()[0].name, "j'");
 }
 
+// Found by fuzz/urdf_fuzzer.cc (fuzz/findings/urdf/name_not_utf8.urdf): a joint named with a UTF-8 lead byte
+// and no continuation loaded, and its ToUrdf() did not (tinyxml took the closing quote into the sequence).
+TEST(RobotModelTest, UrdfThatIsNotUtf8IsBadInput) {
+  const std::string urdf = "<robot name=\"r\"><link name=\"a\"/><link name=\"b\"/>\n"
+                           "<joint name=\"j\xEEn\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>";
+  try {
+    RobotModel::FromUrdfString(urdf, "latin.urdf");
+    FAIL() << "loaded";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'latin.urdf' is not UTF-8 text: an invalid byte 0xEE on line 2"), std::string::npos)
+        << e.what();
+  }
+  const RobotModel model = RobotModel::FromUrdfString(
+      "<robot name=\"r\"><link name=\"a\"/><link name=\"b\"/><joint name=\"j\xC3\xA9\" type=\"fixed\"><parent "
+      "link=\"a\"/><child link=\"b\"/></joint></robot>",
+      "utf8.urdf");
+  EXPECT_EQ(RobotModel::FromUrdfString(model.ToUrdf(), "again").joints()[0].name, "j\xC3\xA9");
+}
+
 // Found by fuzz/urdf_fuzzer.cc under LeakSanitizer: urdfdom leaks the links of a joint cycle before it
 // refuses it (fuzz/findings/urdf/joint_cycle_leak.urdf); the model refuses cycles and two parents first.
 TEST(RobotModelTest, JointsMustFormATree) {
