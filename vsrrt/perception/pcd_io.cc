@@ -114,6 +114,22 @@ PcdHeader ReadHeader(const std::string& path, std::istream& in, std::uintmax_t f
   if (!have_data) Throw("PCD file '{}': no DATA line in the header (not a PCD file?)", path);
   const std::streamoff offset = in.tellg();  // -1 when the DATA line ends the file without a newline
   h.data_offset = offset < 0 ? static_cast<std::size_t>(file_size) : static_cast<std::size_t>(offset);
+  // PCL's reader goes on reading header lines after DATA (it skips empty and '#' lines, takes a line
+  // whose first word starts with a header keyword, and stops at any other), so a body that starts like
+  // a header is read as one: refused (fuzz findings: a use-after-free and a 97 TB allocation in PCL).
+  if (offset >= 0) {
+    for (int k = 0; k < 100 && std::getline(in, line); ++k) {
+      const std::vector<std::string> w = Split(line);
+      if (w.empty() || w[0][0] == '#') continue;
+      for (const char* keyword : {"VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT",
+                                  "VIEWPOINT", "POINTS", "DATA"})
+        if (w[0].rfind(keyword, 0) == 0)
+          Throw("PCD file '{}': a header line ({}) after the DATA line", path, keyword);
+      break;
+    }
+    in.clear();
+    in.seekg(offset);
+  }
   if (h.fields.empty()) Throw("PCD file '{}': header has no FIELDS", path);
   if (h.counts.empty()) h.counts.assign(h.fields.size(), 1);
   if (h.sizes.size() != h.fields.size() || h.types.size() != h.fields.size() || h.counts.size() != h.fields.size())

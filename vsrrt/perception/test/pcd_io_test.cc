@@ -124,6 +124,9 @@ TEST(PcdIoTest, MissingGarbageAndBadHeadersNameTheProblem) {
                   "header line FIELDS appears twice");
   ExpectFileError("columns.pcd", "FIELDS x y z\nCOLUMNS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
                   "header line FIELDS appears twice");
+  // PCL reads header lines after DATA too (fuzz/findings/pcd/header_line_after_data.pcd: a 97 TB request).
+  ExpectFileError("after.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n# c\nCOLUMNS> x\n1 2 3\n",
+                  "a header line (COLUMNS) after the DATA line");
   ExpectFileError("name.pcd", "FIELDS x y z l\xFF\nSIZE 4 4 4 4\nTYPE F F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3 4\n",
                   "field name 'l\xFF' is not letters, digits and '_'");
 }
