@@ -1,5 +1,7 @@
 #include "vsrrt/robot/robot_model.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -171,11 +173,38 @@ RobotModel RobotModel::FromUrdfFile(const std::string& path, UrdfOptions options
   return FromUrdfString(ReadTextFile(path), path, options);
 }
 
+namespace {
+
+// tinyxml (urdfdom's parser) reads a file without an encoding declaration as one byte per character, so a
+// numeric character reference above U+007F becomes a single byte of that value, not its UTF-8 sequence:
+// such a name loads and its ToUrdf() is not UTF-8 (fuzz/findings/urdf/character_reference_not_ascii.urdf).
+void CheckCharacterReferences(const std::string& xml, const std::string& source_name) {
+  for (std::size_t at = xml.find("&#"); at != std::string::npos; at = xml.find("&#", at + 2)) {
+    const bool hex = at + 2 < xml.size() && (xml[at + 2] == 'x' || xml[at + 2] == 'X');
+    std::size_t i = at + 2 + (hex ? 1 : 0);
+    unsigned long value = 0;
+    for (; i < xml.size(); ++i) {
+      const int c = static_cast<unsigned char>(xml[i]);
+      if (!(hex ? std::isxdigit(c) : std::isdigit(c))) break;
+      const int digit = std::isdigit(c) ? c - '0' : std::tolower(c) - 'a' + 10;
+      value = std::min<unsigned long>(0x110000, value * (hex ? 16 : 10) + unsigned(digit));  // capped: no overflow
+    }
+    if (value > 0x7F) {
+      const std::size_t line = 1 + std::size_t(std::count(xml.begin(), xml.begin() + std::ptrdiff_t(at), '\n'));
+      Throw("'{}' line {}: the character reference '{}' is above U+007F: write the character itself, in UTF-8",
+            source_name, line, xml.substr(at, std::min<std::size_t>(i + 1, xml.size()) - at));
+    }
+  }
+}
+
+}  // namespace
+
 RobotModel RobotModel::FromUrdfString(const std::string& xml, const std::string& source_name, const UrdfOptions& options) {
   // UTF-8 (tinyxml reads a bad lead byte's next bytes as its sequence, a closing quote among them, so a
   // name of such bytes loads but does not load again from ToUrdf()), then XML, for a message with the
   // line; also gives the document order of links and joints.
   CheckUtf8Text(xml, source_name);
+  CheckCharacterReferences(xml, source_name);
   TiXmlDocument document;
   document.Parse(xml.c_str());
   if (document.Error())

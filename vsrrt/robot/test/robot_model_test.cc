@@ -258,6 +258,16 @@ TEST(RobotModelTest, UrdfThatIsNotUtf8IsBadInput) {
       "link=\"a\"/><child link=\"b\"/></joint></robot>",
       "utf8.urdf");
   EXPECT_EQ(RobotModel::FromUrdfString(model.ToUrdf(), "again").joints()[0].name, "j\xC3\xA9");
+  // A character reference above U+007F (tinyxml made it the single byte 0x82).
+  try {
+    RobotModel::FromUrdfString("<robot name=\"p&#x82;l\"><link name=\"a\"/></robot>", "ref.urdf");
+    FAIL() << "loaded";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'ref.urdf' line 1: the character reference '&#x82;' is above U+007F"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(RobotModel::FromUrdfString("<robot name=\"p&#65;l\"><link name=\"a\"/></robot>", "ascii.urdf").name(), "pAl");
 }
 
 // Found by fuzz/urdf_fuzzer.cc under LeakSanitizer: urdfdom leaks the links of a joint cycle before it
