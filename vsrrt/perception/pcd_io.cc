@@ -69,9 +69,14 @@ PcdHeader ReadHeader(const std::string& path, std::istream& in, std::uintmax_t f
   std::vector<std::string> seen;
   bool have_data = false;
   for (int line_no = 0; line_no < 100 && std::getline(in, line); ++line_no) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+    // PCL's reader skips an empty line but ends its header at a blank one (spaces, a carriage return),
+    // and then reads no DATA line at all (a null dereference in PCL, found by fuzz/pcd_fuzzer.cc).
+    if (line.empty()) continue;
+    if (Split(line).empty())
+      Throw("PCD file '{}': header line {} is blank but not empty (spaces or a carriage return)", path, line_no + 1);
+    if (line.back() == '\r') line.pop_back();
     const std::vector<std::string> w = Split(line);
-    if (w.empty() || w[0][0] == '#') continue;
+    if (w[0][0] == '#') continue;
     const std::string& key = w[0];
     const std::vector<std::string> values(w.begin() + 1, w.end());
     // Each header line once (PCL's reader, which reads the body after this check, mishandles a

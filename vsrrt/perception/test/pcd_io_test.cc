@@ -59,6 +59,12 @@ void ExpectErrorMentions(const std::string& path, const std::string& word, const
   }
 }
 
+std::string WriteAndPath(const std::string& name, const std::string& contents) {
+  const std::string path = TempDir() + "/" + name;
+  WriteFileAtomic(path, contents);
+  return path;
+}
+
 // Writes `contents` as TempDir()/`name` and expects loading it to fail with `word` in the message.
 void ExpectFileError(const std::string& name, const std::string& contents, const std::string& word) {
   const std::string path = TempDir() + "/" + name;
@@ -127,6 +133,11 @@ TEST(PcdIoTest, MissingGarbageAndBadHeadersNameTheProblem) {
   // PCL reads header lines after DATA too (fuzz/findings/pcd/header_line_after_data.pcd: a 97 TB request).
   ExpectFileError("after.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n# c\nCOLUMNS> x\n1 2 3\n",
                   "a header line (COLUMNS) after the DATA line");
+  // A blank header line ends PCL's header before DATA (fuzz/findings/pcd/blank_header_line.pcd: a null
+  // dereference in PCL); an empty one is skipped by both.
+  ExpectFileError("blank.pcd", "FIELDS x y z\n \r\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+                  "header line 2 is blank but not empty");
+  EXPECT_EQ(LoadPcd(WriteAndPath("empty_line.pcd", "FIELDS x y z\n\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n")).size(), 1u);
   ExpectFileError("name.pcd", "FIELDS x y z l\xFF\nSIZE 4 4 4 4\nTYPE F F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3 4\n",
                   "field name 'l\xFF' is not letters, digits and '_'");
 }
