@@ -708,8 +708,6 @@ std::optional<Pose> TopicRobot::TrueCameraPose() {
   if (!s.options.ground_truth) return std::nullopt;
   const ros::Time now = ros::Time::now();
   std::unique_lock<std::mutex> lock(s.mutex);
-  static const bool nowait = getenv("VSRRT_NOWAIT") != nullptr;
-  if (nowait && !s.truth_poses.empty()) return s.truth_poses.back().second;
   if (!s.WaitFor(lock, s.options.topic_timeout, [&] { return !s.truth_poses.empty() && s.truth_poses.back().first >= now; }))
     Throw("no ground truth on {} after {:.3f} s", s.Truth("hand_camera_pose"), now.toSec());
   return s.truth_poses.back().second;
