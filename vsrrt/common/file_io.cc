@@ -86,6 +86,23 @@ void CheckUtf8Text(const std::string& text, const std::string& source) {
         unsigned(static_cast<unsigned char>(text[at])), line, at);
 }
 
+namespace {
+
+// YAML 1.2 (5.1) allows no C0 control character but tab, line feed and carriage return, nor DEL; yaml-cpp
+// does not refuse them and folds a NUL with the byte after it into another character (a fuzz finding).
+void CheckYamlPrintable(const std::string& text, const std::string& path) {
+  const auto bad = std::find_if(text.begin(), text.end(), [](char ch) {
+    const auto c = static_cast<unsigned char>(ch);
+    return (c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7F;
+  });
+  if (bad == text.end()) return;
+  const std::size_t line = 1 + std::size_t(std::count(text.begin(), bad, '\n'));
+  Throw("'{}' line {}: control character 0x{:02X} is not allowed in YAML (only tab, line feed and carriage return are)",
+        path, line, unsigned(static_cast<unsigned char>(*bad)));
+}
+
+}  // namespace
+
 YAML::Node LoadYamlFile(const std::string& path) {
   const std::string text = ReadTextFile(path);
   // YAML is Unicode; yaml-cpp reads UTF-16/32 from their byte-order marks and passes any other bytes
@@ -93,7 +110,10 @@ YAML::Node LoadYamlFile(const std::string& path) {
   const bool utf16_or_32 = text.size() >= 2 && ((text[0] == '\xFF' && text[1] == '\xFE') ||
                                                 (text[0] == '\xFE' && text[1] == '\xFF') ||
                                                 (text.size() >= 4 && text.compare(0, 4, std::string("\0\0\xFE\xFF", 4)) == 0));
-  if (!utf16_or_32) CheckUtf8Text(text, path);
+  if (!utf16_or_32) {
+    CheckUtf8Text(text, path);
+    CheckYamlPrintable(text, path);
+  }
   try {
     YAML::Node node = YAML::Load(text);
     if (!node || node.IsNull()) Throw("'{}' is empty", path);

@@ -30,7 +30,7 @@ std::size_t FirstInvalidUtf8(const std::string& text);
 void CheckUtf8Text(const std::string& text, const std::string& source);
 
 /// Parses a YAML file. @throws vsrrt::Error naming the file (and line) when it is missing, malformed or
-/// not UTF-8 (without a UTF-16/32 byte-order mark).
+/// not UTF-8 (without a UTF-16/32 byte-order mark), or holds a control character YAML forbids.
 YAML::Node LoadYamlFile(const std::string& path);
 
 /// Parses a JSON file. @throws vsrrt::Error naming the file when it is missing or not valid JSON (a

@@ -61,6 +61,27 @@ TEST(FileIoTest, YamlThatIsNotUtf8IsBadInputNamingFileAndLine) {
   EXPECT_EQ(LoadYamlFile(path)["a"].as<int>(), 1);
 }
 
+TEST(FileIoTest, YamlWithAControlCharacterIsBadInputNamingFileAndLine) {
+  // The fuzz finding fuzz/findings/mission_config/planner_name_with_nul.yaml: yaml-cpp read "m\0_s" as
+  // "m\xA0s", a string that is not UTF-8 and that run.json could not record.
+  const std::string path = TempDir() + "/control.yaml";
+  WriteFileAtomic(path, std::string("planner: {planner: RRT}\ntiming: {name: m\0_samples}\n", 51));
+  try {
+    LoadYamlFile(path);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("control.yaml' line 2: control character 0x00 is not allowed"), std::string::npos)
+        << e.what();
+  }
+  WriteFileAtomic(path, "a: 1\x03\n");
+  EXPECT_THROW(LoadYamlFile(path), Error);
+  WriteFileAtomic(path, "a: 1\x7F\n");
+  EXPECT_THROW(LoadYamlFile(path), Error);
+  // Tabs and Windows line ends are YAML.
+  WriteFileAtomic(path, "a:\t1\r\nb: 2\r\n");
+  EXPECT_EQ(LoadYamlFile(path)["b"].as<int>(), 2);
+}
+
 TEST(FileIoTest, FieldErrorsNameTheField) {
   const YAML::Node node = YAML::Load("size: [1, 2]\nname: box\nx: abc\n");
   EXPECT_THROW(ReadVector3(node, "size", "scene.yaml: objects[0]"), Error);
