@@ -11,6 +11,7 @@ add_library(vsrrt_robot
   robot_model.cc
   resource_uri.cc
   triangle_mesh.cc
+  collada_limits.cc
   srdf.cc
   robot_description.cc
   kinematic_chain.cc
@@ -25,6 +26,7 @@ set_target_properties(vsrrt_robot PROPERTIES POSITION_INDEPENDENT_CODE ON)
 vsrrt_add_test(robot_test
   SOURCES test/robot_model_test.cc test/kinematic_chain_test.cc test/inverse_kinematics_test.cc
           test/kinematic_error_test.cc test/resource_uri_test.cc test/triangle_mesh_test.cc test/srdf_test.cc
+          test/collada_limits_test.cc
           test/robot_description_test.cc
   LIBS vsrrt_robot urdfdom::urdfdom_model ${orocos_kdl_LIBRARIES})
 target_include_directories(robot_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})

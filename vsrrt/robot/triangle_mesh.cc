@@ -16,6 +16,8 @@ extern "C" {
 }
 
 #include "vsrrt/common/error.h"
+#include "vsrrt/common/file_io.h"
+#include "vsrrt/robot/collada_limits.h"
 
 namespace vsrrt {
 
@@ -80,6 +82,8 @@ TriangleMesh LoadTriangleMesh(const std::string& path, const Vector3& scale) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) Throw("mesh file '{}' does not exist", path);
   if (!scale.allFinite() || (scale.array() == 0).any()) Throw("mesh '{}': scale {} must be finite and non-zero", path, ToString(scale));
+  // assimp 5.2 does not bound what a malformed COLLADA file makes it allocate (collada_limits.h).
+  if (const std::string text = ReadTextFile(path); LooksLikeCollada(path, text)) CheckColladaLimits(text, path);
   Assimp::Importer importer;
   // As ROS's geometric_shapes loads meshes: a COLLADA file's up axis is not applied (URDF frames are the
   // mesh's own coordinates).

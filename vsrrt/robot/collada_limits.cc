@@ -1,0 +1,164 @@
+#include "vsrrt/robot/collada_limits.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+#include <tinyxml2.h>
+
+#include "vsrrt/common/error.h"
+
+namespace vsrrt {
+namespace {
+
+// A character as a message shows it: itself when printable, else \xNN.
+std::string Printable(char c) {
+  const auto u = static_cast<unsigned char>(c);
+  return std::isprint(u) ? std::string(1, c) : fmt::format("\\x{:02X}", unsigned(u));
+}
+
+bool IsListSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+
+// The number of integers in `text`, a list of -?[0-9]+ separated by spaces; -1 at anything else, with
+// the offending character in *bad.
+long CountIntegers(const char* text, char* bad) {
+  long n = 0;
+  for (const char* c = text; *c != 0;) {
+    if (IsListSpace(*c)) {
+      ++c;
+      continue;
+    }
+    if (*c == '-' || *c == '+') ++c;
+    if (!std::isdigit(static_cast<unsigned char>(*c))) {
+      *bad = *c;
+      return -1;
+    }
+    while (std::isdigit(static_cast<unsigned char>(*c))) ++c;
+    ++n;
+  }
+  return n;
+}
+
+bool IsPrimitive(const char* name) {
+  static const char* const kNames[] = {"lines", "linestrips", "polygons", "polylist", "triangles", "trifans", "tristrips"};
+  return std::any_of(std::begin(kNames), std::end(kNames), [&](const char* n) { return std::strcmp(n, name) == 0; });
+}
+
+bool IsIndexList(const char* name) {
+  return std::strcmp(name, "p") == 0 || std::strcmp(name, "vcount") == 0 || std::strcmp(name, "v") == 0 ||
+         std::strcmp(name, "h") == 0;
+}
+
+class ColladaChecker {
+ public:
+  ColladaChecker(const std::string& path, std::size_t file_size) : path_(path), file_size_(file_size) {}
+
+  void Check(const tinyxml2::XMLElement& e) {
+    CheckSizeAttributes(e);
+    if (IsIndexList(e.Name())) IndexCount(e);
+    if (IsPrimitive(e.Name())) CheckPrimitive(e);
+  }
+
+ private:
+  // `count`, `stride`, `offset` and `set` are sizes or indices: none can exceed the file's length.
+  void CheckSizeAttributes(const tinyxml2::XMLElement& e) const {
+    for (const char* name : {"count", "stride", "offset", "set"}) (void)Size(e, name);
+  }
+
+  // The attribute `name` of `e` (0 when absent), digits only and at most the file's length.
+  std::uint64_t Size(const tinyxml2::XMLElement& e, const char* name) const {
+    const char* value = e.Attribute(name);
+    if (value == nullptr) return 0;
+    std::uint64_t v = 0;
+    const char* c = value;
+    for (; std::isdigit(static_cast<unsigned char>(*c)) && v <= file_size_; ++c) v = 10 * v + std::uint64_t(*c - '0');
+    if (c == value || (*c != 0 && !std::isdigit(static_cast<unsigned char>(*c))))
+      Throw("mesh file '{}' line {}: <{} {}=\"{}\"> is not a non-negative integer", path_, e.GetLineNum(), e.Name(),
+            name, value);
+    if (v > file_size_)
+      Throw("mesh file '{}' line {}: <{} {}=\"{}\"> is more than a file of {} bytes can hold", path_, e.GetLineNum(),
+            e.Name(), name, value, file_size_);
+    return v;
+  }
+
+  long IndexCount(const tinyxml2::XMLElement& e) const {
+    const char* text = e.GetText();
+    if (text == nullptr) return 0;
+    char bad = 0;
+    const long n = CountIntegers(text, &bad);
+    if (n < 0)
+      Throw("mesh file '{}' line {}: <{}> must hold integers separated by spaces, not '{}'", path_, e.GetLineNum(),
+            e.Name(), Printable(bad));
+    return n;
+  }
+
+  // assimp reserves (the indices its primitives declare) x (1 + the largest input offset) indices before it
+  // reads them: triangles 3 and lines 2 per `count`, a polylist the sum of its <vcount>.
+  void CheckPrimitive(const tinyxml2::XMLElement& e) const {
+    std::uint64_t declared = Size(e, "count");
+    if (std::strcmp(e.Name(), "triangles") == 0) declared *= 3;
+    else if (std::strcmp(e.Name(), "lines") == 0) declared *= 2;
+    else if (std::strcmp(e.Name(), "polylist") == 0) declared = VcountSum(e);
+    else return;
+    std::uint64_t offsets = 1;
+    for (const tinyxml2::XMLElement* c = e.FirstChildElement("input"); c != nullptr; c = c->NextSiblingElement("input")) {
+      offsets = std::max(offsets, Size(*c, "offset") + 1);
+    }
+    // declared and offsets are each at most about the file's size (CheckSizeAttributes, VcountSum).
+    if (declared > file_size_ / offsets)
+      Throw("mesh file '{}' line {}: <{}> declares {} indices for each of {} interleaved inputs, more than a file of {} "
+            "bytes can hold",
+            path_, e.GetLineNum(), e.Name(), declared, offsets, file_size_);
+  }
+
+  // The sum of a polylist's <vcount> values, capped just above the file's size.
+  std::uint64_t VcountSum(const tinyxml2::XMLElement& e) const {
+    const tinyxml2::XMLElement* vcount = e.FirstChildElement("vcount");
+    if (vcount == nullptr || vcount->GetText() == nullptr) return 0;
+    IndexCount(*vcount);  // integers only
+    std::uint64_t sum = 0;
+    for (const char* c = vcount->GetText(); *c != 0 && sum <= file_size_;) {
+      if (!std::isdigit(static_cast<unsigned char>(*c))) {
+        ++c;
+        continue;
+      }
+      std::uint64_t v = 0;
+      while (std::isdigit(static_cast<unsigned char>(*c)) && v <= file_size_) v = 10 * v + std::uint64_t(*c++ - '0');
+      while (std::isdigit(static_cast<unsigned char>(*c))) ++c;
+      sum += v;
+    }
+    return sum;
+  }
+
+  const std::string& path_;
+  std::size_t file_size_;
+};
+
+}  // namespace
+
+bool LooksLikeCollada(const std::string& path, const std::string& text) {
+  std::string ext = path.size() >= 4 ? path.substr(path.size() - 4) : "";
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext == ".dae" || text.substr(0, 4096).find("<COLLADA") != std::string::npos;
+}
+
+void CheckColladaLimits(const std::string& text, const std::string& path) {
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS)
+    Throw("mesh file '{}' is not well-formed XML (line {}): {}", path, doc.ErrorLineNum(), doc.ErrorStr());
+  ColladaChecker checker(path, text.size());
+  // Depth first without recursion: a document's depth is the file's to choose.
+  std::vector<const tinyxml2::XMLElement*> stack;
+  if (doc.RootElement() != nullptr) stack.push_back(doc.RootElement());
+  while (!stack.empty()) {
+    const tinyxml2::XMLElement* e = stack.back();
+    stack.pop_back();
+    checker.Check(*e);
+    for (const tinyxml2::XMLElement* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement())
+      stack.push_back(c);
+  }
+}
+
+}  // namespace vsrrt
