@@ -8,6 +8,9 @@
 # out-of-memory inputs are saved in BUILD_DIR/fuzz/work/<name>/findings/: once fixed, copy each into
 # fuzz/findings/<name>/ so that `make test` replays it. Limits (docs/RELIABILITY.md): 2 GB of memory,
 # a 10 s timeout, inputs slower than 1 s reported, inputs up to FUZZ_MAX_LEN bytes (default 8192).
+# FUZZ_FLAGS adds libFuzzer flags, e.g. FUZZ_FLAGS=-detect_leaks=0 for the mesh harness, whose suppressed
+# assimp leak makes libFuzzer scan for leaks after every malformed file (1 exec/s): LeakSanitizer still
+# checks the whole run at its exit.
 # Exit 1 when any harness had a finding.
 set -uo pipefail
 if [ $# -lt 2 ]; then
@@ -38,7 +41,7 @@ while read -r name seeds; do
   [ -f "$src/fuzz/dict/$name.dict" ] && dict=(-dict="$src/fuzz/dict/$name.dict")
   before=$(ls "$work/findings" | wc -l)
   nice -n 10 "$build/fuzz/fuzz_$name" "${dict[@]}" -max_total_time="$seconds" -rss_limit_mb=2048 \
-    -malloc_limit_mb=2048 -timeout=10 -report_slow_units=1 -max_len="$max_len" -print_final_stats=1 \
+    -malloc_limit_mb=2048 -timeout=10 -report_slow_units=1 -max_len="$max_len" -print_final_stats=1 ${FUZZ_FLAGS:-} \
     -artifact_prefix="$work/findings/" "$work/corpus" "$src/fuzz/corpus/$name" "$work/seeds" \
     > "$work/log.txt" 2>&1
   rc=$?
