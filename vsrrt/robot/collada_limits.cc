@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cstdint>
 #include <cstring>
+#include <map>
 #include <vector>
 
 #include <tinyxml2.h>
@@ -55,13 +56,43 @@ class ColladaChecker {
  public:
   ColladaChecker(const std::string& path, std::size_t file_size) : path_(path), file_size_(file_size) {}
 
+  // First pass: the sizes, index lists and primitives, and the arrays' declared counts by id.
   void Check(const tinyxml2::XMLElement& e) {
     CheckSizeAttributes(e);
     if (IsIndexList(e.Name())) IndexCount(e);
     if (IsPrimitive(e.Name())) CheckPrimitive(e);
+    const char* id = e.Attribute("id");
+    if (id != nullptr && IsArray(e.Name())) arrays_[id] = Size(e, "count");
+  }
+
+  // Second pass: an <accessor> reads offset + (count - 1) x stride + its params' values of its array;
+  // assimp 5.2 does not check them against the array (one without a `count` is empty: a null read).
+  void CheckAccessor(const tinyxml2::XMLElement& e) const {
+    if (std::strcmp(e.Name(), "accessor") != 0) return;
+    const char* source = e.Attribute("source");
+    if (source == nullptr || source[0] != '#') return;
+    const auto array = arrays_.find(source + 1);
+    if (array == arrays_.end()) return;  // assimp refuses what it cannot resolve
+    const std::uint64_t count = Size(e, "count");
+    if (count == 0) return;
+    std::uint64_t params = 0;
+    for (const tinyxml2::XMLElement* c = e.FirstChildElement("param"); c != nullptr; c = c->NextSiblingElement("param"))
+      ++params;
+    const std::uint64_t stride = e.Attribute("stride") != nullptr ? Size(e, "stride") : 1;
+    // Each term is at most about the file's size (Size), so the sum does not overflow.
+    const std::uint64_t last = Size(e, "offset") + (count - 1) * stride + std::max<std::uint64_t>(1, params);
+    if (last > array->second)
+      Throw("mesh file '{}' line {}: <accessor source=\"{}\" count=\"{}\"> reads {} values of an array of {}", path_,
+            e.GetLineNum(), source, count, last, array->second);
   }
 
  private:
+  static bool IsArray(const char* name) {
+    static const char* const kNames[] = {"float_array", "int_array", "bool_array", "Name_array", "IDREF_array",
+                                         "SIDREF_array", "token_array"};
+    return std::any_of(std::begin(kNames), std::end(kNames), [&](const char* n) { return std::strcmp(n, name) == 0; });
+  }
+
   // `count`, `stride`, `offset` and `set` are sizes or indices: none can exceed the file's length.
   void CheckSizeAttributes(const tinyxml2::XMLElement& e) const {
     for (const char* name : {"count", "stride", "offset", "set"}) (void)Size(e, name);
@@ -134,7 +165,22 @@ class ColladaChecker {
 
   const std::string& path_;
   std::size_t file_size_;
+  std::map<std::string, std::uint64_t> arrays_;  // declared count by id
 };
+
+// Calls visit(e) on every element of `doc`, depth first without recursion: the depth is the file's to choose.
+template <typename Visit>
+void ForEachElement(const tinyxml2::XMLDocument& doc, Visit visit) {
+  std::vector<const tinyxml2::XMLElement*> stack;
+  if (doc.RootElement() != nullptr) stack.push_back(doc.RootElement());
+  while (!stack.empty()) {
+    const tinyxml2::XMLElement* e = stack.back();
+    stack.pop_back();
+    visit(*e);
+    for (const tinyxml2::XMLElement* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement())
+      stack.push_back(c);
+  }
+}
 
 }  // namespace
 
@@ -149,16 +195,8 @@ void CheckColladaLimits(const std::string& text, const std::string& path) {
   if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS)
     Throw("mesh file '{}' is not well-formed XML (line {}): {}", path, doc.ErrorLineNum(), doc.ErrorStr());
   ColladaChecker checker(path, text.size());
-  // Depth first without recursion: a document's depth is the file's to choose.
-  std::vector<const tinyxml2::XMLElement*> stack;
-  if (doc.RootElement() != nullptr) stack.push_back(doc.RootElement());
-  while (!stack.empty()) {
-    const tinyxml2::XMLElement* e = stack.back();
-    stack.pop_back();
-    checker.Check(*e);
-    for (const tinyxml2::XMLElement* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement())
-      stack.push_back(c);
-  }
+  ForEachElement(doc, [&](const tinyxml2::XMLElement& e) { checker.Check(e); });
+  ForEachElement(doc, [&](const tinyxml2::XMLElement& e) { checker.CheckAccessor(e); });
 }
 
 }  // namespace vsrrt

@@ -72,6 +72,25 @@ TEST(ColladaLimits, SizesTheFileCannotHoldAreRefused) {
             std::string::npos);
 }
 
+TEST(ColladaLimits, AnAccessorReadingPastItsArrayIsRefused) {
+  // The fuzz finding fuzz/findings/mesh/dae_array_without_count: a float_array without `count` is empty to
+  // assimp, which then reads its accessor's 4 points from a null pointer.
+  std::string text = Dae();
+  text.replace(text.find("count=\"9\""), 9, "cokunt=\"9\"");
+  std::string e = ErrorOf(text);
+  EXPECT_NE(e.find("line 5: <accessor source=\"#tri-pos-array\" count=\"3\"> reads 9 values of an array of 0"),
+            std::string::npos)
+      << e;
+  text = Dae();
+  text.replace(text.find("count=\"3\" stride"), 9, "count=\"4\"");
+  e = ErrorOf(text);
+  EXPECT_NE(e.find("reads 12 values of an array of 9"), std::string::npos) << e;
+  // An accessor of an array in another file is assimp's to resolve (or refuse).
+  text = Dae();
+  text.replace(text.find("source=\"#tri-pos-array\""), 23, "source=\"other.dae#pos\"");
+  EXPECT_EQ(ErrorOf(text), "");
+}
+
 TEST(ColladaLimits, LoadTriangleMeshChecksColladaFilesBeforeAssimp) {
   const std::string dir = test::ScratchDir().string();
   std::ofstream(dir + "/tri.dae") << Dae();
