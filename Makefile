@@ -18,9 +18,10 @@ FUZZ_SECONDS ?= 60
 SANITIZE_BUILD ?= build-sanitize
 # ctest arguments for make sanitize, e.g. -R 'fuzz|common' for a part of the suite.
 SANITIZE_CTEST_ARGS ?=
-SANITIZER_ENV = ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 \
+# A report exits 86 (LeakSanitizer's 23): never 1, 2 or 3, so no test of an expected exit status can pass on one.
+SANITIZER_ENV = ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:exitcode=86 \
   LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/reliability/lsan.supp:print_suppressions=0 \
-  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:exitcode=86
 
 .PHONY: all deps configure build app demo test bench clean fuzz sanitize soak fault-matrix
 
