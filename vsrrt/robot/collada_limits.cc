@@ -128,6 +128,7 @@ class ColladaChecker {
   // assimp reserves (the indices its primitives declare) x (1 + the largest input offset) indices before it
   // reads them: triangles 3 and lines 2 per `count`, a polylist the sum of its <vcount>.
   void CheckPrimitive(const tinyxml2::XMLElement& e) const {
+    CheckPrimitiveCount(e);
     std::uint64_t declared = Size(e, "count");
     if (std::strcmp(e.Name(), "triangles") == 0) declared *= 3;
     else if (std::strcmp(e.Name(), "lines") == 0) declared *= 2;
@@ -142,6 +143,22 @@ class ColladaChecker {
       Throw("mesh file '{}' line {}: <{}> declares {} indices for each of {} interleaved inputs, more than a file of {} "
             "bytes can hold",
             path_, e.GetLineNum(), e.Name(), declared, offsets, file_size_);
+  }
+
+  // assimp 5.2 (built with its assertions, as Debian's is) aborts the process unless the primitives its <p>
+  // lists hold are the declared `count`: a <triangles> or <polylist> keeps all its primitives in one <p>, a
+  // <polygons> one polygon per <p> (a fuzz finding: <triangles count="4"> without indices).
+  void CheckPrimitiveCount(const tinyxml2::XMLElement& e) const {
+    const bool one_list = std::strcmp(e.Name(), "triangles") == 0 || std::strcmp(e.Name(), "polylist") == 0;
+    if (!one_list && std::strcmp(e.Name(), "polygons") != 0) return;
+    const std::uint64_t count = Size(e, "count");
+    std::uint64_t lists = 0;  // <p> elements holding indices (assimp skips empty ones)
+    for (const tinyxml2::XMLElement* c = e.FirstChildElement("p"); c != nullptr; c = c->NextSiblingElement("p"))
+      lists += IndexCount(*c) > 0;
+    const std::uint64_t primitives = one_list ? (count > 0 ? lists * count : 0) : lists;
+    if (primitives != count)
+      Throw("mesh file '{}' line {}: <{} count=\"{}\"> has {} <p> lists of indices: {} primitives", path_,
+            e.GetLineNum(), e.Name(), count, lists, primitives);
   }
 
   // The sum of a polylist's <vcount> values, capped just above the file's size.

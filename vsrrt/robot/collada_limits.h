@@ -16,6 +16,8 @@ bool LooksLikeCollada(const std::string& path, const std::string& text);
 /// - a declared size the file cannot hold, reserved before the values are read: a `count`, `stride`,
 ///   `offset` or `set` attribute larger than the file, or a primitive (<triangles>, <polylist>, ...) whose
 ///   `count` times its vertices and interleaved inputs exceeds what the file can hold;
+/// - a <triangles>, <polylist> or <polygons> whose <p> lists do not hold its `count` of primitives (assimp
+///   asserts it and aborts the process; a fuzz finding);
 /// - an <accessor> that reads past the end of its array (by the array's declared `count`; one without a
 ///   `count` is empty): assimp reads it unchecked, a null read for an empty array (a fuzz finding).
 /// @throws vsrrt::Error "mesh file 'F' line L: ..." naming the element and the attribute.

@@ -91,6 +91,21 @@ TEST(ColladaLimits, AnAccessorReadingPastItsArrayIsRefused) {
   EXPECT_EQ(ErrorOf(text), "");
 }
 
+TEST(ColladaLimits, PrimitivesOtherThanTheirCountAreRefused) {
+  // The fuzz finding fuzz/findings/mesh/dae_triangles_without_indices: assimp asserts that the <p> lists
+  // hold `count` primitives and aborts the process.
+  std::string e = ErrorOf(Dae(R"(<triangles count="4"><input semantic="VERTEX" source="#tri-vtx" offset="0"/></triangles>)"));
+  EXPECT_NE(e.find("line 8: <triangles count=\"4\"> has 0 <p> lists of indices: 0 primitives"), std::string::npos) << e;
+  e = ErrorOf(Dae(R"(<triangles count="1"><input semantic="VERTEX" source="#tri-vtx" offset="0"/><p>0 1 2</p><p>0 2 1</p></triangles>)"));
+  EXPECT_NE(e.find("has 2 <p> lists of indices: 2 primitives"), std::string::npos) << e;
+  EXPECT_NE(ErrorOf(Dae(R"(<polygons count="2"><input semantic="VERTEX" source="#tri-vtx" offset="0"/><p>0 1 2</p></polygons>)"))
+                .find("<polygons count=\"2\"> has 1 <p> lists"),
+            std::string::npos);
+  // One polygon per <p>; an empty <p> is skipped by assimp and here; no primitives, no indices needed.
+  EXPECT_EQ(ErrorOf(Dae(R"(<polygons count="2"><input semantic="VERTEX" source="#tri-vtx" offset="0"/><p>0 1 2</p><p/><p>0 2 1</p></polygons>)")), "");
+  EXPECT_EQ(ErrorOf(Dae(R"(<triangles count="0"><input semantic="VERTEX" source="#tri-vtx" offset="0"/></triangles>)")), "");
+}
+
 TEST(ColladaLimits, LoadTriangleMeshChecksColladaFilesBeforeAssimp) {
   const std::string dir = test::ScratchDir().string();
   std::ofstream(dir + "/tri.dae") << Dae();
