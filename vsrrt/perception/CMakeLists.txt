@@ -6,6 +6,8 @@ set(CMAKE_DISABLE_FIND_PACKAGE_VTK TRUE)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search filters features sample_consensus segmentation registration)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 find_package(octomap REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HWY REQUIRED IMPORTED_TARGET libhwy)
 
 add_library(vsrrt_perception
   point_cloud.cc
@@ -21,6 +23,7 @@ add_library(vsrrt_perception
   organized_clustering.cc
   pcl_reference.cc
   pcl_organized_pipeline.cc
+  internal/back_projection_kernel.cc
   segmenter.cc
   segmentation_metrics.cc
   segmentation_drawing.cc
@@ -31,7 +34,12 @@ target_include_directories(vsrrt_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} $
 target_compile_definitions(vsrrt_perception PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(vsrrt_perception
   PUBLIC vsrrt_common
-  PRIVATE ${PCL_LIBRARIES} ${OCTOMAP_LIBRARIES} opencv_core opencv_imgproc)
+  PRIVATE ${PCL_LIBRARIES} ${OCTOMAP_LIBRARIES} opencv_core opencv_imgproc PkgConfig::HWY)
+# The kernel is compiled for every SIMD target Highway attains (scalar included) and gives the same bits on
+# each: no contraction of a * b + c into fused multiply-adds.
+set_source_files_properties(internal/back_projection_kernel.cc PROPERTIES
+  COMPILE_DEFINITIONS HWY_COMPILE_ALL_ATTAINABLE COMPILE_OPTIONS "-ffp-contract=off"
+  SKIP_UNITY_BUILD_INCLUSION ON)
 if(TARGET vsrrt_robot)
   target_link_libraries(vsrrt_perception PUBLIC vsrrt_robot)
 endif()
@@ -47,6 +55,7 @@ vsrrt_add_test(perception_test
     test/plane_fit_test.cc
     test/self_filter_test.cc
     test/organized_clustering_test.cc
+    test/back_projection_kernel_test.cc
     test/segmenter_test.cc
     test/obstacle_shapes_test.cc
     test/camera_self_calibration_test.cc

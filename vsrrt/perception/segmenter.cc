@@ -8,6 +8,7 @@
 #include "vsrrt/common/error.h"
 #include "vsrrt/common/file_io.h"
 #include "vsrrt/perception/obstacle_shapes.h"
+#include "vsrrt/perception/internal/back_projection_kernel.h"
 #include "vsrrt/perception/organized_clustering.h"
 #include "vsrrt/perception/pcl_reference.h"
 #include "vsrrt/robot/robot_model.h"
@@ -149,7 +150,6 @@ bool Segmenter::ArmCapsulesAt(const RobotModel& model, const VectorX& q, std::ve
 
 void Segmenter::BackProjectAndCrop(const ImageF& depth, const CameraIntrinsics& K, const Pose& X_WC,
                                    SegmentationResult& r) {
-  // Back-projection with a cached ray table.
   if (rays_.empty() || !SameIntrinsics(K, rays_intrinsics_)) {
     rays_ = PixelRays(K);
     rays_intrinsics_ = K;
@@ -161,33 +161,31 @@ void Segmenter::BackProjectAndCrop(const ImageF& depth, const CameraIntrinsics& 
   cloud_.labels.clear();
   cloud_.points.resize(depth.data.size());
   candidates_.clear();
-  const Eigen::Matrix3f R = X_WC.linear().cast<float>();
-  const Eigen::Vector3f t = X_WC.translation().cast<float>();
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  const CropParams& crop = params_.crop;
-  const float inf = std::numeric_limits<float>::infinity();
-  // Without the crop the box is everything: every finite point is a candidate.
-  const Eigen::Vector3f lo = crop.enabled ? Eigen::Vector3f(crop.min.cast<float>()) : Eigen::Vector3f::Constant(-inf);
-  const Eigen::Vector3f hi = crop.enabled ? Eigen::Vector3f(crop.max.cast<float>()) : Eigen::Vector3f::Constant(inf);
+  candidates_.reserve(depth.data.size());
+  internal::BackProjection in;
+  in.depth = depth.data.data();
+  in.rays = rays_.data()->data();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) in.R_WC[3 * i + j] = float(X_WC.linear()(i, j));
+    in.p_WC[i] = float(X_WC.translation()[i]);
+    // Without the crop the box is everything: every finite point is a candidate.
+    const float inf = std::numeric_limits<float>::infinity();
+    in.lo[i] = params_.crop.enabled ? float(params_.crop.min[i]) : -inf;
+    in.hi[i] = params_.crop.enabled ? float(params_.crop.max[i]) : inf;
+  }
+  in.invalid_label = std::uint8_t(PointLabel::kInvalid);
+  in.cropped_label = std::uint8_t(PointLabel::kCropped);
+  // In blocks, each block's candidates appended from a small buffer.
+  constexpr std::size_t kBlock = 4096;
+  std::int32_t block[kBlock];
+  float* points = cloud_.points.data()->data();
+  auto* labels = reinterpret_cast<std::uint8_t*>(r.labels.data());
   int finite = 0;
-  for (std::size_t i = 0; i < depth.data.size(); ++i) {
-    const float z = depth.data[i];
-    if (!(z > 0 && z < inf)) {
-      cloud_.points[i] = Eigen::Vector3f::Constant(nan);
-      continue;
-    }
-    const Eigen::Vector3f p = R * Eigen::Vector3f(rays_[i].x() * z, rays_[i].y() * z, z) + t;
-    cloud_.points[i] = p;
-    ++finite;
-    // The same test as SelectCandidates, on the point just computed (no second pass over the cloud).
-    const bool inside = (p.x() >= lo.x()) & (p.x() <= hi.x()) & (p.y() >= lo.y()) & (p.y() <= hi.y()) &
-                        (p.z() >= lo.z()) & (p.z() <= hi.z());
-    if (inside && (crop.enabled || IsFinitePoint(p)))
-      candidates_.push_back(int(i));
-    else if (IsFinitePoint(p))
-      r.labels[i] = PointLabel::kCropped;
-    else
-      --finite;  // a ray times a huge depth can overflow
+  for (std::size_t b = 0; b < depth.data.size(); b += kBlock) {
+    const std::size_t e = std::min(depth.data.size(), b + kBlock);
+    const internal::BackProjectionCounts c = internal::BackProjectPixels(in, b, e, points, labels, block);
+    finite += c.finite;
+    candidates_.insert(candidates_.end(), block, block + c.candidates);
   }
   r.num_finite = finite;
   r.num_in_crop = int(candidates_.size());
