@@ -24,6 +24,7 @@ add_library(vsrrt_perception
   pcl_reference.cc
   pcl_organized_pipeline.cc
   internal/back_projection_kernel.cc
+  internal/plane_projection_kernel.cc
   segmenter.cc
   segmentation_metrics.cc
   segmentation_drawing.cc
@@ -35,9 +36,9 @@ target_compile_definitions(vsrrt_perception PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(vsrrt_perception
   PUBLIC vsrrt_common
   PRIVATE ${PCL_LIBRARIES} ${OCTOMAP_LIBRARIES} opencv_core opencv_imgproc PkgConfig::HWY)
-# The kernel is compiled for every SIMD target Highway attains (scalar included) and gives the same bits on
+# The kernels are compiled for every SIMD target Highway attains (scalar included) and give the same bits on
 # each: no contraction of a * b + c into fused multiply-adds.
-set_source_files_properties(internal/back_projection_kernel.cc PROPERTIES
+set_source_files_properties(internal/back_projection_kernel.cc internal/plane_projection_kernel.cc PROPERTIES
   COMPILE_DEFINITIONS HWY_COMPILE_ALL_ATTAINABLE COMPILE_OPTIONS "-ffp-contract=off"
   SKIP_UNITY_BUILD_INCLUSION ON)
 if(TARGET vsrrt_robot)
@@ -56,6 +57,7 @@ vsrrt_add_test(perception_test
     test/self_filter_test.cc
     test/organized_clustering_test.cc
     test/back_projection_kernel_test.cc
+    test/plane_projection_kernel_test.cc
     test/segmenter_test.cc
     test/obstacle_shapes_test.cc
     test/camera_self_calibration_test.cc

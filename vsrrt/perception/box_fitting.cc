@@ -6,32 +6,51 @@
 
 #include <fmt/format.h>
 
+#include "vsrrt/perception/internal/plane_projection_kernel.h"
+
 namespace vsrrt {
 namespace {
 
-// Footprint rectangle of points[indices] in the plane frame's (x, y) (p_P = R_PF (p - t_F)):
-// orientation from the hull of per-bucket extremes (within `bin` of the hull) of an even subsample,
-// extents exact over all points. Streams over the points (no per-point storage).
-Rectangle2 Footprint(PointSpan points, const std::vector<int>& indices,
-                     const Eigen::Matrix3f& R_PF, const Eigen::Vector3f& t_F, double bin) {
-  const Eigen::Vector3f ex = R_PF.row(0).transpose(), ey = R_PF.row(1).transpose();
-  const float ox = ex.dot(t_F), oy = ey.dot(t_F);
+// A cluster's points in a plane frame P: x, y along the plane (and h, the height above it, when asked).
+// Reused between calls (a table has 10^5 points; no allocation per frame).
+struct PlaneCoordinates {
+  std::vector<float> x, y, h;
+  std::size_t size() const { return x.size(); }
+};
+
+// p_P = R_PF (p - t_F) of points[indices]: rows 0, 1 (and 2 into h when `with_height`).
+PlaneCoordinates& ToPlaneFrame(PointSpan points, const std::vector<int>& indices, const Eigen::Matrix3f& R_PF,
+                               const Eigen::Vector3f& t_F, bool with_height) {
+  thread_local PlaneCoordinates c;
+  const std::size_t n = indices.size();
+  c.x.resize(n);
+  c.y.resize(n);
+  c.h.resize(with_height ? n : 0);
+  float dirs[3][3], offsets[3];
+  for (int r = 0; r < 3; ++r) {
+    for (int k = 0; k < 3; ++k) dirs[r][k] = R_PF(r, k);
+    offsets[r] = R_PF.row(r).dot(t_F);
+  }
+  float* out[3] = {c.x.data(), c.y.data(), c.h.data()};
+  internal::ProjectPoints(points.data()->data(), indices.data(), n, with_height ? 3 : 2, dirs, offsets, out);
+  return c;
+}
+
+// Footprint rectangle of 2-D points (plane frame): orientation from the hull of per-bucket extremes (within
+// `bin` of the hull; buckets along x over all points) of an even subsample, extents exact over all points.
+Rectangle2 Footprint(const PlaneCoordinates& c, double bin) {
+  const std::size_t n = c.size();
   // The orientation comes from at most kMaxHullPoints evenly strided points (a big table has 10^5).
   constexpr std::size_t kMaxHullPoints = 16384;
-  const std::size_t stride = std::max<std::size_t>(1, indices.size() / kMaxHullPoints);
-  float xmin = std::numeric_limits<float>::infinity(), xmax = -xmin;
-  for (std::size_t k = 0; k < indices.size(); k += stride) {
-    const float x = ex.dot(points[indices[k]]) - ox;
-    xmin = std::min(xmin, x);
-    xmax = std::max(xmax, x);
-  }
-  const std::size_t nb = std::size_t(std::max(1.0, std::min(double(indices.size()), std::floor((xmax - xmin) / bin) + 1)));
+  const std::size_t stride = std::max<std::size_t>(1, n / kMaxHullPoints);
+  const internal::Extents2 range = internal::ExtentsAlong(c.x.data(), c.y.data(), n, 1, 0);  // buckets over all of x
+  const float xmin = range.umin, xmax = range.umax;
+  const std::size_t nb = std::size_t(std::max(1.0, std::min(double(n), std::floor((xmax - xmin) / bin) + 1)));
   const float scale = float(double(nb) / std::max(1e-9, double(xmax - xmin) * (1 + 1e-6)));
   std::vector<Eigen::Vector2f> lo(nb, Eigen::Vector2f(0, std::numeric_limits<float>::infinity()));
   std::vector<Eigen::Vector2f> hi(nb, Eigen::Vector2f(0, -std::numeric_limits<float>::infinity()));
-  for (std::size_t k = 0; k < indices.size(); k += stride) {
-    const int i = indices[k];
-    const float x = ex.dot(points[i]) - ox, y = ey.dot(points[i]) - oy;
+  for (std::size_t k = 0; k < n; k += stride) {
+    const float x = c.x[k], y = c.y[k];
     const std::size_t b = std::min(nb - 1, std::size_t((x - xmin) * scale));
     if (y < lo[b].y()) lo[b] = {x, y};
     if (y > hi[b].y()) hi[b] = {x, y};
@@ -45,42 +64,41 @@ Rectangle2 Footprint(PointSpan points, const std::vector<int>& indices,
   }
   Rectangle2 rect = MinAreaRectangle(ConvexHull2(std::move(candidates)));
   const Eigen::Vector2d u = rect.axis, w(-u.y(), u.x());
-  const Eigen::Vector3f du = (ex * float(u.x()) + ey * float(u.y())), dw = (ex * float(w.x()) + ey * float(w.y()));
-  const float ou = float(u.x()) * ox + float(u.y()) * oy, ow = float(w.x()) * ox + float(w.y()) * oy;
-  float umin = std::numeric_limits<float>::infinity(), umax = -umin, wmin = umin, wmax = -umin;
-  for (int i : indices) {
-    const float a = du.dot(points[i]) - ou, c = dw.dot(points[i]) - ow;
-    umin = std::min(umin, a);
-    umax = std::max(umax, a);
-    wmin = std::min(wmin, c);
-    wmax = std::max(wmax, c);
-  }
-  rect.size = {double(umax) - umin, double(wmax) - wmin};
-  rect.center = u * (double(umin) + umax) / 2 + w * (double(wmin) + wmax) / 2;
+  const internal::Extents2 e = internal::ExtentsAlong(c.x.data(), c.y.data(), n, float(u.x()), float(u.y()));
+  rect.size = {double(e.umax) - e.umin, double(e.wmax) - e.wmin};
+  rect.center = u * (double(e.umin) + e.umax) / 2 + w * (double(e.wmin) + e.wmax) / 2;
   return rect;
 }
 
-// The k-th smallest (0-based) of the values added: a max-heap of the k + 1 smallest.
-class SmallestK {
- public:
-  explicit SmallestK(std::size_t k) : size_(k + 1) { heap_.reserve(size_); }
-  void Add(float v) {
-    if (heap_.size() < size_) {
-      heap_.push_back(v);
-      std::push_heap(heap_.begin(), heap_.end());
-    } else if (v < heap_.front()) {
-      std::pop_heap(heap_.begin(), heap_.end());
-      heap_.back() = v;
-      std::push_heap(heap_.begin(), heap_.end());
+// The k-th smallest (0-based; with kLargest the k-th largest) of v[0, n), k < n: a heap of the k + 1 most extreme
+// seen, its least extreme in front; a block whose most extreme value would not enter is skipped whole (k is
+// small, a trim fraction of the points, so after the first blocks almost every block is).
+template <bool kLargest>
+float KthExtreme(const float* v, std::size_t n, std::size_t k) {
+  const auto before = [](float a, float b) { return kLargest ? a > b : a < b; };
+  std::vector<float> heap;
+  heap.reserve(k + 1);
+  constexpr std::size_t kBlock = 64;
+  for (std::size_t s = 0; s < n; s += kBlock) {
+    const std::size_t e = std::min(n, s + kBlock);
+    if (heap.size() == k + 1) {
+      float lo, hi;
+      internal::MinMaxOf(v + s, e - s, &lo, &hi);
+      if (!before(kLargest ? hi : lo, heap.front())) continue;
+    }
+    for (std::size_t i = s; i < e; ++i) {
+      if (heap.size() < k + 1) {
+        heap.push_back(v[i]);
+        std::push_heap(heap.begin(), heap.end(), before);
+      } else if (before(v[i], heap.front())) {
+        std::pop_heap(heap.begin(), heap.end(), before);
+        heap.back() = v[i];
+        std::push_heap(heap.begin(), heap.end(), before);
+      }
     }
   }
-  /// @pre at least k + 1 values added.
-  double Value() const { return double(heap_.front()); }
-
- private:
-  std::size_t size_;
-  std::vector<float> heap_;
-};
+  return heap.front();
+}
 
 // The box over a footprint rectangle between heights [bottom, top] above the plane.
 OrientedBox BoxOnPlane(const Pose& X_FP, const Rectangle2& rect, double bottom, double top) {
@@ -114,13 +132,13 @@ ObjectCluster FitObjectBoxes(PointSpan points, const std::vector<int>& indices,
   const Eigen::Matrix3f R_PF = X_FP.linear().transpose().cast<float>();
   const Eigen::Vector3f t_F = X_FP.translation().cast<float>();
   const Eigen::Vector3f n = R_PF.row(2).transpose();
-  const float on = n.dot(t_F);
+  const PlaneCoordinates& P = ToPlaneFrame(points, indices, R_PF, t_F, /*with_height=*/true);
   float hmin = std::numeric_limits<float>::infinity(), hmax = -hmin;
   Eigen::Vector3f lo = Eigen::Vector3f::Constant(hmin), hi = Eigen::Vector3f::Constant(-hmin);
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (int i : indices) {
-    const Eigen::Vector3f& p = points[i];
-    const float h = n.dot(p) - on;
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    const Eigen::Vector3f& p = points[indices[k]];
+    const float h = P.h[k];
     hmin = std::min(hmin, h);
     hmax = std::max(hmax, h);
     lo = lo.cwiseMin(p);
@@ -138,7 +156,7 @@ ObjectCluster FitObjectBoxes(PointSpan points, const std::vector<int>& indices,
 
   // Exact footprint, then the robust one: quantiles trim_fraction and 1 - trim_fraction of the
   // points along the rectangle's axes and of their heights.
-  const Rectangle2 exact = Footprint(points, indices, R_PF, t_F, params.hull_bin);
+  const Rectangle2 exact = Footprint(P, params.hull_bin);
   const Eigen::Vector2d u = exact.axis, w(-u.y(), u.x());
   double e_u0 = exact.center.dot(u) - exact.size.x() / 2, e_u1 = e_u0 + exact.size.x();
   double e_w0 = exact.center.dot(w) - exact.size.y() / 2, e_w1 = e_w0 + exact.size.y();
@@ -146,26 +164,16 @@ ObjectCluster FitObjectBoxes(PointSpan points, const std::vector<int>& indices,
   const std::size_t m = indices.size();
   const std::size_t k_lo = std::size_t(params.trim_fraction * double(m));
   if (k_lo > 0 && 2 * k_lo < m) {
-    const Eigen::Vector3f du = R_PF.row(0).transpose() * float(u.x()) + R_PF.row(1).transpose() * float(u.y());
-    const Eigen::Vector3f dw = R_PF.row(0).transpose() * float(w.x()) + R_PF.row(1).transpose() * float(w.y());
-    const float ou = du.dot(t_F), ow = dw.dot(t_F);
-    // The k_lo-th smallest and largest along each axis and the k_lo-th largest height, in one pass:
-    // k_lo is small (trim_fraction of the points), so a bounded heap per quantile beats sorting.
-    SmallestK a_lo(k_lo), a_hi(k_lo), b_lo(k_lo), b_hi(k_lo), h_hi(k_lo);
-    for (std::size_t k = 0; k < m; ++k) {
-      const Eigen::Vector3f& p = points[indices[k]];
-      const float a = du.dot(p) - ou, b = dw.dot(p) - ow, h = n.dot(p) - on;
-      a_lo.Add(a);
-      a_hi.Add(-a);
-      b_lo.Add(b);
-      b_hi.Add(-b);
-      h_hi.Add(-h);
-    }
-    r_u0 = a_lo.Value();
-    r_u1 = -a_hi.Value();
-    r_w0 = b_lo.Value();
-    r_w1 = -b_hi.Value();
-    r_top = std::max(bottom, -double(h_hi.Value()));
+    // The k_lo-th smallest and largest along each axis and the k_lo-th largest height.
+    thread_local std::vector<float> a, b;
+    a.resize(m);
+    b.resize(m);
+    internal::ExtentsAlong(P.x.data(), P.y.data(), m, float(u.x()), float(u.y()), a.data(), b.data());
+    r_u0 = KthExtreme<false>(a.data(), m, k_lo);
+    r_u1 = KthExtreme<true>(a.data(), m, k_lo);
+    r_w0 = KthExtreme<false>(b.data(), m, k_lo);
+    r_w1 = KthExtreme<true>(b.data(), m, k_lo);
+    r_top = std::max(bottom, double(KthExtreme<true>(P.h.data(), m, k_lo)));
   }
   auto rectangle = [&](double u0, double u1, double w0, double w1) {
     Rectangle2 r;
@@ -190,8 +198,9 @@ ObjectCluster FitObjectBoxes(PointSpan points, const std::vector<int>& indices,
 OrientedBox FitTableBox(PointSpan points, const std::vector<int>& inliers,
                         const Plane& table, const TableParams& params, double hull_bin) {
   const Pose X_FP = PlaneFrame(table);
-  Rectangle2 rect = Footprint(points, inliers, X_FP.linear().transpose().cast<float>(),
-                              X_FP.translation().cast<float>(), hull_bin);
+  Rectangle2 rect = Footprint(ToPlaneFrame(points, inliers, X_FP.linear().transpose().cast<float>(),
+                                           X_FP.translation().cast<float>(), /*with_height=*/false),
+                              hull_bin);
   rect.size += Eigen::Vector2d::Constant(2 * params.padding);
   return BoxOnPlane(X_FP, rect, -params.thickness, 0.0);
 }

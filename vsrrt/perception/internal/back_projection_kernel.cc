@@ -87,7 +87,7 @@ BackProjectionCounts BackProjectPixelsImpl(const BackProjection& in, std::size_t
   return counts;
 }
 
-const char* TargetNameImpl() { return hwy::TargetName(HWY_TARGET); }
+const char* BackProjectionTargetNameImpl() { return hwy::TargetName(HWY_TARGET); }
 
 }  // namespace HWY_NAMESPACE
 }  // namespace vsrrt::internal
@@ -97,13 +97,13 @@ HWY_AFTER_NAMESPACE();
 namespace vsrrt::internal {
 
 HWY_EXPORT(BackProjectPixelsImpl);
-HWY_EXPORT(TargetNameImpl);
+HWY_EXPORT(BackProjectionTargetNameImpl);
 
 BackProjectionCounts BackProjectPixels(const BackProjection& in, std::size_t begin, std::size_t end, float* points,
                                        std::uint8_t* labels, std::int32_t* candidates) {
   return HWY_DYNAMIC_DISPATCH(BackProjectPixelsImpl)(in, begin, end, points, labels, candidates);
 }
-const char* BackProjectionTargetName() { return HWY_DYNAMIC_DISPATCH(TargetNameImpl)(); }
+const char* BackProjectionTargetName() { return HWY_DYNAMIC_DISPATCH(BackProjectionTargetNameImpl)(); }
 
 }  // namespace vsrrt::internal
 #endif

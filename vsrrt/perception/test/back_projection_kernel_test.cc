@@ -4,12 +4,12 @@
 #include <cstring>
 #include <limits>
 #include <random>
-#include <set>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
-#include <hwy/targets.h>
+
+#include "vsrrt/perception/test/simd_targets.h"
 
 namespace vsrrt::internal {
 namespace {
@@ -114,14 +114,8 @@ TEST(BackProjectionKernel, SameBitsOnEverySimdTarget) {
   const std::size_t n = 4099;
   const Frame f = MakeFrame(n, 2);
   std::vector<Output> outputs;
-  std::vector<std::string> names;
-  for (std::int64_t t = hwy::SupportedTargets(); t != 0; t &= t - 1) {
-    hwy::SetSupportedTargetsForTest(t & -t);
-    if (std::string(BackProjectionTargetName()) != hwy::TargetName(t & -t)) continue;  // not compiled for it
-    names.push_back(BackProjectionTargetName());
-    outputs.push_back(RunKernel(f.in, n));
-  }
-  hwy::SetSupportedTargetsForTest(0);
+  const std::vector<std::string> names =
+      test::OnEverySimdTarget(BackProjectionTargetName, [&] { outputs.push_back(RunKernel(f.in, n)); });
   ASSERT_GE(names.size(), 2u) << "expected a SIMD target and the scalar one";
   for (std::size_t k = 1; k < outputs.size(); ++k) {
     EXPECT_EQ(std::memcmp(outputs[k].points.data(), outputs[0].points.data(), 3 * n * sizeof(float)), 0)
