@@ -485,7 +485,7 @@ const int kBatchRegistered = RegisterCommand({
       sub.add_option("--servo-occlusion-hold", o->servo_occlusion_hold,
                      "Forwarded to each run: hold up to S seconds when too few features are matched (occlusion)");
       sub.add_flag("--servo-during-execution", o->servo_during_execution,
-                   "Forwarded to each run: the servo takes over near the trajectory's end");
+                   "Forwarded to each run: the servo rides the trajectory's last part, correcting as it goes");
       sub.add_flag("--self-calibrate-camera", o->self_calibrate_camera,
                    "Forwarded to each run: correct the pedestal camera's pose by ICP of the robot's own points");
       sub.add_flag("--no-report", o->no_report, "Forwarded to each run: do not write report.html");

@@ -68,8 +68,9 @@ void AddMissionRunOptions(CLI::App& sub, MissionRunOptions* o, bool out_required
                  "What objects become for planning and the servo's step check: boxes (default, the paper's), hulls "
                  "(convex hulls filled down to the table) or octomap (an OctoMap occupancy map); perception: {obstacles}");
   sub.add_flag("--servo-during-execution", o->servo_during_execution,
-               "The servo takes over from the trajectory once the camera is execution.servo_handover_distance_m "
-               "from the goal, instead of after the trajectory and its settling; execution: {servo_during_execution}");
+               "The servo rides the trajectory from execution.servo_handover_distance_m (0.15 m) before the goal, "
+               "its correction added to the trajectory's commands, instead of starting after the trajectory and its "
+               "settling; execution: {servo_during_execution}");
   sub.add_flag("--self-calibrate-camera", o->self_calibrate_camera,
                "Correct the pedestal camera's pose before segmenting by registering the robot's own model points to "
                "the cloud (point-to-plane ICP); perception: {self_calibrate_camera}");

@@ -413,8 +413,19 @@ MissionResult RunMission(RobotInterface& robot, const MissionRobot& mission_robo
         servo_params.servo.depth_source = DepthSource::kReferenceDepth;
       }
       result.servo_start_s = robot.time() - t_execution_start;
+      // Servoing during execution: the servo rides the rest of the trajectory, its correction added to it.
+      ServoFeedforward rest_of_trajectory;
+      if (params.servo_during_execution) {
+        const KinematicChain camera_chain(*model, task.base_link, task.camera_link);
+        const double t_handover = result.handover_time_s;
+        rest_of_trajectory.q = [&, camera_chain, t_handover](double t) {
+          return camera_chain.FromModelPositions(result.trajectory.Evaluate(t_handover + t).q);
+        };
+        rest_of_trajectory.duration = std::max(0.0, result.trajectory.duration() - t_handover);
+      }
       ServoClosedLoop(robot, servo_params, &servo, params.guard_servo_steps ? guard : ServoStepGuard{},
-                      [&](const ServoIterationRecord& r) { stages.Emit(MissionStage::kServo, false, true, "", &r); });
+                      [&](const ServoIterationRecord& r) { stages.Emit(MissionStage::kServo, false, true, "", &r); },
+                      rest_of_trajectory);
       result.max_step_velocity_ratio = std::max(result.max_step_velocity_ratio, servo.max_step_velocity_ratio);
       if (servo.converged() && !servo.history.empty())
         result.time_to_converge_s = result.servo_start_s + servo.history.back().time;

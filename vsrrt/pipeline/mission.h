@@ -8,8 +8,8 @@
 //                IK (nominal model) -> OMPL (RRTConnect by default) -> simplified, collision-checked
 //                path -> timed trajectory;
 //   execution:   the trajectory commanded open-loop to the TRUE robot at the controller rate: it lands
-//                off target because the model is wrong (servo_during_execution: the servo takes over
-//                near the goal, the arm still moving);
+//                off target because the model is wrong (servo_during_execution: the servo rides the
+//                trajectory's last part, correcting the model's error while the arm still moves);
 //   servo:       image-based visual servoing onto the reference, every step checked against the
 //                planning scene before it is taken (a step into an obstacle is refused, not taken);
 //   scoring:     the true wrist camera against the goal; the simulator's collision monitor counts every
@@ -63,15 +63,18 @@ struct MissionParams {
   /// the goal pose against the obstacle boxes (DepthFromBoxes), used as servo.depth_source =
   /// reference_depth. False (the paper's): servo.servo.depth_source as given (constant Z* by default).
   bool servo_depth_from_perception = false;
-  /// Servoing during execution (issue 15 (a)): the servo takes over from the trajectory at the first
-  /// command whose nominal wrist camera is within servo_handover_distance_m of the goal, with the arm
-  /// still moving: no settling, no wait for the trajectory's end. False (the paper's): the whole
-  /// trajectory, settle_time_s of rest, then the servo.
+  /// Servoing during execution (issue 15 (a)): from the first command whose nominal wrist camera is
+  /// within servo_handover_distance_m of the goal, the servo rides the rest of the trajectory: each command
+  /// is the trajectory's next point plus the servo's integrated correction, the servo steering the true
+  /// camera onto the nominal camera of the trajectory where the arm is (ServoFeedforward), so the model's
+  /// error is corrected while the arm still moves; at the trajectory's end the servo goes on alone, with no
+  /// settling. False (the paper's): the whole trajectory, settle_time_s of rest, then the servo.
   bool servo_during_execution = false;
-  /// The handover distance [m]: the open loop lands 1-3 cm off the goal, so at 5 cm the reference's
-  /// features are in view (the IBVS handles the error the open loop would leave anyway) while most of
-  /// the trajectory's deceleration, and all of its settling, is skipped; @pre > 0.
-  double servo_handover_distance_m = 0.05;
+  /// Where the ride starts [m]: the goal's features are first matched 13-15 cm from the goal on seeds 0-19
+  /// (before that the ride only follows the trajectory: too few matches hold the correction at zero), so
+  /// 15 cm starts correcting as soon as anything is seen (paired time to converge on seeds 0-19: 14 %
+  /// shorter at 5 cm, 16.5 % at 10 and 15 cm); @pre > 0.
+  double servo_handover_distance_m = 0.15;
   /// Perception takes up to this many pedestal frames until one has depth (a lost frame has none:
   /// every pixel NaN); after that many lost ones the stage fails by name; @pre >= 1.
   int pedestal_frame_attempts = 3;
@@ -168,8 +171,8 @@ struct MissionResult {
   int pedestal_frames_lost = 0;              ///< Pedestal frames without depth perception skipped.
   std::string execution_contact_summary;
 
-  /// servo_during_execution: the servo took over at trajectory time handover_time_s [s] (NaN: it did not);
-  /// the open-loop errors above are then those of the true camera at the handover.
+  /// servo_during_execution: the servo's ride began at trajectory time handover_time_s [s] (NaN: it did not);
+  /// the open-loop errors above are then those of the true camera at that moment.
   double handover_time_s = NAN;
   /// The true wrist camera's error at each command of the execution [robot time since its start s, mm].
   std::vector<std::pair<double, double>> execution_error_mm;

@@ -232,7 +232,7 @@ void TakeReferenceAtGoal(Simulator& sim, const VectorX& q_true_goal, const Servo
 }
 
 void ServoClosedLoop(RobotInterface& robot, const ServoSimulationParams& params, ServoSimulationResult* result_ptr,
-                     const ServoStepGuard& guard, const ServoProgress& progress) {
+                     const ServoStepGuard& guard, const ServoProgress& progress, const ServoFeedforward& feedforward) {
   params.Validate();
   ServoSimulationResult& result = *result_ptr;
   if (result.reference.image.empty()) Throw("servo: the closed loop needs a reference (TakeReferenceAtGoal)");
@@ -262,6 +262,7 @@ void ServoClosedLoop(RobotInterface& robot, const ServoSimulationParams& params,
   IbvsController controller(result.reference, nominal, servo);
   result.q_command_start = nominal.FromModelPositions(robot.CommandedJointPositions());
   controller.Reset(result.q_command_start);
+  VectorX q_feedforward = result.q_command_start;  // the trajectory's point of the last command
 
   // Closed loop: one command per image.
   robot.ResetContacts();
@@ -281,8 +282,24 @@ void ServoClosedLoop(RobotInterface& robot, const ServoSimulationParams& params,
       break;
     }
     const VectorX q = nominal.FromModelPositions(frame->q);
+    // Riding a trajectory: the target is the nominal camera where the arm is along the trajectory (the
+    // measured joints without the servo's correction: the tracking lag is not an error to correct).
+    const double t_image = frame->time - t0;
+    const bool riding = feedforward.q && t_image < feedforward.duration;
+    if (riding) {
+      const VectorX correction = controller.q_command() - q_feedforward;
+      controller.SetMovingTarget(nominal.ForwardKinematics(q - correction).inverse() * task.goal_X_WC);
+    } else {
+      controller.ClearMovingTarget();
+    }
     const auto clock = std::chrono::steady_clock::now();
-    const ServoStep step = controller.Step(frame->image, q);
+    ServoStep step = controller.Step(frame->image, q);
+    if (riding && !step.finished) {
+      const VectorX q_next = feedforward.q(std::min(t_image + servo.control_period, feedforward.duration));
+      controller.AdvanceCommand(q_next - q_feedforward);
+      q_feedforward = q_next;
+      step.q_command = controller.q_command();
+    }
     const double ms = MsSince(clock);
 
     ServoIterationRecord r;
@@ -342,7 +359,7 @@ void ServoClosedLoop(RobotInterface& robot, const ServoSimulationParams& params,
 void ServoClosedLoop(Simulator& sim, const ServoSimulationParams& params, ServoSimulationResult* result,
                      const ServoStepGuard& guard, const ServoProgress& progress) {
   SimulatedRobot robot(sim);
-  ServoClosedLoop(robot, params, result, guard, progress);
+  ServoClosedLoop(robot, params, result, guard, progress, {});
 }
 
 ServoSimulationResult RunServoInSimulation(Simulator& sim, const ServoSimulationParams& params) {

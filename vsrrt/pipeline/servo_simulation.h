@@ -150,14 +150,26 @@ using ServoStepGuard = std::function<std::string(const VectorX& q_from, const Ve
 /// Called after each image with its record (progress displays); may be empty.
 using ServoProgress = std::function<void(const ServoIterationRecord&)>;
 
+/// A trajectory the servo rides on (servoing during execution): the nominal joint positions to command
+/// (chain order) at time t [s] since the loop's start, for t in [0, duration]; after `duration` the servo
+/// goes on alone. Empty `q`: none.
+struct ServoFeedforward {
+  std::function<VectorX(double)> q;
+  double duration = 0;
+};
+
 /// The closed loop from wherever the arm is now (result->reference must be set, see TakeReferenceAtGoal):
 /// scores the start (X_start, q_start, initial errors; NaN without ground truth), resets the contact
 /// count, then wrist image -> IbvsController -> command, one command per image, until the controller
 /// stops, `guard` (when set) refuses a step (result->refused_step) or the camera is lost
 /// (result->camera_lost; in both the arm holds), then rests final_settle_time and scores the end.
+/// With a `feedforward`, each command is the trajectory's next point plus the servo's integrated correction,
+/// the servo steering the camera towards the nominal camera of the trajectory at that time (a moving target,
+/// IbvsController::SetMovingTarget) until the trajectory ends.
 /// @throws vsrrt::Error on invalid parameters or a result without a reference.
 void ServoClosedLoop(RobotInterface& robot, const ServoSimulationParams& params, ServoSimulationResult* result,
-                     const ServoStepGuard& guard = {}, const ServoProgress& progress = {});
+                     const ServoStepGuard& guard = {}, const ServoProgress& progress = {},
+                     const ServoFeedforward& feedforward = {});
 
 /// ServoClosedLoop on the simulator (SimulatedRobot): images rendered, the physics stepped by one
 /// control period (whole physics steps) after each command.

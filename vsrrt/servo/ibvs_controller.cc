@@ -92,6 +92,37 @@ double IbvsController::DepthAt(const Keypoint& k) const {
   return std::isfinite(z) && z > 0 ? double(z) : params_.desired_depth;
 }
 
+IbvsController::Desired IbvsController::DesiredOf(const Keypoint& b) const {
+  Desired d{{b.x, b.y}, reference_.intrinsics.PixelToNormalized(Eigen::Vector2d(b.x, b.y)), DepthAt(b)};
+  if (!moving_target_) return d;
+  const Eigen::Vector3d p_D = *moving_target_ * (d.Z * Eigen::Vector3d(d.xy.x(), d.xy.y(), 1));
+  const std::optional<Eigen::Vector2d> px = reference_.intrinsics.Project(p_D);
+  if (!px) {
+    d.visible = false;
+    return d;
+  }
+  return {*px, p_D.head<2>() / p_D.z(), p_D.z(), true};
+}
+
+void IbvsController::SetMovingTarget(const Pose& X_DG) {
+  if (!IsValidPose(X_DG)) Throw("servo: the moving target's pose is not a rigid transform: {}", ToString(X_DG));
+  moving_target_ = X_DG;
+}
+
+void IbvsController::ClearMovingTarget() {
+  if (!moving_target_) return;
+  moving_target_.reset();
+  first_error_px_ = best_error_px_ = -1;
+  growing_in_a_row_ = 0;
+  too_few_in_a_row_ = 0;
+}
+
+void IbvsController::AdvanceCommand(const VectorX& dq) {
+  CheckJointVector(chain_, dq, "feedforward increment");
+  if (!started_) Throw("servo: AdvanceCommand before the run started (Reset or Step)");
+  q_command_ = chain_.Clamp(q_command_ + dq);
+}
+
 ServoStep IbvsController::Step(const ImageU8& image, const VectorX& q_measured) {
   CheckImageFits(image, reference_.intrinsics, "servo live image");
   CheckJointVector(chain_, q_measured, "measured joint positions");
@@ -115,9 +146,10 @@ ServoStep IbvsController::Step(const ImageU8& image, const VectorX& q_measured) 
 
   // Too few matches: the arm holds; the run ends after the patience (an occlusion's hold, when set).
   auto too_few = [&] {
-    ++too_few_in_a_row_;
     ++held_images_;
     ServoStep held = finish(ServoStatus::kTooFewMatches);
+    if (moving_target_) return held;  // the feedforward goes on; the target may not be in view yet
+    ++too_few_in_a_row_;
     if (too_few_in_a_row_ >= TooFewMatchesPatience(params_)) {
       finished_ = true;
       held.finished = true;
@@ -135,37 +167,42 @@ ServoStep IbvsController::Step(const ImageU8& image, const VectorX& q_measured) 
     return too_few();
   }
 
-  // Image errors of the matches, and the outlier rule on them.
-  const std::size_t n_matches = matched.matches.size();
-  std::vector<double> errors(n_matches);
-  for (std::size_t i = 0; i < n_matches; ++i) {
+  // Image errors of the matches (against where the desired view sees each reference feature), and the
+  // outlier rule on them. A feature behind a moving target's desired camera is left out.
+  std::vector<std::size_t> seen;
+  std::vector<Desired> desired;
+  std::vector<double> errors;
+  for (std::size_t i = 0; i < matched.matches.size(); ++i) {
+    const Desired d = DesiredOf(reference_.features.keypoints[matched.matches[i].train_idx]);
+    if (!d.visible) continue;
     const Keypoint& a = live.keypoints[matched.matches[i].query_idx];
-    const Keypoint& b = reference_.features.keypoints[matched.matches[i].train_idx];
-    errors[i] = std::hypot(double(a.x) - b.x, double(a.y) - b.y);
+    seen.push_back(i);
+    desired.push_back(d);
+    errors.push_back(std::hypot(double(a.x) - d.px.x(), double(a.y) - d.px.y()));
   }
+  const std::size_t n_seen = seen.size();
   step.outlier_threshold_px = params_.reject_outliers ? OutlierThreshold(errors, params_) : INFINITY;
   std::vector<std::size_t> order;  // inliers first, then outliers, each in match order
   for (int pass = 0; pass < 2; ++pass)
-    for (std::size_t i = 0; i < n_matches; ++i)
-      if ((errors[i] <= step.outlier_threshold_px) == (pass == 0)) order.push_back(i);
+    for (std::size_t k = 0; k < n_seen; ++k)
+      if ((errors[k] <= step.outlier_threshold_px) == (pass == 0)) order.push_back(k);
 
   // Point features of the inliers.
   std::vector<PointPair> pairs;
-  pairs.reserve(n_matches);
+  pairs.reserve(n_seen);
   double sum = 0, sum_sq = 0, max_err = 0;
-  for (std::size_t i : order) {
-    const Keypoint& a = live.keypoints[matched.matches[i].query_idx];
-    const Keypoint& b = reference_.features.keypoints[matched.matches[i].train_idx];
+  for (std::size_t k : order) {
+    const Keypoint& a = live.keypoints[matched.matches[seen[k]].query_idx];
     step.current_px.emplace_back(a.x, a.y);
-    step.desired_px.emplace_back(b.x, b.y);
-    if (errors[i] > step.outlier_threshold_px) continue;
-    sum += errors[i];
-    sum_sq += errors[i] * errors[i];
-    max_err = std::max(max_err, errors[i]);
+    step.desired_px.emplace_back(desired[k].px.cast<float>());
+    if (errors[k] > step.outlier_threshold_px) continue;
+    sum += errors[k];
+    sum_sq += errors[k] * errors[k];
+    max_err = std::max(max_err, errors[k]);
     PointPair p;
     p.s = reference_.intrinsics.PixelToNormalized(Eigen::Vector2d(a.x, a.y));
-    p.s_star = reference_.intrinsics.PixelToNormalized(Eigen::Vector2d(b.x, b.y));
-    p.Z_star = DepthAt(b);
+    p.s_star = desired[k].xy;
+    p.Z_star = desired[k].Z;
     pairs.push_back(p);
   }
   step.inliers = int(pairs.size());
@@ -183,13 +220,15 @@ ServoStep IbvsController::Step(const ImageU8& image, const VectorX& q_measured) 
   step.normalized_error = sum_sq / n;
   step.max_error_px = max_err;
 
-  // Stopping rules: converged, blown up or growing, out of iterations.
-  if (step.mean_error_px < params_.convergence_threshold_px) return finish(ServoStatus::kConverged);
-  if (first_error_px_ < 0) first_error_px_ = step.mean_error_px;
-  if (best_error_px_ < 0 || step.mean_error_px < best_error_px_) best_error_px_ = step.mean_error_px;
-  if (step.mean_error_px > params_.divergence_blowup * first_error_px_) return finish(ServoStatus::kDiverging);
-  growing_in_a_row_ = step.mean_error_px > params_.divergence_growth * best_error_px_ ? growing_in_a_row_ + 1 : 0;
-  if (growing_in_a_row_ >= params_.divergence_patience) return finish(ServoStatus::kDiverging);
+  // Stopping rules (once the target stands still): converged, blown up or growing; then out of iterations.
+  if (!moving_target_) {
+    if (step.mean_error_px < params_.convergence_threshold_px) return finish(ServoStatus::kConverged);
+    if (first_error_px_ < 0) first_error_px_ = step.mean_error_px;
+    if (best_error_px_ < 0 || step.mean_error_px < best_error_px_) best_error_px_ = step.mean_error_px;
+    if (step.mean_error_px > params_.divergence_blowup * first_error_px_) return finish(ServoStatus::kDiverging);
+    growing_in_a_row_ = step.mean_error_px > params_.divergence_growth * best_error_px_ ? growing_in_a_row_ + 1 : 0;
+    if (growing_in_a_row_ >= params_.divergence_patience) return finish(ServoStatus::kDiverging);
+  }
   // Held images (an occlusion) do not count towards the limit when the servo holds through occlusion.
   const int moving = params_.occlusion_hold_s > 0 ? iteration_ - held_images_ : iteration_;
   if (moving >= params_.max_iterations) return finish(ServoStatus::kIterationLimit);

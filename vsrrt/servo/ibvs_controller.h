@@ -3,6 +3,7 @@
 // matches become point features s (live) and s* (reference), the IBVS law gives the camera twist, and
 // the nominal model's Jacobian maps it to the joint positions to command for the next control period.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -73,6 +74,18 @@ class IbvsController {
   /// has the wrong size or a non-finite value (naming the joint). Too few matches is a status, not an error.
   ServoStep Step(const ImageU8& image, const VectorX& q_measured);
 
+  /// Servoing along a moving target (the trajectory's feedforward during execution): `X_DG` is the reference
+  /// camera's pose in the camera pose desired at the next image. Each reference feature, at its depth (DepthAt),
+  /// is moved into that view and the law corrects the camera towards the desired one, on top of the motion
+  /// the caller adds (AdvanceCommand). While the target moves, too few matches hold the correction without
+  /// ending the run, and neither convergence nor the divergence rule is tested.
+  void SetMovingTarget(const Pose& X_DG);
+  /// The target stopped (at the reference view): the stopping rules apply again, the divergence rule re-based.
+  void ClearMovingTarget();
+  bool moving_target() const { return moving_target_.has_value(); }
+  /// Adds a feedforward joint increment (chain order) to the integrated command, kept inside the limits.
+  void AdvanceCommand(const VectorX& dq);
+
   const ServoReference& reference() const { return reference_; }  ///< The reference in use.
   const ServoParams& params() const { return params_; }           ///< The parameters in use.
   const KinematicChain& chain() const { return chain_; }           ///< The nominal chain.
@@ -82,8 +95,15 @@ class IbvsController {
   const VectorX& q_command() const { return q_command_; }          ///< The last command [rad] (empty before a run).
 
  private:
+  // Where a reference feature is to be seen: pixel, normalized coordinates and depth in the desired view.
+  struct Desired {
+    Eigen::Vector2d px, xy;
+    double Z = 0;
+    bool visible = true;  // in front of the desired camera
+  };
   ServoStep Hold(ServoStep step) const;
   double DepthAt(const Keypoint& k) const;
+  Desired DesiredOf(const Keypoint& reference_keypoint) const;
 
   ServoReference reference_;
   KinematicChain chain_;
@@ -100,6 +120,7 @@ class IbvsController {
   int growing_in_a_row_ = 0;
   double first_error_px_ = -1;
   double best_error_px_ = -1;
+  std::optional<Pose> moving_target_;
   VectorX q_command_;
 };
 

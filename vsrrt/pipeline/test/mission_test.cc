@@ -219,7 +219,7 @@ TEST(MissionTest, ARefusedServoStepEndsTheRunAndTheArmHolds) {
 
 // Issue 15 (a): the servo takes over near the trajectory's end, before it, and still converges without
 // contact; time_to_converge_s (from the execution's start, simulated) is recorded in both modes.
-TEST(MissionTest, ServoDuringExecutionTakesOverBeforeTheTrajectoryEndsAndConverges) {
+TEST(MissionTest, ServoDuringExecutionRidesTheTrajectoryAndConvergesSooner) {
   Simulator open_sim(DefaultScene());
   const MissionResult open = RunMission(open_sim, BaxterMission(), BaxterParams());
   ASSERT_TRUE(open.success) << open.status;
@@ -240,9 +240,19 @@ TEST(MissionTest, ServoDuringExecutionTakesOverBeforeTheTrajectoryEndsAndConverg
   // Both converged within the tolerances; the time from the execution's start is in both records.
   ASSERT_TRUE(std::isfinite(open.time_to_converge_s) && std::isfinite(during.time_to_converge_s));
   EXPECT_GT(open.time_to_converge_s, open.execution_time_s);
-  // Not asserted: sooner. The issue's 30 % is not met (docs/EXPERIMENTS.md, issue 15 (a)): on this scene
-  // the takeover converges later (7.3 s vs 6.5 s), the servo needing more images from 5 cm than the
-  // trajectory's last 5 cm take.
+  // Sooner: the model's error is corrected during the trajectory's last part (issue 15 (a); the 30 % of the
+  // issue is not met over 100 seeds, docs/EXPERIMENTS.md: not asserted here).
+  EXPECT_LT(during.time_to_converge_s, open.time_to_converge_s - 0.3);
+  // The ride corrected on the way: the servo's first image after the trajectory's end is closer to the
+  // goal than the open loop's first image.
+  const ServoSimulationResult& ride = *during.servo;
+  std::size_t after_end = 0;
+  while (after_end < ride.history.size() &&
+         during.servo_start_s + ride.history[after_end].time < during.trajectory.duration())
+    ++after_end;
+  ASSERT_LT(after_end, ride.history.size());
+  ASSERT_GT(after_end, 5u) << "images during the ride";
+  EXPECT_LT(ride.history[after_end].position_error_mm, 0.5 * open.servo->history.front().position_error_mm);
   EXPECT_LT(during.servo_start_s, open.servo_start_s);
   EXPECT_LT(during.final_position_error_mm, params.success_position_mm);
   // The error curve of the execution starts far from the goal and ends at the servo's start.

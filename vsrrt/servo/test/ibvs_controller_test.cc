@@ -411,5 +411,78 @@ TEST(IbvsControllerTest, PerPointDepthFromTheReferenceConverges) {
   EXPECT_LT(out.position_error, 0.002);
 }
 
+
+// Issue 15 (a): a moving target is the reference seen from the desired camera. Live camera 2 cm / 1 cm / 3 cm
+// and 2 deg away from the goal: with the target at the live camera itself there is nothing to correct.
+TEST(IbvsControllerTest, AMovingTargetIsTheReferenceSeenFromTheDesiredCamera) {
+  const PlaneWorld world;
+  const ServoParams params;  // desired_depth 0.3 m: the plane's true depth at the goal
+  IbvsController controller(world.Reference(params), world.nominal, params);
+  Pose X_live = world.X_goal;
+  X_live.translation() += Vector3(0.02, -0.01, 0.03);
+  X_live.linear() = X_live.linear() * Eigen::AngleAxisd(2 * kDeg, Vector3::UnitY()).toRotationMatrix();
+  const ImageU8 live = test::RenderPlane(world.plane, X_live, world.K);
+  controller.Reset(world.q_goal_true);
+  const ServoStep still = controller.Step(live, world.q_goal_true);
+  ASSERT_EQ(still.status, ServoStatus::kRunning);
+  EXPECT_GT(still.mean_error_px, 20);  // against the reference view: far
+  controller.Reset(world.q_goal_true);
+  controller.SetMovingTarget(X_live.inverse() * world.X_goal);
+  EXPECT_TRUE(controller.moving_target());
+  const ServoStep moving = controller.Step(live, world.q_goal_true);
+  ASSERT_EQ(moving.status, ServoStatus::kRunning) << "a moving target never converges";
+  EXPECT_LT(moving.mean_error_px, 1.0);  // the desired view is the live one (keypoint jitter under a 10 % scale change)
+  EXPECT_LT(moving.camera_twist.head<3>().norm(), 0.05 * still.camera_twist.head<3>().norm());
+  ASSERT_EQ(moving.desired_px.size(), moving.current_px.size());
+  controller.ClearMovingTarget();
+  EXPECT_FALSE(controller.moving_target());
+  EXPECT_NEAR(controller.Step(live, world.q_goal_true).mean_error_px, still.mean_error_px, 0.5);
+  EXPECT_THROW(controller.SetMovingTarget(Pose(Eigen::Matrix4d::Constant(NAN))), Error);
+}
+
+// Riding a trajectory: the nominal path from 5 cm above the goal down to the nominal goal solution, the
+// correction added to it. The target moves with the trajectory, so the kinematic error is corrected while
+// the arm is still moving, and the run converges at the goal once the target stops.
+TEST(IbvsControllerTest, RidingATrajectoryCorrectsTheKinematicErrorOnTheWay) {
+  const PlaneWorld world;
+  const ServoParams params;
+  IbvsController controller(world.Reference(params), world.nominal, params);
+  Pose X_above = world.X_goal;
+  X_above.translation().z() += 0.05;
+  const IkResult above = SolveIk(world.nominal, X_above, world.q_start);
+  ASSERT_TRUE(above.ok());
+  const int ride_steps = 30;  // 1 s at 30 Hz
+  const auto q_ff = [&](int k) {
+    const double s = std::min(1.0, double(k) / ride_steps);
+    return VectorX(above.q + s * (world.q_start - above.q));
+  };
+  VectorX q = q_ff(0);
+  controller.Reset(q);
+  double error_at_the_end = -1;
+  ServoStep step;
+  for (int k = 0; k < 400; ++k) {
+    if (k < ride_steps) {
+      const VectorX correction = controller.q_command() - q_ff(k);
+      controller.SetMovingTarget(world.nominal.ForwardKinematics(q - correction).inverse() * world.X_goal);
+    } else {
+      if (k == ride_steps) error_at_the_end = PositionError(world.truth.ForwardKinematics(q), world.X_goal);
+      controller.ClearMovingTarget();
+    }
+    step = controller.Step(world.See(q), q);
+    if (step.finished) break;
+    if (k < ride_steps) {
+      EXPECT_NE(step.status, ServoStatus::kConverged);
+      controller.AdvanceCommand(q_ff(k + 1) - q_ff(k));
+    }
+    q = controller.q_command();  // the kinematic world tracks every command exactly
+  }
+  EXPECT_EQ(step.status, ServoStatus::kConverged) << to_string(step.status);
+  const double open_loop_error = PositionError(world.truth.ForwardKinematics(world.q_start), world.X_goal);
+  ASSERT_GT(open_loop_error, 0.005);
+  EXPECT_LT(error_at_the_end, 0.5 * open_loop_error) << "corrected on the way, not only after";
+  EXPECT_LT(PositionError(world.truth.ForwardKinematics(q), world.X_goal), 0.002);
+  EXPECT_LT(OrientationError(world.truth.ForwardKinematics(q), world.X_goal), 0.5 * kDeg);
+}
+
 }  // namespace
 }  // namespace vsrrt
