@@ -95,7 +95,10 @@ SegmentationParams ToSegmentationParams(py::handle params, const SegmentationPar
   return SegmentationParams::FromYaml(YAML::Load(json.dump()), "params");
 }
 
-void BindPerception(py::module_& m) {
+namespace {
+
+// The point cloud type, its labels and the PCD reader.
+void BindPointClouds(py::module_& m) {
   BindEnum<SegmentationStatus>(m, "SegmentationStatus",
                                {SegmentationStatus::kOk, SegmentationStatus::kEmptyCloud, SegmentationStatus::kAllCropped,
                                 SegmentationStatus::kNoPlane, SegmentationStatus::kInvalidPose,
@@ -155,7 +158,10 @@ void BindPerception(py::module_& m) {
       "Reads a PCD file (ascii, binary or binary_compressed). Returns a PointCloud: .points float32 (H, W, 3) "
       "when organized, else (N, 3); .rgb and .labels when the file has them.\n"
       "Raises vsrrt.Error naming the file and what is wrong.");
+}
 
+// Planes, obstacles and what segment() returns.
+void BindSegmentationTypes(py::module_& m) {
   py::class_<Plane>(m, "Plane", "A plane n . p + offset = 0, n a unit vector pointing up.")
       .def_property_readonly("normal", [](const Plane& p) { return VectorArray(p.normal); }, "Unit normal.")
       .def_readonly("offset", &Plane::offset, "[m]")
@@ -209,7 +215,10 @@ void BindPerception(py::module_& m) {
             return ToPython(j);
           },
           py::arg("frame") = "camera", "The obstacles as `vsrrt segment` writes obstacles.json (without 'source').");
+}
 
+// segment() and its drawing, parameters and C++ timing.
+void BindSegmentFunctions(py::module_& m) {
   // For bench/python_overhead.py: the C++ cost of segment() on the same points (a PointCloud, or an array's
   // buffer read in place, so both calls read the same memory), timed in C++ (no Python in the loop): seconds
   // per call, the mean of `repeats` calls.
@@ -315,6 +324,14 @@ void BindPerception(py::module_& m) {
       "camera_pose (4x4 X_WC) they are moved into the world first and the world defaults apply.\n"
       "robot, q: the self-filter removes the robot's arms at q (full q, world frame).\n"
       "Raises vsrrt.Error on a bad dtype or shape, an infinite coordinate, bad parameters.");
+}
+
+}  // namespace
+
+void BindPerception(py::module_& m) {
+  BindPointClouds(m);
+  BindSegmentationTypes(m);
+  BindSegmentFunctions(m);
 }
 
 }  // namespace vsrrt::python

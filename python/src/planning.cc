@@ -118,7 +118,10 @@ struct PlanHandle {
 
 }  // namespace
 
-void BindPlanning(py::module_& m) {
+namespace {
+
+// Collision objects and the planning scene.
+void BindPlanningScene(py::module_& m) {
   BindEnum<PlanStatus>(m, "PlanStatus",
                        {PlanStatus::kSuccess, PlanStatus::kInvalidInput, PlanStatus::kStartInCollision,
                         PlanStatus::kGoalInCollision, PlanStatus::kNoIkSolution, PlanStatus::kTimeout,
@@ -206,7 +209,10 @@ void BindPlanning(py::module_& m) {
             return s.scene->CheckCollision(ToVector(q, "q", s.robot->model().num_movable())).Describe(32);
           },
           py::arg("q"), "'free', or which links hit which obstacles or links.");
+}
 
+// Planning requests, results and the planner list.
+void BindPlan(py::module_& m) {
   py::class_<PlanHandle, std::shared_ptr<PlanHandle>>(m, "PlanResult", "What plan() found.")
       .def_property_readonly("status", [](const PlanHandle& h) { return h.result.status; }, "PlanStatus.")
       .def_property_readonly("ok", [](const PlanHandle& h) { return h.result.ok(); }, "True when status is SUCCESS.")
@@ -282,7 +288,10 @@ void BindPlanning(py::module_& m) {
       py::arg("tip_link") = "", py::arg("repeats") = 10);
 
   m.def("planner_names", &PlannerNames, "The planner names plan() accepts.");
+}
 
+// MoveIt problem files.
+void BindMoveIt(py::module_& m) {
   py::class_<MoveItRequest>(m, "MoveItRequest", "A MoveIt MotionPlanRequest (joint goal).")
       .def_readonly("group", &MoveItRequest::group, "The planning group.")
       .def_readonly("planner_id", &MoveItRequest::planner_id, "The MoveIt planner configuration named (kept, not used).")
@@ -314,6 +323,14 @@ void BindPlanning(py::module_& m) {
           "The planner settings `vsrrt plan --moveit-request` uses for it, as plan(params=...) takes them: "
           "FastRRTConnect, the request's allowed_planning_time, range 0.5 rad, motion_resolution_m 0.03.");
   m.def("load_moveit_request", &LoadMoveItRequest, py::arg("path"), "Reads a MoveIt MotionPlanRequest YAML.");
+}
+
+}  // namespace
+
+void BindPlanning(py::module_& m) {
+  BindPlanningScene(m);
+  BindPlan(m);
+  BindMoveIt(m);
 }
 
 }  // namespace vsrrt::python

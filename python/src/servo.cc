@@ -95,7 +95,10 @@ struct IbvsHandle {
 
 }  // namespace
 
-void BindServo(py::module_& m) {
+namespace {
+
+// SURF features and their matching.
+void BindFeatures(py::module_& m) {
   BindEnum<MatchStatus>(m, "MatchStatus",
                         {MatchStatus::kOk, MatchStatus::kNoKeypoints, MatchStatus::kTooFewMatches, MatchStatus::kNoHomography},
                         "Outcome of matching.");
@@ -174,7 +177,10 @@ void BindServo(py::module_& m) {
       "optionally the cross-check and the N best. With both keypoint arrays (detect_and_compute's) only keypoints "
       "of equal Laplacian sign are compared, as `vsrrt match` does. Returns int32 (M, 2) [index in d1, index in "
       "d2] by increasing distance.");
+}
 
+// The IBVS controller.
+void BindIbvs(py::module_& m) {
   py::class_<IbvsHandle, std::shared_ptr<IbvsHandle>>(m, "IbvsController",
                                                       "Image-based visual servo of a camera on a robot's chain: each "
                                                       "live image is matched to the reference and the IBVS law gives "
@@ -260,6 +266,13 @@ void BindServo(py::module_& m) {
       .def_property_readonly("status", [](const IbvsHandle& h) { return h.controller->status(); }, "The last ServoStatus.")
       .def_property_readonly("finished", [](const IbvsHandle& h) { return h.controller->finished(); }, "A final status was reached (further steps hold still until reset).")
       .def_property_readonly("iterations", [](const IbvsHandle& h) { return h.controller->iterations(); }, "Images processed in this run.");
+}
+
+}  // namespace
+
+void BindServo(py::module_& m) {
+  BindFeatures(m);
+  BindIbvs(m);
 }
 
 }  // namespace vsrrt::python

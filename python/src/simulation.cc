@@ -67,7 +67,10 @@ void SetJoints(Simulator& sim, py::handle q, bool teleport) {
 
 }  // namespace
 
-void BindSimulation(py::module_& m) {
+namespace {
+
+// Scenes: the default, drawn from a seed, or read from a file.
+void BindScene(py::module_& m) {
   py::class_<SceneHandle, ScenePtr>(m, "Scene",
                                     "A tabletop scene as `--scene` / `--seed` make it: robot start, table, objects, "
                                     "cameras, the wrist camera's goal.")
@@ -96,7 +99,10 @@ void BindSimulation(py::module_& m) {
       .def("__repr__", [](const SceneHandle& s) {
         return fmt::format("<vsrrt.Scene '{}' ({}): {} objects>", s.scene.name, s.scene.source, s.scene.objects.size());
       });
+}
 
+// The simulator: state, cameras, commands, ground truth.
+void BindSimulator(py::module_& m) {
   py::class_<SimHandle, std::shared_ptr<SimHandle>>(m, "Simulator",
                                                     "The MuJoCo world of a scene: the TRUE robot (its kinematics differ "
                                                     "from the model's), position-servoed joints, the pedestal RGB-D "
@@ -223,7 +229,10 @@ void BindSimulation(py::module_& m) {
            "Robot-world contact records since construction.")
       .def("contact_summary", [](const SimHandle& h) { return h.sim->collision_monitor().Summary(); },
            "The robot's contacts so far, as text ('no robot contacts in N steps' when none).");
+}
 
+// The whole mission in one call.
+void BindRunMission(py::module_& m) {
   m.def(
       "run_mission",
       [](std::optional<std::uint64_t> seed, py::handle scene, py::handle config, py::handle out, py::handle robot,
@@ -263,6 +272,14 @@ void BindSimulation(py::module_& m) {
       "and the images there. Arguments as the flags of `vsrrt run` (seed, scene file, config file or run.json, "
       "robot config, planner, planning_time [s], detector, ratio, perception_method).\n"
       "A failed stage is the dict's 'status'; bad input raises vsrrt.Error.");
+}
+
+}  // namespace
+
+void BindSimulation(py::module_& m) {
+  BindScene(m);
+  BindSimulator(m);
+  BindRunMission(m);
 }
 
 }  // namespace vsrrt::python

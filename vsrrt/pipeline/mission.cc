@@ -260,209 +260,238 @@ std::vector<CollisionObject> ToCollisionObjects(const std::vector<Obstacle>& obs
   return out;
 }
 
+namespace {
+
+// One mission's stages over the state they share; RunMission runs them in order, each through a StageRunner
+// (a stage returns its message or throws).
+class MissionStages {
+ public:
+  MissionStages(RobotInterface& robot, const MissionRobot& mission_robot, const MissionParams& params,
+                MissionResult& result, StageRunner& stages)
+      : robot_(robot), mission_robot_(mission_robot), params_(params), task_(robot.task()), result_(result),
+        stages_(stages), description_(DescriptionOf(std::make_shared<const RobotModel>(robot.nominal_robot()))) {
+    description_.srdf = mission_robot.srdf;
+    description_.srdf_path = mission_robot.srdf.source.empty() ? "srdf" : mission_robot.srdf.source;
+    model_ = description_.model;
+  }
+
+  const RobotDescription& description() const { return description_; }
+  ServoSimulationResult TakeServo() { return std::move(servo_); }
+
+  // Calibration: the reference image at the goal (in simulation the true robot is placed there; a real
+  // robot's operator taught it); the arm is back at its start.
+  std::string Calibrate() {
+    robot_.TakeServoReference(params_.servo, &servo_, &result_.goal);
+    const std::size_t keypoints = servo_.reference.features.keypoints.size();
+    if (!std::isfinite(servo_.reference_position_error_mm)) return fmt::format("reference received, {} keypoints", keypoints);
+    return fmt::format("reference taken {:.2f} mm from the goal, {} keypoints", servo_.reference_position_error_mm,
+                       keypoints);
+  }
+
+  // Perception: the pedestal camera's view of the table with the arm at its start.
+  std::string Perceive() {
+    Segmenter segmenter(params_.segmentation);
+    result_.perception = SegmentPedestalFrame(CaptureFrameWithDepth(robot_, params_.pedestal_frame_attempts,
+                                                                   &result_.pedestal_frames_lost),
+                                             segmenter, *model_, params_.scoring);
+    const PerceptionSimulationResult& p = *result_.perception;
+    result_.segmentation_image =
+        DrawSegmentation(p.cloud, p.segmentation, DrawingCamera{p.intrinsics, p.X_WC_used});
+    if (!p.segmentation.ok())
+      Throw("{}: {}", to_string(p.segmentation.status), p.segmentation.message);
+    result_.obstacles = ToCollisionObjects(p.segmentation.obstacles);
+    if (p.calibration && !p.calibration->ok()) Throw("camera self-calibration: {}: {}", to_string(p.calibration->status), p.calibration->message);
+    if (!p.scored)
+      return fmt::format("{} obstacles (table + {} objects)", result_.obstacles.size(), p.segmentation.objects.size());
+    return fmt::format("{} obstacles (table + {} objects), {}/{} true objects matched, mean IoU {:.3f}",
+                       result_.obstacles.size(), p.segmentation.objects.size(), p.metrics.objects_matched,
+                       p.metrics.objects_total, p.metrics.mean_iou);
+  }
+
+  // Planning: the detected boxes replace the scene's obstacles; the goal pose through the nominal IK.
+  std::string PlanPath(PlanningScene& planning_scene, double scene_build_s) {
+    const auto t_plan = Clock::now();
+    planning_scene.SetObstacles(result_.obstacles);
+    PlanRequest request;
+    request.group = mission_robot_.planning_group;
+    request.tip_link = task_.camera_link;
+    request.start = robot_.JointPositions();
+    request.goal_pose = task_.goal_X_WC;
+    result_.plan = Plan(planning_scene, request, params_.planner);
+    const PlanResult& plan = *result_.plan;
+    const PerceptionSimulationResult& p = *result_.perception;
+    if (plan.ok())
+      result_.trajectory = TimeParameterizeCollisionFree(
+          planning_scene.collision_model(), plan.path, params_.timing,
+          [&](const VectorX& q) { return planning_scene.IsCollisionFree(q); }, &result_.trajectory_stops);
+    result_.planning_stage_time_s = scene_build_s + SecondsSince(t_plan);
+    result_.path_image = DrawPlannedPath(p.image.rgb, p.intrinsics, p.X_WC_true, *model_, request.tip_link,
+                                        request.start, task_.goal_X_WC, result_.trajectory,
+                                        params_.timing.control_rate_hz);
+    if (!plan.ok()) Throw("{}: {}", to_string(plan.status), plan.message);
+    return fmt::format("{} in {:.1f} ms, {} waypoints, {:.3f} rad, {:.2f} s trajectory", plan.planner,
+                       1e3 * plan.planning_time_s, plan.path.size(), plan.path_length_rad,
+                       result_.trajectory.duration());
+  }
+
+  // Execution: the trajectory streamed at the robot's command rate, then rest and score (or, servoing
+  // during execution, up to the ride's start).
+  std::string Execute() {
+    robot_.ResetContacts();
+    t_execution_start_ = robot_.time();
+    const double dt = robot_.CommandPeriod(params_.timing.control_rate_hz);
+    const VectorX velocity = MovableVelocityLimits(*model_);
+    const KinematicChain camera_chain(*model_, task_.base_link, task_.camera_link);
+    const auto record_error = [&] {
+      if (const std::optional<Pose> X = robot_.TrueCameraPose())
+        result_.execution_error_mm.emplace_back(robot_.time() - t_execution_start_,
+                                               1e3 * PositionError(*X, task_.goal_X_WC));
+    };
+    record_error();
+    for (double t = 0;; t += dt) {
+      const VectorX q = result_.trajectory.Evaluate(t).q;
+      result_.max_step_velocity_ratio =
+          std::max(result_.max_step_velocity_ratio, StepVelocityRatio(q - robot_.CommandedJointPositions(), velocity, dt));
+      robot_.CommandJointPositions(q);
+      robot_.WaitCommandPeriod(dt);
+      result_.max_tracking_error_rad = std::max(result_.max_tracking_error_rad, robot_.TrackingError());
+      record_error();
+      // Servoing during execution: hand over once the commanded camera is near the goal.
+      if (params_.servo_during_execution &&
+          PositionError(camera_chain.ForwardKinematics(camera_chain.FromModelPositions(q)), task_.goal_X_WC) <=
+              params_.servo_handover_distance_m) {
+        result_.handover_time_s = t;
+        break;
+      }
+      if (t >= result_.trajectory.duration()) break;
+    }
+    if (params_.servo_during_execution && !std::isfinite(result_.handover_time_s))
+      result_.handover_time_s = result_.trajectory.duration();  // never that near: hand over at the end
+    if (!params_.servo_during_execution) {
+      robot_.SettleAt(robot_.CommandedJointPositions(), params_.execution_settle_time);
+      record_error();
+    }
+    result_.executed = true;
+    result_.execution_time_s = robot_.time() - t_execution_start_;
+    const std::optional<Pose> X_open_loop = robot_.TrueCameraPose();
+    const std::optional<ContactTally> contacts = robot_.Contacts();
+    result_.ground_truth = X_open_loop && contacts;
+    if (!result_.ground_truth)
+      return fmt::format("trajectory done after {:.2f} s (tracking error <= {:.1f} mrad); no ground truth",
+                         result_.execution_time_s, 1e3 * result_.max_tracking_error_rad);
+    result_.X_open_loop = *X_open_loop;
+    result_.open_loop_position_error_mm = 1e3 * PositionError(result_.X_open_loop, task_.goal_X_WC);
+    result_.open_loop_orientation_error_deg = kRadToDeg * OrientationError(result_.X_open_loop, task_.goal_X_WC);
+    result_.execution_contacts = contacts->records;
+    result_.execution_contact_summary = contacts->summary;
+    result_.collisions = result_.execution_contacts;
+    return fmt::format("landed {:.1f} mm, {:.2f} deg off the goal after {:.2f} s (tracking error <= {:.1f} mrad), {}",
+                       result_.open_loop_position_error_mm, result_.open_loop_orientation_error_deg,
+                       result_.execution_time_s, 1e3 * result_.max_tracking_error_rad,
+                       result_.execution_contacts == 0 ? std::string("no contact") : result_.execution_contact_summary);
+  }
+
+  // Servo: from the open-loop landing (or riding the rest of the trajectory), every step checked by `guard`.
+  std::string Servo(const ServoStepGuard& guard) {
+    ServoSimulationParams servo_params = params_.servo;
+    if (params_.servo_depth_from_perception) {
+      // What a real robot knows: where the camera was when it took the reference, and the boxes.
+      servo_.reference.depth =
+          DepthFromBoxes(servo_.reference.intrinsics, task_.goal_X_WC, result_.perception->segmentation.obstacles);
+      servo_params.servo.depth_source = DepthSource::kReferenceDepth;
+    }
+    result_.servo_start_s = robot_.time() - t_execution_start_;
+    // Servoing during execution: the servo rides the rest of the trajectory, its correction added to it.
+    ServoFeedforward rest_of_trajectory;
+    if (params_.servo_during_execution) {
+      const KinematicChain camera_chain(*model_, task_.base_link, task_.camera_link);
+      const double t_handover = result_.handover_time_s;
+      rest_of_trajectory.q = [&, camera_chain, t_handover](double t) {
+        return camera_chain.FromModelPositions(result_.trajectory.Evaluate(t_handover + t).q);
+      };
+      rest_of_trajectory.duration = std::max(0.0, result_.trajectory.duration() - t_handover);
+    }
+    ServoClosedLoop(robot_, servo_params, &servo_, guard,
+                    [&](const ServoIterationRecord& r) { stages_.Emit(MissionStage::kServo, false, true, "", &r); },
+                    rest_of_trajectory);
+    result_.max_step_velocity_ratio = std::max(result_.max_step_velocity_ratio, servo_.max_step_velocity_ratio);
+    if (servo_.converged() && !servo_.history.empty())
+      result_.time_to_converge_s = result_.servo_start_s + servo_.history.back().time;
+    result_.collisions += servo_.robot_contacts;
+    result_.final_position_error_mm = servo_.final_position_error_mm;
+    result_.final_orientation_error_deg = servo_.final_orientation_error_deg;
+    const int held = servo_.held_images();
+    const std::string images =
+        held > 0 ? fmt::format("{} images ({} held)", servo_.iterations, held) : fmt::format("{} images", servo_.iterations);
+    const std::string summary =
+        std::isfinite(servo_.final_position_error_mm)
+            ? fmt::format("{} after {}: {:.2f} mm, {:.3f} deg from the goal", servo_.status_name(), images,
+                          servo_.final_position_error_mm, servo_.final_orientation_error_deg)
+            : fmt::format("{} after {}: image error {:.2f} px", servo_.status_name(), images,
+                          servo_.history.empty() ? NAN : servo_.history.back().mean_error_px);
+    if (!servo_.refused_step.empty()) Throw("step_refused after {} images: {}", servo_.iterations, servo_.refused_step);
+    if (!servo_.camera_lost.empty()) Throw("camera_lost: {}", servo_.camera_lost);
+    if (!servo_.converged()) Throw("{}", summary);
+    return summary;
+  }
+
+  // Scoring: the goal reached within the tolerances, nothing touched (when the truth is known).
+  std::string Score() {
+    if (!result_.ground_truth) return std::string("no ground truth: the servo converged, the pose error is not known");
+    if (result_.final_position_error_mm > params_.success_position_mm ||
+        result_.final_orientation_error_deg > params_.success_orientation_deg)
+      Throw("final error {:.2f} mm, {:.3f} deg exceeds {} mm, {} deg", result_.final_position_error_mm,
+            result_.final_orientation_error_deg, params_.success_position_mm, params_.success_orientation_deg);
+    if (result_.collisions > 0)
+      Throw("{} robot contacts with the world (execution: {}; servo: {})", result_.collisions,
+            result_.execution_contact_summary, result_.servo->contact_summary);
+    return fmt::format("within {} mm and {} deg, no contact", params_.success_position_mm,
+                       params_.success_orientation_deg);
+  }
+
+ private:
+  RobotInterface& robot_;
+  const MissionRobot& mission_robot_;
+  const MissionParams& params_;
+  const ArmTask& task_;
+  MissionResult& result_;
+  StageRunner& stages_;
+  RobotDescription description_;
+  std::shared_ptr<const RobotModel> model_;
+  ServoSimulationResult servo_;
+  double t_execution_start_ = 0;
+};
+
+}  // namespace
+
 MissionResult RunMission(RobotInterface& robot, const MissionRobot& mission_robot, const MissionParams& params,
                          const MissionProgressCallback& progress) {
   params.Validate();
   const auto t0 = Clock::now();
-  const ArmTask& task = robot.task();
   MissionResult result;
   StageRunner stages(&result, progress);
-  RobotDescription description = DescriptionOf(std::make_shared<const RobotModel>(robot.nominal_robot()));
-  description.srdf = mission_robot.srdf;
-  description.srdf_path = mission_robot.srdf.source.empty() ? "srdf" : mission_robot.srdf.source;
-  const std::shared_ptr<const RobotModel> model = description.model;
+  MissionStages mission(robot, mission_robot, params, result, stages);
   result.q_start = robot.JointPositions();
   result.overview = robot.Overview();
-  ServoSimulationResult servo;
-  bool ok = true;
-
-  // Calibration: the reference image at the goal (in simulation the true robot is placed there; a real
-  // robot's operator taught it); the arm is back at its start.
-  ok = stages.Run(MissionStage::kCalibration, [&] {
-    robot.TakeServoReference(params.servo, &servo, &result.goal);
-    const std::size_t keypoints = servo.reference.features.keypoints.size();
-    if (!std::isfinite(servo.reference_position_error_mm)) return fmt::format("reference received, {} keypoints", keypoints);
-    return fmt::format("reference taken {:.2f} mm from the goal, {} keypoints", servo.reference_position_error_mm,
-                       keypoints);
-  });
-
-  // Perception: the pedestal camera's view of the table with the arm at its start.
-  if (ok)
-    ok = stages.Run(MissionStage::kPerception, [&] {
-      Segmenter segmenter(params.segmentation);
-      result.perception = SegmentPedestalFrame(CaptureFrameWithDepth(robot, params.pedestal_frame_attempts,
-                                                                     &result.pedestal_frames_lost),
-                                               segmenter, *model, params.scoring);
-      const PerceptionSimulationResult& p = *result.perception;
-      result.segmentation_image =
-          DrawSegmentation(p.cloud, p.segmentation, DrawingCamera{p.intrinsics, p.X_WC_used});
-      if (!p.segmentation.ok())
-        Throw("{}: {}", to_string(p.segmentation.status), p.segmentation.message);
-      result.obstacles = ToCollisionObjects(p.segmentation.obstacles);
-      if (p.calibration && !p.calibration->ok()) Throw("camera self-calibration: {}: {}", to_string(p.calibration->status), p.calibration->message);
-      if (!p.scored)
-        return fmt::format("{} obstacles (table + {} objects)", result.obstacles.size(), p.segmentation.objects.size());
-      return fmt::format("{} obstacles (table + {} objects), {}/{} true objects matched, mean IoU {:.3f}",
-                         result.obstacles.size(), p.segmentation.objects.size(), p.metrics.objects_matched,
-                         p.metrics.objects_total, p.metrics.mean_iou);
-    });
-
-  // Planning: the detected boxes replace the scene's obstacles; the goal pose through the nominal IK.
+  bool ok = stages.Run(MissionStage::kCalibration, [&] { return mission.Calibrate(); });
+  if (ok) ok = stages.Run(MissionStage::kPerception, [&] { return mission.Perceive(); });
   const auto t_scene = Clock::now();
-  PlanningScene planning_scene(description, params.collision);
+  PlanningScene planning_scene(mission.description(), params.collision);
   const double scene_build_s = SecondsSince(t_scene);
-  if (ok)
-    ok = stages.Run(MissionStage::kPlanning, [&] {
-      const auto t_plan = Clock::now();
-      planning_scene.SetObstacles(result.obstacles);
-      PlanRequest request;
-      request.group = mission_robot.planning_group;
-      request.tip_link = task.camera_link;
-      request.start = robot.JointPositions();
-      request.goal_pose = task.goal_X_WC;
-      result.plan = Plan(planning_scene, request, params.planner);
-      const PlanResult& plan = *result.plan;
-      const PerceptionSimulationResult& p = *result.perception;
-      if (plan.ok())
-        result.trajectory = TimeParameterizeCollisionFree(
-            planning_scene.collision_model(), plan.path, params.timing,
-            [&](const VectorX& q) { return planning_scene.IsCollisionFree(q); }, &result.trajectory_stops);
-      result.planning_stage_time_s = scene_build_s + SecondsSince(t_plan);
-      result.path_image = DrawPlannedPath(p.image.rgb, p.intrinsics, p.X_WC_true, *model, request.tip_link,
-                                          request.start, task.goal_X_WC, result.trajectory,
-                                          params.timing.control_rate_hz);
-      if (!plan.ok()) Throw("{}: {}", to_string(plan.status), plan.message);
-      return fmt::format("{} in {:.1f} ms, {} waypoints, {:.3f} rad, {:.2f} s trajectory", plan.planner,
-                         1e3 * plan.planning_time_s, plan.path.size(), plan.path_length_rad,
-                         result.trajectory.duration());
-    });
-
-  // Execution: the trajectory streamed at the robot's command rate, then rest and score (or, servoing
-  // during execution, up to the handover).
-  double t_execution_start = 0;
-  if (ok)
-    ok = stages.Run(MissionStage::kExecution, [&] {
-      robot.ResetContacts();
-      t_execution_start = robot.time();
-      const double dt = robot.CommandPeriod(params.timing.control_rate_hz);
-      const VectorX velocity = MovableVelocityLimits(*model);
-      const KinematicChain camera_chain(*model, task.base_link, task.camera_link);
-      const auto record_error = [&] {
-        if (const std::optional<Pose> X = robot.TrueCameraPose())
-          result.execution_error_mm.emplace_back(robot.time() - t_execution_start,
-                                                 1e3 * PositionError(*X, task.goal_X_WC));
-      };
-      record_error();
-      for (double t = 0;; t += dt) {
-        const VectorX q = result.trajectory.Evaluate(t).q;
-        result.max_step_velocity_ratio =
-            std::max(result.max_step_velocity_ratio, StepVelocityRatio(q - robot.CommandedJointPositions(), velocity, dt));
-        robot.CommandJointPositions(q);
-        robot.WaitCommandPeriod(dt);
-        result.max_tracking_error_rad = std::max(result.max_tracking_error_rad, robot.TrackingError());
-        record_error();
-        // Servoing during execution: hand over once the commanded camera is near the goal.
-        if (params.servo_during_execution &&
-            PositionError(camera_chain.ForwardKinematics(camera_chain.FromModelPositions(q)), task.goal_X_WC) <=
-                params.servo_handover_distance_m) {
-          result.handover_time_s = t;
-          break;
-        }
-        if (t >= result.trajectory.duration()) break;
-      }
-      if (params.servo_during_execution && !std::isfinite(result.handover_time_s))
-        result.handover_time_s = result.trajectory.duration();  // never that near: hand over at the end
-      if (!params.servo_during_execution) {
-        robot.SettleAt(robot.CommandedJointPositions(), params.execution_settle_time);
-        record_error();
-      }
-      result.executed = true;
-      result.execution_time_s = robot.time() - t_execution_start;
-      const std::optional<Pose> X_open_loop = robot.TrueCameraPose();
-      const std::optional<ContactTally> contacts = robot.Contacts();
-      result.ground_truth = X_open_loop && contacts;
-      if (!result.ground_truth)
-        return fmt::format("trajectory done after {:.2f} s (tracking error <= {:.1f} mrad); no ground truth",
-                           result.execution_time_s, 1e3 * result.max_tracking_error_rad);
-      result.X_open_loop = *X_open_loop;
-      result.open_loop_position_error_mm = 1e3 * PositionError(result.X_open_loop, task.goal_X_WC);
-      result.open_loop_orientation_error_deg = kRadToDeg * OrientationError(result.X_open_loop, task.goal_X_WC);
-      result.execution_contacts = contacts->records;
-      result.execution_contact_summary = contacts->summary;
-      result.collisions = result.execution_contacts;
-      return fmt::format("landed {:.1f} mm, {:.2f} deg off the goal after {:.2f} s (tracking error <= {:.1f} mrad), {}",
-                         result.open_loop_position_error_mm, result.open_loop_orientation_error_deg,
-                         result.execution_time_s, 1e3 * result.max_tracking_error_rad,
-                         result.execution_contacts == 0 ? std::string("no contact") : result.execution_contact_summary);
-    });
-
-  // Servo: from the open-loop landing, every step checked against the planning scene.
+  if (ok) ok = stages.Run(MissionStage::kPlanning, [&] { return mission.PlanPath(planning_scene, scene_build_s); });
+  if (ok) ok = stages.Run(MissionStage::kExecution, [&] { return mission.Execute(); });
   if (ok) {
     CollisionModelParams guard_collision = params.collision;
     guard_collision.link_padding = params.servo_guard_link_padding;
     guard_collision.self_padding = params.servo_guard_link_padding;
-    PlanningScene guard_scene(description, guard_collision);
+    PlanningScene guard_scene(mission.description(), guard_collision);
     guard_scene.SetObstacles(result.obstacles);
     const ServoStepGuard guard = PlanningSceneGuard(guard_scene, params.servo_step_resolution_m);
-    ok = stages.Run(MissionStage::kServo, [&] {
-      ServoSimulationParams servo_params = params.servo;
-      if (params.servo_depth_from_perception) {
-        // What a real robot knows: where the camera was when it took the reference, and the boxes.
-        servo.reference.depth =
-            DepthFromBoxes(servo.reference.intrinsics, task.goal_X_WC, result.perception->segmentation.obstacles);
-        servo_params.servo.depth_source = DepthSource::kReferenceDepth;
-      }
-      result.servo_start_s = robot.time() - t_execution_start;
-      // Servoing during execution: the servo rides the rest of the trajectory, its correction added to it.
-      ServoFeedforward rest_of_trajectory;
-      if (params.servo_during_execution) {
-        const KinematicChain camera_chain(*model, task.base_link, task.camera_link);
-        const double t_handover = result.handover_time_s;
-        rest_of_trajectory.q = [&, camera_chain, t_handover](double t) {
-          return camera_chain.FromModelPositions(result.trajectory.Evaluate(t_handover + t).q);
-        };
-        rest_of_trajectory.duration = std::max(0.0, result.trajectory.duration() - t_handover);
-      }
-      ServoClosedLoop(robot, servo_params, &servo, params.guard_servo_steps ? guard : ServoStepGuard{},
-                      [&](const ServoIterationRecord& r) { stages.Emit(MissionStage::kServo, false, true, "", &r); },
-                      rest_of_trajectory);
-      result.max_step_velocity_ratio = std::max(result.max_step_velocity_ratio, servo.max_step_velocity_ratio);
-      if (servo.converged() && !servo.history.empty())
-        result.time_to_converge_s = result.servo_start_s + servo.history.back().time;
-      result.collisions += servo.robot_contacts;
-      result.final_position_error_mm = servo.final_position_error_mm;
-      result.final_orientation_error_deg = servo.final_orientation_error_deg;
-      const int held = servo.held_images();
-      const std::string images =
-          held > 0 ? fmt::format("{} images ({} held)", servo.iterations, held) : fmt::format("{} images", servo.iterations);
-      const std::string summary =
-          std::isfinite(servo.final_position_error_mm)
-              ? fmt::format("{} after {}: {:.2f} mm, {:.3f} deg from the goal", servo.status_name(), images,
-                            servo.final_position_error_mm, servo.final_orientation_error_deg)
-              : fmt::format("{} after {}: image error {:.2f} px", servo.status_name(), images,
-                            servo.history.empty() ? NAN : servo.history.back().mean_error_px);
-      if (!servo.refused_step.empty()) Throw("step_refused after {} images: {}", servo.iterations, servo.refused_step);
-      if (!servo.camera_lost.empty()) Throw("camera_lost: {}", servo.camera_lost);
-      if (!servo.converged()) Throw("{}", summary);
-      return summary;
-    });
-    result.servo = std::move(servo);
+    ok = stages.Run(MissionStage::kServo,
+                    [&] { return mission.Servo(params.guard_servo_steps ? guard : ServoStepGuard{}); });
+    result.servo = mission.TakeServo();
   }
-
-  // Scoring: the goal reached within the tolerances, nothing touched (when the truth is known).
-  if (ok)
-    stages.Run(MissionStage::kScoring, [&] {
-      if (!result.ground_truth) return std::string("no ground truth: the servo converged, the pose error is not known");
-      if (result.final_position_error_mm > params.success_position_mm ||
-          result.final_orientation_error_deg > params.success_orientation_deg)
-        Throw("final error {:.2f} mm, {:.3f} deg exceeds {} mm, {} deg", result.final_position_error_mm,
-              result.final_orientation_error_deg, params.success_position_mm, params.success_orientation_deg);
-      if (result.collisions > 0)
-        Throw("{} robot contacts with the world (execution: {}; servo: {})", result.collisions,
-              result.execution_contact_summary, result.servo->contact_summary);
-      return fmt::format("within {} mm and {} deg, no contact", params.success_position_mm,
-                         params.success_orientation_deg);
-    });
+  if (ok) stages.Run(MissionStage::kScoring, [&] { return mission.Score(); });
   if (!result.failed_stage) {
     result.success = true;
     result.status = "success";

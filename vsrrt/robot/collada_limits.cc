@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cstdint>
 #include <cstring>
+#include <initializer_list>
 #include <map>
 #include <vector>
 
@@ -42,15 +43,16 @@ long CountIntegers(const char* text, char* bad) {
   return n;
 }
 
-bool IsPrimitive(const char* name) {
-  static const char* const kNames[] = {"lines", "linestrips", "polygons", "polylist", "triangles", "trifans", "tristrips"};
-  return std::any_of(std::begin(kNames), std::end(kNames), [&](const char* n) { return std::strcmp(n, name) == 0; });
+// Whether `name` is one of `names`.
+bool IsOneOf(const char* name, std::initializer_list<const char*> names) {
+  return std::any_of(names.begin(), names.end(), [&](const char* n) { return std::strcmp(n, name) == 0; });
 }
 
-bool IsIndexList(const char* name) {
-  return std::strcmp(name, "p") == 0 || std::strcmp(name, "vcount") == 0 || std::strcmp(name, "v") == 0 ||
-         std::strcmp(name, "h") == 0;
+bool IsPrimitive(const char* name) {
+  return IsOneOf(name, {"lines", "linestrips", "polygons", "polylist", "triangles", "trifans", "tristrips"});
 }
+
+bool IsIndexList(const char* name) { return IsOneOf(name, {"p", "vcount", "v", "h"}); }
 
 class ColladaChecker {
  public:
@@ -88,9 +90,8 @@ class ColladaChecker {
 
  private:
   static bool IsArray(const char* name) {
-    static const char* const kNames[] = {"float_array", "int_array", "bool_array", "Name_array", "IDREF_array",
-                                         "SIDREF_array", "token_array"};
-    return std::any_of(std::begin(kNames), std::end(kNames), [&](const char* n) { return std::strcmp(n, name) == 0; });
+    return IsOneOf(name, {"float_array", "int_array", "bool_array", "Name_array", "IDREF_array", "SIDREF_array",
+                          "token_array"});
   }
 
   // `count`, `stride`, `offset` and `set` are sizes or indices: none can exceed the file's length.

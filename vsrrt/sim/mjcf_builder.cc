@@ -131,8 +131,10 @@ struct Builder {
 
 Vector3 OccluderParkedPosition(const Scene& scene) { return Vector3(0, 0, scene.floor_z - 30); }
 
-MjcfModel BuildMjcf(const Scene& scene, const RobotModel& robot, const SimOptions& options, int offscreen_width,
-                    int offscreen_height) {
+namespace {
+
+// The scene's own checks (the robot model's are its loader's): names unique, sizes positive; the wrist link.
+int CheckScene(const Scene& scene, const RobotModel& robot) {
   if (robot.links().empty()) Throw("robot model '{}' has no links", robot.name());
   const std::optional<int> wrist = robot.FindLink(scene.wrist_camera.link);
   if (!wrist) {
@@ -144,9 +146,14 @@ MjcfModel BuildMjcf(const Scene& scene, const RobotModel& robot, const SimOption
     if (!(o.size.minCoeff() > 0) || !o.size.allFinite()) Throw("object '{}' has a non-positive size {}", o.name, ToString(o.size));
   }
   if (!(scene.table.size.minCoeff() > 0)) Throw("table size {} must be positive", ToString(scene.table.size));
+  return *wrist;
+}
 
-  MjcfModel model;
-  Builder b{scene, robot, options, *wrist, {}};
+// <compiler>, <option>, <statistic>, <visual>.
+void EmitHeader(Builder& b, int offscreen_width, int offscreen_height) {
+  const Scene& scene = b.scene;
+  const RobotModel& robot = b.robot;
+  const SimOptions& options = b.options;
   // Inertia: the URDF's where it gives any; a URDF with none (planning-only descriptions, such as MoveIt's
   // test Panda) gets inertia from its collision geometry at the density of water.
   const bool urdf_has_inertia =
@@ -167,7 +174,13 @@ MjcfModel BuildMjcf(const Scene& scene, const RobotModel& robot, const SimOption
   b.Line(2, "<map znear=\"0.02\" zfar=\"60\" haze=\"0\" shadowclip=\"3\"/>");
   b.Line(2, "<headlight ambient=\"0.35 0.35 0.35\" diffuse=\"0.3 0.3 0.3\" specular=\"0.05 0.05 0.05\"/>");
   b.Line(1, "</visual>");
+}
 
+// <asset>: the robot's meshes, the textures (placeholders the simulator fills) and the materials.
+void EmitAssets(Builder& b, MjcfModel& model) {
+  const Scene& scene = b.scene;
+  const RobotModel& robot = b.robot;
+  const SimOptions& options = b.options;
   // Textures: flat placeholders of the right size; the simulator writes the generated pixels.
   const int face = std::max(8, options.object_texture_size);
   b.Line(1, "<asset>");
@@ -209,8 +222,11 @@ MjcfModel BuildMjcf(const Scene& scene, const RobotModel& robot, const SimOption
   if (scene.occluder.enabled)
     b.Line(2, "<material name=\"mat_occluder\" texture=\"tex_occluder\" specular=\"0.2\" shininess=\"0.3\"/>");
   b.Line(1, "</asset>");
+}
 
-  b.Line(1, "<worldbody>");
+// The world's lights, floor, table and objects.
+void EmitWorldGeometry(Builder& b) {
+  const Scene& scene = b.scene;
   b.Line(2, "<light name=\"sun\" directional=\"true\" pos=\"0.6 0.2 3\" dir=\"-0.15 -0.1 -1\" diffuse=\"0.45 0.45 0.45\" "
             "specular=\"0.1 0.1 0.1\" castshadow=\"true\"/>");
   b.Line(2, "<light name=\"fill\" pos=\"2.5 -1.5 2.0\" dir=\"-0.6 0.4 -0.5\" diffuse=\"0.3 0.3 0.3\" specular=\"0 0 0\" "
@@ -220,6 +236,7 @@ MjcfModel BuildMjcf(const Scene& scene, const RobotModel& robot, const SimOption
                         kFloorGeom, Num(scene.floor_z)));
 
   // Table: top slab and four legs under its corners (in the table frame).
+  const Vector3& ts = scene.table.size;
   const Pose& X_WT = scene.table.X_WT;
   b.Line(2, fmt::format("<geom name=\"{}\" type=\"box\" size=\"{}\" {} material=\"mat_table\" contype=\"2\" conaffinity=\"1\"/>",
                         kTableGeom, Vec(ts / 2), PoseAttributes(X_WT)));
@@ -245,6 +262,12 @@ MjcfModel BuildMjcf(const Scene& scene, const RobotModel& robot, const SimOption
                           kObjectGeomPrefix, EscapeXml(o.name), type, size, PoseAttributes(o.X_WO), i));
   }
 
+}
+
+// The occluder, the pedestal camera and the robot's bodies.
+void EmitWorldBodies(Builder& b) {
+  const Scene& scene = b.scene;
+  const RobotModel& robot = b.robot;
   // The occluder: moved by the simulator (mocap), touching nothing.
   if (scene.occluder.enabled) {
     if (!(scene.occluder.size.minCoeff() > 0) || !scene.occluder.size.allFinite())
@@ -266,8 +289,11 @@ MjcfModel BuildMjcf(const Scene& scene, const RobotModel& robot, const SimOption
   b.Line(2, fmt::format("<body name=\"{}\" pos=\"0 0 0\">", EscapeXml(robot.links()[0].name)));
   b.EmitLinkContents(0, 3);
   b.Line(2, "</body>");
-  b.Line(1, "</worldbody>");
+}
 
+// <actuator>: a position servo per movable joint, within the joint's limits.
+void EmitActuators(Builder& b) {
+  const RobotModel& robot = b.robot;
   b.Line(1, "<actuator>");
   for (int j : robot.movable_joints()) {
     const Joint& joint = robot.joints()[j];
@@ -279,6 +305,22 @@ MjcfModel BuildMjcf(const Scene& scene, const RobotModel& robot, const SimOption
                           EscapeXml(joint.name), range));
   }
   b.Line(1, "</actuator>");
+}
+
+}  // namespace
+
+MjcfModel BuildMjcf(const Scene& scene, const RobotModel& robot, const SimOptions& options, int offscreen_width,
+                    int offscreen_height) {
+  const int wrist = CheckScene(scene, robot);
+  MjcfModel model;
+  Builder b{scene, robot, options, wrist, {}};
+  EmitHeader(b, offscreen_width, offscreen_height);
+  EmitAssets(b, model);
+  b.Line(1, "<worldbody>");
+  EmitWorldGeometry(b);
+  EmitWorldBodies(b);
+  b.Line(1, "</worldbody>");
+  EmitActuators(b);
   b.Line(0, "</mujoco>");
   model.xml = std::move(b.out);
   return model;
