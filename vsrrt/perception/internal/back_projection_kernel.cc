@@ -67,13 +67,14 @@ BackProjectionCounts BackProjectPixelsImpl(const BackProjection& in, std::size_t
     const auto valid = hn::And(hn::Gt(z, zero), hn::Lt(z, inf));
     const auto x = hn::Mul(rx, z), y = hn::Mul(ry, z);
     hn::Vec<D> p[3];
-    for (int r = 0; r < 3; ++r)
-      p[r] = hn::IfThenElse(
-          valid, hn::Add(hn::Add(hn::Add(hn::Mul(R[3 * r], x), hn::Mul(R[3 * r + 1], y)), hn::Mul(R[3 * r + 2], z)), t[r]),
-          nan);
+    for (int r = 0; r < 3; ++r) {
+      const auto row = hn::Add(hn::Add(hn::Mul(R[3 * r], x), hn::Mul(R[3 * r + 1], y)), hn::Mul(R[3 * r + 2], z));
+      p[r] = hn::IfThenElse(valid, hn::Add(row, t[r]), nan);
+    }
     hn::StoreInterleaved3(p[0], p[1], p[2], d, points + 3 * i);
     // NaN fails every comparison: finite and inside need no separate validity test.
-    const auto finite = hn::And(hn::And(hn::Lt(hn::Abs(p[0]), inf), hn::Lt(hn::Abs(p[1]), inf)), hn::Lt(hn::Abs(p[2]), inf));
+    auto finite = hn::Lt(hn::Abs(p[0]), inf);
+    for (int r = 1; r < 3; ++r) finite = hn::And(finite, hn::Lt(hn::Abs(p[r]), inf));
     auto inside = finite;
     for (int r = 0; r < 3; ++r) inside = hn::And(inside, hn::And(hn::Ge(p[r], lo[r]), hn::Le(p[r], hi[r])));
     const auto outside = hn::AndNot(inside, finite);
