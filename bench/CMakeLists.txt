@@ -10,6 +10,10 @@ endforeach()
 if(TARGET planning_bench)
   find_package(ompl REQUIRED)
   target_include_directories(planning_bench SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  add_test(NAME bench.PlanningBench.ompl_log
+           COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:planning_bench> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/ompl_log_test
+                   -DOMPL_VERSION=${OMPL_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/planning_bench_log_test.cmake)
+  set_tests_properties(bench.PlanningBench.ompl_log PROPERTIES TIMEOUT 120)
 endif()
 
 # servo_experiments: the paper's servo experiments (Figs. 8-10) and its future work, in simulation; data and

@@ -217,8 +217,9 @@ TEST(MissionTest, ARefusedServoStepEndsTheRunAndTheArmHolds) {
   EXPECT_GT(result.final_position_error_mm, 2.0) << "five images cannot have removed the open-loop error";
 }
 
-// Issue 15 (a): the servo takes over near the trajectory's end, before it, and still converges without
-// contact; time_to_converge_s (from the execution's start, simulated) is recorded in both modes.
+// Issue 15 (a): the servo rides the trajectory's last part, correcting the model's error before the
+// trajectory ends, and converges sooner without contact; time_to_converge_s (from the execution's start,
+// simulated) is recorded in both modes.
 TEST(MissionTest, ServoDuringExecutionRidesTheTrajectoryAndConvergesSooner) {
   Simulator open_sim(DefaultScene());
   const MissionResult open = RunMission(open_sim, BaxterMission(), BaxterParams());
