@@ -30,7 +30,12 @@ def main(path):
     print(f"| collisions | {s['total_collisions']} in {s['runs_with_collisions']} run(s), "
           f"{s['runs_collisions_unknown']} unknown |")
     if rss:
-        p = lambda q: rss[min(len(rss) - 1, int(q * len(rss)))]
+        # The same percentile as the batch summary's (vsrrt/common/statistics.h: linear interpolation
+        # between order statistics, NumPy's default).
+        def p(q):
+            x = q * (len(rss) - 1)
+            i = int(x)
+            return rss[i] if i + 1 >= len(rss) else rss[i] + (x - i) * (rss[i + 1] - rss[i])
         print(f"| peak memory per run [MB] | median {p(0.5):.0f}, p90 {p(0.9):.0f}, max {rss[-1]:.0f} |")
     w = d["wall_time_s"]
     print(f"| wall time per run [s] | median {w['p50']:.2f}, p90 {w['p90']:.2f}, max {w['max']:.2f} |")
