@@ -282,12 +282,15 @@ CameraCalibrationResult CalibrateCameraFromRobot(const ImageF& depth, const Came
     }
   }
   r.rms_m = r.correspondences > 0 ? std::sqrt(sum / r.correspondences) : NAN;
-  const double moved = r.correction.translation().norm();
+  // How far the camera itself moves (the correction's own translation is about the world's origin: a turn of
+  // 3 deg about the camera's centre alone has one of ~10 cm at 2 m from it).
+  const double moved = ((r.correction * X_WC_believed).translation() - X_WC_believed.translation()).norm();
   const double turned = kRadToDeg * Eigen::AngleAxisd(r.correction.linear()).angle();
   if (r.correspondences < params.min_correspondences || moved > params.max_translation_m ||
       turned > params.max_rotation_deg) {
-    const std::string why = fmt::format("ICP's correction ({:.1f} mm, {:.2f} deg, {} correspondences) is beyond the "
-                                        "limits ({} m, {} deg, {} correspondences): the believed pose is kept",
+    const std::string why = fmt::format("ICP's correction (the camera moved {:.1f} mm, turned {:.2f} deg, {} "
+                                        "correspondences) is beyond the limits ({} m, {} deg, {} correspondences): "
+                                        "the believed pose is kept",
                                         1e3 * moved, turned, r.correspondences, params.max_translation_m,
                                         params.max_rotation_deg, params.min_correspondences);
     r.correction = Pose::Identity();

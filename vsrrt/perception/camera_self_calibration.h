@@ -32,8 +32,8 @@ struct CameraSelfCalibrationParams {
   std::vector<double> correspondence_distances{0.15, 0.08, 0.04, 0.02, 0.01, 0.005};
   int iterations_per_stage = 20;  ///< ICP iterations at most per stage; @pre >= 1.
   int min_correspondences = 300;  ///< Fewer cloud points near the model at the last stage: refused; @pre >= 6.
-  /// The result is refused (the believed pose kept) when the correction is larger than this [m] or [deg]:
-  /// a registration that ran away, not a calibration. @pre > 0.
+  /// The result is refused (the believed pose kept) when it moves the camera farther than this [m] or turns
+  /// it by more [deg]: a registration that ran away, not a calibration. @pre > 0.
   double max_translation_m = 0.10;
   double max_rotation_deg = 10;
 

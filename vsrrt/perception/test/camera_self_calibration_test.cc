@@ -65,10 +65,11 @@ TEST(CameraSelfCalibration, RecoversPoseErrorsUpTo3cmAnd3degFromTheRobotsOwnPoin
   EXPECT_EQ(none.ToJson()["status"], "ok");
 }
 
-// Known failure (issue 15 (b), docs/EXPERIMENTS.md): 3 deg about the camera's x axis (the view tilted,
-// points moved ~8 cm up or down the image) is not recovered: ICP runs to a 10 cm, 3 deg "correction".
-// Kept here, disabled, so that it is run by hand (--gtest_also_run_disabled_tests) until it passes.
-TEST(CameraSelfCalibration, DISABLED_RecoversThreeDegreesAboutTheCameraXAxis) {
+// 3 deg about the camera's x axis (the view tilted, points moved ~8 cm up or down the image). It was
+// refused until 2026-12-24: the runaway limit measured the correction's translation, which for a turn about
+// the camera's centre expressed about the world's origin is ~10 cm; the limit is now on how far the camera
+// itself moves. A limit tighter than the error still refuses it, keeping the believed pose.
+TEST(CameraSelfCalibration, RecoversThreeDegreesAboutTheCameraXAxis) {
   const RobotView view;
   const Pose X_believed = Believed(view.camera.X_WC, Vector3::Zero(), Vector3(3, 0, 0));
   Segmenter segmenter;
@@ -79,6 +80,14 @@ TEST(CameraSelfCalibration, DISABLED_RecoversThreeDegreesAboutTheCameraXAxis) {
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_LT(1e3 * PositionError(r.X_WC, view.camera.X_WC), 3.0);
   EXPECT_LT(OrientationError(r.X_WC, view.camera.X_WC) / kDegToRad, 0.3);
+  EXPECT_GT(r.correction.translation().norm(), 0.05) << "the correction about the world's origin is large";
+  CameraSelfCalibrationParams tight;
+  tight.max_rotation_deg = 1;
+  const CameraCalibrationResult refused =
+      CalibrateCameraFromRobot(view.frame.depth, view.camera.intrinsics, X_believed, view.model, view.q, tight, &usable);
+  EXPECT_EQ(refused.status, CameraCalibrationStatus::kRejected);
+  EXPECT_TRUE(refused.X_WC.isApprox(X_believed));
+  EXPECT_NE(refused.message.find("turned"), std::string::npos) << refused.message;
 }
 
 TEST(CameraSelfCalibration, RefusesWithoutTheRobotInViewAndNamesBadInput) {
