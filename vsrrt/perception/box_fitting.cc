@@ -32,7 +32,8 @@ PlaneCoordinates& ToPlaneFrame(PointSpan points, const std::vector<int>& indices
     offsets[r] = R_PF.row(r).dot(t_F);
   }
   float* out[3] = {c.x.data(), c.y.data(), c.h.data()};
-  internal::ProjectPoints(points.data()->data(), indices.data(), n, with_height ? 3 : 2, dirs, offsets, out);
+  internal::ProjectPoints(reinterpret_cast<const float*>(points.data()), indices.data(), n, with_height ? 3 : 2,
+                          dirs, offsets, out);
   return c;
 }
 

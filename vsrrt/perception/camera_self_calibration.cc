@@ -162,6 +162,7 @@ nlohmann::json CameraCalibrationResult::ToJson() const {
           {"message", message},
           {"correction", {{"translation_mm", vsrrt::ToJson(Vector3(1e3 * correction.translation()))},
                           {"rotation_deg", vsrrt::ToJson(Vector3(kRadToDeg * aa.angle() * aa.axis()))}}},
+          {"camera_moved_mm", 1e3 * (X_WC.translation() - X_WC_believed.translation()).norm()},
           {"camera_pose_believed", vsrrt::ToJson(X_WC_believed)},
           {"camera_pose", vsrrt::ToJson(X_WC)},
           {"model_points", model_points},

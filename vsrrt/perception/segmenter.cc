@@ -164,7 +164,7 @@ void Segmenter::BackProjectAndCrop(const ImageF& depth, const CameraIntrinsics& 
   candidates_.reserve(depth.data.size());
   internal::BackProjection in;
   in.depth = depth.data.data();
-  in.rays = rays_.data()->data();
+  in.rays = reinterpret_cast<const float*>(rays_.data());
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) in.R_WC[3 * i + j] = float(X_WC.linear()(i, j));
     in.p_WC[i] = float(X_WC.translation()[i]);
@@ -178,7 +178,7 @@ void Segmenter::BackProjectAndCrop(const ImageF& depth, const CameraIntrinsics& 
   // In blocks, each block's candidates appended from a small buffer.
   constexpr std::size_t kBlock = 4096;
   std::int32_t block[kBlock];
-  float* points = cloud_.points.data()->data();
+  float* points = reinterpret_cast<float*>(cloud_.points.data());
   auto* labels = reinterpret_cast<std::uint8_t*>(r.labels.data());
   int finite = 0;
   for (std::size_t b = 0; b < depth.data.size(); b += kBlock) {

@@ -557,7 +557,7 @@ nlohmann::json MissionRunJson(const MissionResult& r, const MissionParams& param
   if (servo) {
     history = nlohmann::json::object();
     for (const char* key : {"iteration", "time_s", "mean_error_px", "normalized_error", "position_error_mm",
-                            "orientation_error_deg", "matches", "inliers", "status"})
+                            "orientation_error_deg", "matches", "inliers", "status", "riding"})
       history[key] = nlohmann::json::array();
     for (const ServoIterationRecord& h : servo->history) {
       const bool matched = h.inliers > 0;
@@ -570,6 +570,7 @@ nlohmann::json MissionRunJson(const MissionResult& r, const MissionParams& param
       history["matches"].push_back(h.matches);
       history["inliers"].push_back(h.inliers);
       history["status"].push_back(to_string(h.status));
+      history["riding"].push_back(h.riding);
     }
   }
   j["servo_history"] = history;

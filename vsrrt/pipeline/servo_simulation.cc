@@ -194,7 +194,7 @@ std::string ServoSimulationResult::status_name() const {
 
 int ServoSimulationResult::held_images() const {
   return int(std::count_if(history.begin(), history.end(),
-                           [](const ServoIterationRecord& h) { return h.status == ServoStatus::kTooFewMatches; }));
+                           [](const ServoIterationRecord& h) { return h.status == ServoStatus::kTooFewMatches && !h.riding; }));
 }
 
 GoalSolutions SolveGoalInBothModels(const Simulator& sim) {
@@ -320,6 +320,7 @@ void ServoClosedLoop(RobotInterface& robot, const ServoSimulationParams& params,
     r.controller_ms = ms;
     r.q_measured = q;
     r.q_dot = step.motion.q_dot;
+    r.riding = riding;
     result.history.push_back(r);
     if (progress) progress(r);
     keeper.Offer(step.iteration, frame->image, step);

@@ -62,7 +62,9 @@ struct ServoIterationRecord {
   bool joint_limited = false;   ///< A joint limit clipped the command.
   double controller_ms = 0;     ///< Wall-clock time of IbvsController::Step [ms] (not deterministic).
   VectorX q_measured;           ///< Arm joints [rad] (chain order) the image was taken at: the controller's input.
-  VectorX q_dot;                ///< Its joint velocities [rad/s] (chain order; zero when it held still).
+  VectorX q_dot;                ///< Its joint velocities [rad/s] (chain order; zero when it held still; riding: the
+                                ///< servo's correction only, the trajectory's motion not included).
+  bool riding = false;          ///< Taken while riding a trajectory (ServoFeedforward): the target still moved.
 };
 
 /// A live image kept for figures, with its matches.
@@ -114,7 +116,8 @@ struct ServoSimulationResult {
   /// to_string(status), "step_refused" when the step guard refused a step, "camera_lost" when the
   /// camera stopped.
   std::string status_name() const;
-  /// Images in the history with too few matches: the arm held still (an occlusion, or the target lost).
+  /// Images in the history with too few matches: the arm held still (an occlusion, or the target lost); not
+  /// those of a ride, where the arm followed the trajectory.
   int held_images() const;
   /// {status, iterations, the errors, per-iteration arrays error_px / normalized_error / matches / inliers /
   /// position_error_mm / orientation_error_deg / q_measured / q_dot, joints, contacts, ...} (no images).

@@ -69,6 +69,8 @@ void IbvsController::Reset(const VectorX& q_command) {
   iteration_ = 0;
   too_few_in_a_row_ = 0;
   held_images_ = 0;
+  ride_images_ = 0;
+  moving_target_.reset();
   growing_in_a_row_ = 0;
   first_error_px_ = -1;
   best_error_px_ = -1;
@@ -136,6 +138,7 @@ ServoStep IbvsController::Step(const ImageU8& image, const VectorX& q_measured) 
     return Hold(step);
   }
   step.iteration = ++iteration_;
+  if (moving_target_) ++ride_images_;
   auto finish = [&](ServoStatus status) {
     status_ = status;
     finished_ = status != ServoStatus::kRunning && status != ServoStatus::kTooFewMatches;
@@ -146,9 +149,9 @@ ServoStep IbvsController::Step(const ImageU8& image, const VectorX& q_measured) 
 
   // Too few matches: the arm holds; the run ends after the patience (an occlusion's hold, when set).
   auto too_few = [&] {
-    ++held_images_;
     ServoStep held = finish(ServoStatus::kTooFewMatches);
     if (moving_target_) return held;  // the feedforward goes on; the target may not be in view yet
+    ++held_images_;
     ++too_few_in_a_row_;
     if (too_few_in_a_row_ >= TooFewMatchesPatience(params_)) {
       finished_ = true;
@@ -229,9 +232,10 @@ ServoStep IbvsController::Step(const ImageU8& image, const VectorX& q_measured) 
     growing_in_a_row_ = step.mean_error_px > params_.divergence_growth * best_error_px_ ? growing_in_a_row_ + 1 : 0;
     if (growing_in_a_row_ >= params_.divergence_patience) return finish(ServoStatus::kDiverging);
   }
-  // Held images (an occlusion) do not count towards the limit when the servo holds through occlusion.
-  const int moving = params_.occlusion_hold_s > 0 ? iteration_ - held_images_ : iteration_;
-  if (moving >= params_.max_iterations) return finish(ServoStatus::kIterationLimit);
+  // Held images (an occlusion) do not count towards the limit when the servo holds through occlusion, nor do
+  // the images of a ride (the trajectory's time, not the servo's).
+  const int moving = (params_.occlusion_hold_s > 0 ? iteration_ - held_images_ : iteration_) - ride_images_;
+  if (!moving_target_ && moving >= params_.max_iterations) return finish(ServoStatus::kIterationLimit);
 
   // The law, its speed caps (uniform, so the direction is kept), and the joints.
   step.law = ComputeIbvsLaw(pairs, params_);

@@ -78,7 +78,8 @@ class IbvsController {
   /// camera's pose in the camera pose desired at the next image. Each reference feature, at its depth (DepthAt),
   /// is moved into that view and the law corrects the camera towards the desired one, on top of the motion
   /// the caller adds (AdvanceCommand). While the target moves, too few matches hold the correction without
-  /// ending the run, and neither convergence nor the divergence rule is tested.
+  /// ending the run, and neither convergence, the divergence rule nor the iteration limit is tested (a ride's
+  /// images do not count towards max_iterations). Reset ends it.
   void SetMovingTarget(const Pose& X_DG);
   /// The target stopped (at the reference view): the stopping rules apply again, the divergence rule re-based.
   void ClearMovingTarget();
@@ -116,7 +117,8 @@ class IbvsController {
   ServoStatus status_ = ServoStatus::kRunning;
   int iteration_ = 0;
   int too_few_in_a_row_ = 0;
-  int held_images_ = 0;  // images with too few matches in this run
+  int held_images_ = 0;  // images with too few matches in this run (not counting a ride's)
+  int ride_images_ = 0;  // images taken while the target moved
   int growing_in_a_row_ = 0;
   double first_error_px_ = -1;
   double best_error_px_ = -1;

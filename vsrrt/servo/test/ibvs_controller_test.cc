@@ -438,6 +438,33 @@ TEST(IbvsControllerTest, AMovingTargetIsTheReferenceSeenFromTheDesiredCamera) {
   EXPECT_FALSE(controller.moving_target());
   EXPECT_NEAR(controller.Step(live, world.q_goal_true).mean_error_px, still.mean_error_px, 0.5);
   EXPECT_THROW(controller.SetMovingTarget(Pose(Eigen::Matrix4d::Constant(NAN))), Error);
+  // Reset ends a ride.
+  controller.SetMovingTarget(X_live.inverse() * world.X_goal);
+  controller.Reset(world.q_goal_true);
+  EXPECT_FALSE(controller.moving_target());
+}
+
+// A ride's images are the trajectory's time: they do not count towards max_iterations.
+TEST(IbvsControllerTest, ARidesImagesDoNotCountTowardsTheIterationLimit) {
+  const PlaneWorld world;
+  ServoParams params;
+  params.max_iterations = 3;
+  IbvsController controller(world.Reference(params), world.nominal, params);
+  controller.Reset(world.q_start);
+  controller.SetMovingTarget(Pose::Identity());  // the target at the reference: a ride that stands still
+  for (int k = 0; k < 6; ++k) {
+    const ServoStep step = controller.Step(world.See(world.q_start), world.q_start);
+    ASSERT_FALSE(step.finished) << "image " << k + 1 << ": " << to_string(step.status);
+  }
+  controller.ClearMovingTarget();
+  ServoStep step;
+  int after = 0;
+  do {
+    step = controller.Step(world.See(world.q_start), world.q_start);
+    ++after;
+  } while (!step.finished && after < 10);
+  EXPECT_EQ(step.status, ServoStatus::kIterationLimit) << to_string(step.status);
+  EXPECT_EQ(after, params.max_iterations);
 }
 
 // Riding a trajectory: the nominal path from 5 cm above the goal down to the nominal goal solution, the
