@@ -11,10 +11,11 @@
 namespace vsrrt {
 namespace {
 
-// A cluster's points in a plane frame P: x, y along the plane (and h, the height above it, when asked).
-// Reused between calls (a table has 10^5 points; no allocation per frame).
+// A cluster's points in a plane frame P: x, y along the plane (and h, the height above it, when asked); a, b
+// along the footprint's axes, when Footprint is asked for them. Reused between calls (a table has 10^5 points;
+// no allocation per frame).
 struct PlaneCoordinates {
-  std::vector<float> x, y, h;
+  std::vector<float> x, y, h, a, b;
   std::size_t size() const { return x.size(); }
 };
 
@@ -39,13 +40,14 @@ PlaneCoordinates& ToPlaneFrame(PointSpan points, const std::vector<int>& indices
 
 // Footprint rectangle of 2-D points (plane frame): orientation from the hull of per-bucket extremes (within
 // `bin` of the hull; buckets along x over all points) of an even subsample, extents exact over all points.
-Rectangle2 Footprint(const PlaneCoordinates& c, double bin) {
+// With `along_axes`, c.a and c.b get every point's coordinates along the rectangle's axes (the extents' pass).
+Rectangle2 Footprint(PlaneCoordinates& c, double bin, bool along_axes) {
   const std::size_t n = c.size();
   // The orientation comes from at most kMaxHullPoints evenly strided points (a big table has 10^5).
   constexpr std::size_t kMaxHullPoints = 16384;
   const std::size_t stride = std::max<std::size_t>(1, n / kMaxHullPoints);
-  const internal::Extents2 range = internal::ExtentsAlong(c.x.data(), c.y.data(), n, 1, 0);  // buckets over all of x
-  const float xmin = range.umin, xmax = range.umax;
+  float xmin, xmax;  // the buckets span all of x
+  internal::MinMaxOf(c.x.data(), n, &xmin, &xmax);
   const std::size_t nb = std::size_t(std::max(1.0, std::min(double(n), std::floor((xmax - xmin) / bin) + 1)));
   const float scale = float(double(nb) / std::max(1e-9, double(xmax - xmin) * (1 + 1e-6)));
   std::vector<Eigen::Vector2f> lo(nb, Eigen::Vector2f(0, std::numeric_limits<float>::infinity()));
@@ -65,7 +67,11 @@ Rectangle2 Footprint(const PlaneCoordinates& c, double bin) {
   }
   Rectangle2 rect = MinAreaRectangle(ConvexHull2(std::move(candidates)));
   const Eigen::Vector2d u = rect.axis, w(-u.y(), u.x());
-  const internal::Extents2 e = internal::ExtentsAlong(c.x.data(), c.y.data(), n, float(u.x()), float(u.y()));
+  c.a.resize(along_axes ? n : 0);
+  c.b.resize(along_axes ? n : 0);
+  const internal::Extents2 e = internal::ExtentsAlong(c.x.data(), c.y.data(), n, float(u.x()), float(u.y()),
+                                                      along_axes ? c.a.data() : nullptr,
+                                                      along_axes ? c.b.data() : nullptr);
   rect.size = {double(e.umax) - e.umin, double(e.wmax) - e.wmin};
   rect.center = u * (double(e.umin) + e.umax) / 2 + w * (double(e.wmin) + e.wmax) / 2;
   return rect;
@@ -133,7 +139,7 @@ ObjectCluster FitObjectBoxes(PointSpan points, const std::vector<int>& indices,
   const Eigen::Matrix3f R_PF = X_FP.linear().transpose().cast<float>();
   const Eigen::Vector3f t_F = X_FP.translation().cast<float>();
   const Eigen::Vector3f n = R_PF.row(2).transpose();
-  const PlaneCoordinates& P = ToPlaneFrame(points, indices, R_PF, t_F, /*with_height=*/true);
+  PlaneCoordinates& P = ToPlaneFrame(points, indices, R_PF, t_F, /*with_height=*/true);
   float hmin = std::numeric_limits<float>::infinity(), hmax = -hmin;
   Eigen::Vector3f lo = Eigen::Vector3f::Constant(hmin), hi = Eigen::Vector3f::Constant(-hmin);
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -157,23 +163,20 @@ ObjectCluster FitObjectBoxes(PointSpan points, const std::vector<int>& indices,
 
   // Exact footprint, then the robust one: quantiles trim_fraction and 1 - trim_fraction of the
   // points along the rectangle's axes and of their heights.
-  const Rectangle2 exact = Footprint(P, params.hull_bin);
+  const std::size_t m = indices.size();
+  const std::size_t k_lo = std::size_t(params.trim_fraction * double(m));
+  const bool trim = k_lo > 0 && 2 * k_lo < m;
+  const Rectangle2 exact = Footprint(P, params.hull_bin, /*along_axes=*/trim);
   const Eigen::Vector2d u = exact.axis, w(-u.y(), u.x());
   double e_u0 = exact.center.dot(u) - exact.size.x() / 2, e_u1 = e_u0 + exact.size.x();
   double e_w0 = exact.center.dot(w) - exact.size.y() / 2, e_w1 = e_w0 + exact.size.y();
   double r_u0 = e_u0, r_u1 = e_u1, r_w0 = e_w0, r_w1 = e_w1, r_top = hmax;
-  const std::size_t m = indices.size();
-  const std::size_t k_lo = std::size_t(params.trim_fraction * double(m));
-  if (k_lo > 0 && 2 * k_lo < m) {
+  if (trim) {
     // The k_lo-th smallest and largest along each axis and the k_lo-th largest height.
-    thread_local std::vector<float> a, b;
-    a.resize(m);
-    b.resize(m);
-    internal::ExtentsAlong(P.x.data(), P.y.data(), m, float(u.x()), float(u.y()), a.data(), b.data());
-    r_u0 = KthExtreme<false>(a.data(), m, k_lo);
-    r_u1 = KthExtreme<true>(a.data(), m, k_lo);
-    r_w0 = KthExtreme<false>(b.data(), m, k_lo);
-    r_w1 = KthExtreme<true>(b.data(), m, k_lo);
+    r_u0 = KthExtreme<false>(P.a.data(), m, k_lo);
+    r_u1 = KthExtreme<true>(P.a.data(), m, k_lo);
+    r_w0 = KthExtreme<false>(P.b.data(), m, k_lo);
+    r_w1 = KthExtreme<true>(P.b.data(), m, k_lo);
     r_top = std::max(bottom, double(KthExtreme<true>(P.h.data(), m, k_lo)));
   }
   auto rectangle = [&](double u0, double u1, double w0, double w1) {
@@ -201,7 +204,7 @@ OrientedBox FitTableBox(PointSpan points, const std::vector<int>& inliers,
   const Pose X_FP = PlaneFrame(table);
   Rectangle2 rect = Footprint(ToPlaneFrame(points, inliers, X_FP.linear().transpose().cast<float>(),
                                            X_FP.translation().cast<float>(), /*with_height=*/false),
-                              hull_bin);
+                              hull_bin, /*along_axes=*/false);
   rect.size += Eigen::Vector2d::Constant(2 * params.padding);
   return BoxOnPlane(X_FP, rect, -params.thickness, 0.0);
 }

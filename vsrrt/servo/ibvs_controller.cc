@@ -58,6 +58,14 @@ IbvsController::IbvsController(ServoReference reference, const KinematicChain& c
       reference_.features.image_height != reference_.image.height)
     reference_ = MakeServoReference(std::move(reference_.image), reference_.intrinsics, params_.features,
                                     std::move(reference_.mask), std::move(reference_.depth));
+  // The reference features' rays and depths, once (every image's matches read them).
+  std::vector<Eigen::Vector2d> uv;
+  uv.reserve(reference_.features.keypoints.size());
+  for (const Keypoint& k : reference_.features.keypoints) {
+    uv.emplace_back(k.x, k.y);
+    reference_Z_.push_back(DepthAt(k));
+  }
+  reference_xy_ = reference_.intrinsics.PixelsToNormalized(uv);
 }
 
 void IbvsController::Reset(const VectorX& q_command) {
@@ -94,8 +102,9 @@ double IbvsController::DepthAt(const Keypoint& k) const {
   return std::isfinite(z) && z > 0 ? double(z) : params_.desired_depth;
 }
 
-IbvsController::Desired IbvsController::DesiredOf(const Keypoint& b) const {
-  Desired d{{b.x, b.y}, reference_.intrinsics.PixelToNormalized(Eigen::Vector2d(b.x, b.y)), DepthAt(b)};
+IbvsController::Desired IbvsController::DesiredOf(int reference_index) const {
+  const Keypoint& b = reference_.features.keypoints[std::size_t(reference_index)];
+  Desired d{{b.x, b.y}, reference_xy_[std::size_t(reference_index)], reference_Z_[std::size_t(reference_index)]};
   if (!moving_target_) return d;
   const Eigen::Vector3d p_D = *moving_target_ * (d.Z * Eigen::Vector3d(d.xy.x(), d.xy.y(), 1));
   const std::optional<Eigen::Vector2d> px = reference_.intrinsics.Project(p_D);
@@ -176,7 +185,7 @@ ServoStep IbvsController::Step(const ImageU8& image, const VectorX& q_measured) 
   std::vector<Desired> desired;
   std::vector<double> errors;
   for (std::size_t i = 0; i < matched.matches.size(); ++i) {
-    const Desired d = DesiredOf(reference_.features.keypoints[matched.matches[i].train_idx]);
+    const Desired d = DesiredOf(matched.matches[i].train_idx);
     if (!d.visible) continue;
     const Keypoint& a = live.keypoints[matched.matches[i].query_idx];
     seen.push_back(i);

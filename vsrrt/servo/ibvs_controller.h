@@ -104,13 +104,15 @@ class IbvsController {
   };
   ServoStep Hold(ServoStep step) const;
   double DepthAt(const Keypoint& k) const;
-  Desired DesiredOf(const Keypoint& reference_keypoint) const;
+  Desired DesiredOf(int reference_index) const;
 
   ServoReference reference_;
   KinematicChain chain_;
   ServoParams params_;
   Pose X_TC_;
   MaskedFeatureExtractor extractor_;
+  std::vector<Eigen::Vector2d> reference_xy_;  // normalized coordinates of each reference keypoint
+  std::vector<double> reference_Z_;            // and its depth (DepthAt)
 
   bool started_ = false;
   bool finished_ = false;

@@ -243,6 +243,8 @@ TEST(MissionTest, ServoDuringExecutionRidesTheTrajectoryAndConvergesSooner) {
   EXPECT_GT(open.time_to_converge_s, open.execution_time_s);
   // Sooner: the model's error is corrected during the trajectory's last part (issue 15 (a); the 30 % of the
   // issue is not met over 100 seeds, docs/EXPERIMENTS.md: not asserted here).
+  // time_to_converge_s is the simulator's clock (robot time, deterministic for a seed), not wall-clock: the
+  // ride converges after fewer simulated control periods.
   EXPECT_LT(during.time_to_converge_s, open.time_to_converge_s - 0.3);
   // The ride corrected on the way: the servo's first image after the trajectory's end is closer to the
   // goal than the open loop's first image.
