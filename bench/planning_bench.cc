@@ -12,12 +12,14 @@
 //                                             log format, for ompl_benchmark_statistics.py / Planner Arena)
 //                                             and DIR/tabletop_reach.json.
 //   planning_bench --mbm-dir=DIR [--urdf=F --srdf=F --package-path=D,...] [--planners=A,B] [--time=1]
-//                  [--range=0.5] [--resolution=0.03] [--mesh-excess=0.01] [--seed=0] [--limit=N]
+//                  [--range=0.5] [--resolution=0.03] [--mesh-excess=0.01] [--seed=0] [--seeds=1] [--limit=N]
 //                  [--collision=moveit|spheres|spheres+exact] [--simplify-time=0.1 (0: off)] --out=FILE.json
 //                                             Every scene*.yaml / request*.yaml pair under DIR (any robot;
 //                                             default models/baxter): validity of start and goal in the exact
 //                                             model (FCL on the URDF shapes), then each planner; one record per
-//                                             problem and planner, a summary per planner and per scene type
+//                                             problem, planner and seed (--seeds=N: seeds seed..seed+N-1, for
+//                                             steadier figures and profiles dominated by the planning), a summary
+//                                             per planner and per scene type over all of them
 //                                             (valid, solved, refused, median, p95, simplification).
 //                                             spheres+exact is `vsrrt plan`'s policy: the spheres alone, and
 //                                             MoveIt's exact geometry when they refuse the start or the goal
@@ -34,6 +36,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <memory>
 #include <random>
 #include <sstream>
@@ -503,6 +506,8 @@ int RunMbmDir(int argc, char** argv) {
   const std::string range = Arg(argc, argv, "range", "0.5");
   const double resolution = std::stod(Arg(argc, argv, "resolution", "0.03"));
   const std::int64_t seed = std::stoll(Arg(argc, argv, "seed", "0"));
+  const int seeds = std::stoi(Arg(argc, argv, "seeds", "1"));
+  if (seeds < 1) Throw("--seeds={}: expected at least 1", seeds);
   const std::size_t limit = std::stoul(Arg(argc, argv, "limit", "0"));
   const double simplify_time = std::stod(Arg(argc, argv, "simplify-time", "0.1"));
   const std::string out = Arg(argc, argv, "out", "mbm.json");
@@ -540,13 +545,15 @@ int RunMbmDir(int argc, char** argv) {
     const bool valid = conflict.empty();
     const std::string type = std::filesystem::path(scene_path).parent_path().filename().string();
     const std::string name = std::filesystem::relative(scene_path, dir).string();
-    for (const std::string& planner : planners) {
+    std::optional<MoveItProblem> exact_problem;  // loaded when the spheres first refuse the problem
+    for (int k = 0; k < seeds * static_cast<int>(planners.size()); ++k) {
+      const std::string& planner = planners[k / seeds];
       PlannerParams params;
       params.planner = planner;
       params.time_limit_s = time_limit;
       if (!range.empty()) params.range = std::stod(range);
       params.motion_resolution_m = resolution;
-      params.seed = seed;
+      params.seed = seed + k % seeds;
       params.simplify_time_s = simplify_time;
       params.simplify = simplify_time > 0;
       const double cpu0 = ThreadCpuSeconds();
@@ -557,11 +564,13 @@ int RunMbmDir(int argc, char** argv) {
       };
       bool fell_back = false;
       if (exact_fallback && is_refused(r)) {
-        CollisionModelParams exact = MoveItCollisionParams();
-        exact.mesh_max_excess = collision.mesh_max_excess;
-        const MoveItProblem exact_problem = LoadMoveItProblem(description, scene_path, request_path, exact);
+        if (!exact_problem) {
+          CollisionModelParams exact = MoveItCollisionParams();
+          exact.mesh_max_excess = collision.mesh_max_excess;
+          exact_problem = LoadMoveItProblem(description, scene_path, request_path, exact);
+        }
         const double cpu1 = ThreadCpuSeconds();
-        PlanResult e = Plan(exact_problem.scene, exact_problem.request, params);
+        PlanResult e = Plan(exact_problem->scene, exact_problem->request, params);
         cpu_s += ThreadCpuSeconds() - cpu1;
         e.planning_time_s += r.planning_time_s;
         e.planning_cpu_s += r.planning_cpu_s;
@@ -584,6 +593,7 @@ int RunMbmDir(int argc, char** argv) {
       records.push_back({{"problem", name},
                          {"type", type},
                          {"planner", planner},
+                         {"seed", params.seed},
                          {"valid", valid},
                          {"exact_model_conflict", conflict},
                          {"status", to_string(r.status)},
@@ -631,6 +641,7 @@ int RunMbmDir(int argc, char** argv) {
                   {"range_rad", range.empty() ? nlohmann::json(nullptr) : nlohmann::json(std::stod(range))},
                   {"motion_resolution_m", resolution},
                   {"seed", seed},
+                  {"seeds", seeds},
                   {"total_s", total_s},
                   {"summary", summary},
                   {"by_type", by_type},
