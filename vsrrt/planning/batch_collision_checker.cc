@@ -244,9 +244,9 @@ BatchCollisionChecker::BatchCollisionChecker(const PlanningScene& scene, std::ve
   scratch_->cluster_centers.assign(model_->clusters.size() * 3 * lanes_, 0.f);
   scratch_->cluster_center_stamp.assign(model_->clusters.size(), 0);
   scratch_->posed_stamp.assign(model_->bodies.size(), 0);
-  scratch_->q.assign(static_cast<std::size_t>(model_->dim) * lanes_, 0.f);
-  t_.resize(lanes_);
-  lane_t_.resize(lanes_);
+  scratch_->q_from.assign(model_->dim, 0.f);
+  scratch_->q_delta.assign(model_->dim, 0.f);
+  scratch_->t.assign(lanes_, 0.f);
 }
 
 BatchCollisionChecker::~BatchCollisionChecker() = default;
@@ -255,19 +255,18 @@ std::string BatchCollisionChecker::target() const {
   return vectorized() ? internal::BatchTargetName() : "scalar checker";
 }
 
-bool BatchCollisionChecker::StatesFree(const double* a, const double* b, const double* t, int count) const {
+void BatchCollisionChecker::SetSegment(const double* a, const double* b) const {
+  for (int i = 0, d = dim(); i < d; ++i) {
+    scratch_->q_from[i] = static_cast<float>(a[i]);
+    scratch_->q_delta[i] = static_cast<float>(b[i] - a[i]);
+  }
+}
+
+bool BatchCollisionChecker::LanesFree(int count) const {
   num_states_ += count;
   if (!group_->fixed_part_free()) return false;
-  const int d = dim();
-  // The lanes past `count` repeat the last state; a contiguous inner loop (vectorized).
-  double* lane_t = lane_t_.data();
-  for (int j = 0; j < lanes_; ++j) lane_t[j] = t[std::min(j, count - 1)];
-  float* q = scratch_->q.data();
-  for (int i = 0; i < d; ++i) {
-    const double a_i = a[i], delta = b[i] - a[i];
-    float* row = q + static_cast<std::size_t>(i) * lanes_;
-    for (int j = 0; j < lanes_; ++j) row[j] = static_cast<float>(a_i + lane_t[j] * delta);
-  }
+  float* t = scratch_->t.data();
+  std::fill(t + count, t + lanes_, t[count - 1]);
   return internal::CollidingLanes(*model_, scratch_.get(), /*first_hit=*/true) == 0;
 }
 
@@ -275,8 +274,9 @@ bool BatchCollisionChecker::IsFree(const double* q_active) const {
   if (!vectorized()) {
     return group_->IsFree(q_active);
   }
-  const double one = 1.0;
-  return StatesFree(q_active, q_active, &one, 1);
+  SetSegment(q_active, q_active);
+  scratch_->t[0] = 1.0f;
+  return LanesFree(1);
 }
 
 bool BatchCollisionChecker::IsMotionFree(const double* a, const double* b, double resolution) const {
@@ -286,14 +286,16 @@ bool BatchCollisionChecker::IsMotionFree(const double* a, const double* b, doubl
   // States k = 1..n; call j takes k = 1 + j + i * calls in lane i: each call spans the whole motion.
   const int n = group_->MotionSteps(a, b, resolution);
   const int calls = (n + lanes_ - 1) / lanes_;
+  SetSegment(a, b);
+  float* t = scratch_->t.data();
   for (int j = 0; j < calls; ++j) {
     int count = 0;
     for (int i = 0; i < lanes_; ++i) {
       const int k = 1 + j + i * calls;
       if (k > n) break;
-      t_[count++] = static_cast<double>(k) / n;
+      t[count++] = static_cast<float>(k) / static_cast<float>(n);
     }
-    if (!StatesFree(a, b, t_.data(), count)) return false;
+    if (!LanesFree(count)) return false;
   }
   return true;
 }

@@ -61,15 +61,16 @@ class BatchCollisionChecker {
   std::uint64_t num_states() const { return num_states_; }
 
  private:
-  // Checks the states a + t_i (b - a) of lanes i (t of unused lanes repeats the last).
-  bool StatesFree(const double* a, const double* b, const double* t, int count) const;
+  // The segment a -> b the next LanesFree calls interpolate (in float).
+  void SetSegment(const double* a, const double* b) const;
+  // Checks the states a + t_i (b - a) of the first `count` lanes, t_i in the scratch (the unused lanes
+  // repeat the last).
+  bool LanesFree(int count) const;
 
   std::unique_ptr<GroupCollisionChecker> group_;
   std::unique_ptr<internal::BatchModel> model_;  // null: not vectorized
   std::unique_ptr<internal::BatchScratch> scratch_;
   int lanes_ = 1;
-  mutable std::vector<double> t_;
-  mutable std::vector<double> lane_t_;  // t_ (or a state's 1) padded to the lanes
   mutable std::uint64_t num_states_ = 0;
 };
 

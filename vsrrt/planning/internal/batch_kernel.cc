@@ -112,6 +112,7 @@ class Kernel {
       s_.stamp = 1;
     }
     hit_ = hn::FirstN(d_, 0);
+    t_ = Ld(s_.t.data());
     // Consecutive queries tend to meet the same obstacle: the last one hit is tried first, with the
     // kinematics of its body's chain only.
     if (first_hit) {
@@ -180,7 +181,7 @@ class Kernel {
   // Applies the joint's motion to X_WJ (in place).
   void Turn(const BatchBody& b, V* X) const {
     if (b.joint == BatchJoint::kFixed) return;
-    const V q = Ld(s_.q.data() + static_cast<std::size_t>(b.q_row) * n_);
+    const V q = hn::Add(hn::Set(d_, s_.q_from[b.q_row]), hn::Mul(t_, hn::Set(d_, s_.q_delta[b.q_row])));
     if (b.joint == BatchJoint::kPrismatic) {
       for (int r = 0; r < 3; ++r) {
         const V along = Dot3(X[3 * r], X[3 * r + 1], X[3 * r + 2], hn::Set(d_, b.axis[0]), hn::Set(d_, b.axis[1]),
@@ -430,6 +431,7 @@ class Kernel {
   D d_;
   std::size_t n_;
   M hit_ = hn::FirstN(D(), 0);
+  V t_ = hn::Zero(D());  // the lanes' interpolation parameters
 };
 
 std::size_t LanesImpl() { return hn::Lanes(D()); }

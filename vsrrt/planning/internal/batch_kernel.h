@@ -126,7 +126,10 @@ struct BatchScratch {
   std::vector<std::uint32_t> posed_stamp;  ///< Per moving slot: posed in this call.
   BatchHit recent[kRecentHits];            ///< The last hits, latest first: tried first by first_hit queries.
   std::uint32_t stamp = 0;
-  std::vector<float> q;            ///< [dim][lanes] input
+  // Input: lane i's configuration is q_from + t[i] * q_delta (each joint's value computed where its body is
+  // posed, so a query that ends in the recent hits interpolates only the joints of their chains).
+  std::vector<float> q_from, q_delta;  ///< [dim]
+  std::vector<float> t;                ///< [lanes]
 };
 
 /// Lanes of the dispatched target (float vectors: 16 with AVX-512, 8 with AVX2, 4 with SSE4, 1 scalar).
@@ -140,7 +143,7 @@ void UseBatchTargetForTest(std::int64_t target);
 /// As UseBatchTargetForTest, by name ("AVX3", "AVX2", "SSE4", "SSSE3", "EMU128" or "SCALAR"; other names:
 /// no change). BatchCollisionChecker calls it with $VSRRT_SIMD_TARGET, for benchmarks of the widths.
 void UseBatchTargetNamed(const char* name);
-/// Bit i set when lane i's configuration (scratch.q, row-major [dim][BatchLanes()]) collides; with
+/// Bit i set when lane i's configuration (scratch.q_from + scratch.t[i] * scratch.q_delta) collides; with
 /// `first_hit`, returns as soon as some lane collides (the mask then may not have every colliding lane).
 std::uint64_t CollidingLanes(const BatchModel& model, BatchScratch* scratch, bool first_hit);
 
