@@ -14,6 +14,7 @@ add_library(vsrrt_planning
   group_collision_checker.cc
   batch_collision_checker.cc
   internal/batch_kernel.cc
+  internal/nearest_kernel.cc
   fcl_collision_checker.cc
   planning_group.cc
   motion_planner.cc
@@ -27,9 +28,9 @@ target_include_directories(vsrrt_planning SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(vsrrt_planning
   PUBLIC vsrrt_common vsrrt_robot
   PRIVATE ${OMPL_LIBRARIES} fcl PkgConfig::HWY)
-# The kernel is compiled for every SIMD target Highway attains (scalar included) and must give each
+# The kernels are compiled for every SIMD target Highway attains (scalar included) and must give each
 # configuration the same answer on all of them: no contraction of a * b + c into fused multiply-adds.
-set_source_files_properties(internal/batch_kernel.cc PROPERTIES
+set_source_files_properties(internal/batch_kernel.cc internal/nearest_kernel.cc PROPERTIES
   COMPILE_DEFINITIONS HWY_COMPILE_ALL_ATTAINABLE COMPILE_OPTIONS "-ffp-contract=off")
 set_target_properties(vsrrt_planning PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -42,6 +43,7 @@ vsrrt_add_test(planning_test
     test/planning_scene_test.cc
     test/group_collision_checker_test.cc
     test/batch_collision_checker_test.cc
+    test/nearest_kernel_test.cc
     test/fcl_collision_checker_test.cc
     test/planning_group_test.cc
     test/motion_planner_test.cc

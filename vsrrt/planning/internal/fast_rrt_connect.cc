@@ -7,38 +7,29 @@
 #include <random>
 
 #include "vsrrt/common/elapsed.h"
+#include "vsrrt/planning/internal/nearest_kernel.h"
 
 namespace vsrrt::internal {
 
 namespace {
 
-// A tree of states stored flat (d values per state), each with its parent (-1 for a root).
+// A tree of states stored flat (d values per state), each with its parent (-1 for a root), and in float
+// blocks for the nearest-neighbour scan.
 class Tree {
  public:
-  explicit Tree(int d) : d_(d) {}
+  explicit Tree(int d) : d_(d), blocks_(d) {}
   int Add(const double* q, int parent) {
     states_.insert(states_.end(), q, q + d_);
     parent_.push_back(parent);
+    blocks_.Add(q);
     return static_cast<int>(parent_.size()) - 1;
   }
   int size() const { return static_cast<int>(parent_.size()); }
   const double* state(int i) const { return states_.data() + static_cast<std::size_t>(i) * d_; }
   int parent(int i) const { return parent_[i]; }
-  // Nearest state by squared L2 distance (a linear scan: the trees of these problems stay small).
-  int Nearest(const double* q) const {
-    int best = 0;
-    double best_d2 = std::numeric_limits<double>::infinity();
-    const double* s = states_.data();
-    for (int i = 0, n = size(); i < n; ++i, s += d_) {
-      double d2 = 0;
-      for (int k = 0; k < d_; ++k) {
-        const double e = s[k] - q[k];
-        d2 += e * e;
-      }
-      if (d2 < best_d2) best_d2 = d2, best = i;
-    }
-    return best;
-  }
+  // Nearest state by squared L2 distance (a linear scan in SIMD lanes: the trees of these problems stay
+  // small).
+  int Nearest(const double* q) const { return blocks_.Nearest(q); }
   // States from the root to i.
   std::vector<VectorX> Branch(int i) const {
     std::vector<VectorX> out;
@@ -51,6 +42,30 @@ class Tree {
   int d_;
   std::vector<double> states_;
   std::vector<int> parent_;
+  NearestBlocks blocks_;
+};
+
+// Uniform samples in the joint limits from SplitMix64 (Steele et al. 2014: a 64-bit counter through a
+// bijective mixer): a few cycles per joint, where std::mt19937_64 with uniform_real_distribution was 5 % of
+// planning.
+class UniformSampler {
+ public:
+  UniformSampler(std::uint64_t seed, const VectorX& lower, const VectorX& upper)
+      : state_(seed), lower_(lower), width_(upper - lower) {}
+  void Sample(double* q) {
+    for (int k = 0, d = static_cast<int>(lower_.size()); k < d; ++k)
+      q[k] = lower_[k] + width_[k] * (static_cast<double>(Next() >> 11) * 0x1.0p-53);
+  }
+
+ private:
+  std::uint64_t Next() {
+    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
+  std::uint64_t state_;
+  VectorX lower_, width_;
 };
 
 enum class Grow { kTrapped, kAdvanced, kReached };
@@ -106,9 +121,7 @@ FastRrtConnectResult FastRrtConnect(const BatchCollisionChecker& checker, const 
   Tree trees[2] = {Tree(d), Tree(d)};
   trees[0].Add(start.data(), -1);
   for (const VectorX& g : goals) trees[1].Add(g.data(), -1);
-  std::mt19937_64 rng(params.seed);
-  std::vector<std::uniform_real_distribution<double>> uniform;
-  for (int k = 0; k < d; ++k) uniform.emplace_back(lower[k], upper[k]);
+  UniformSampler sampler(params.seed, lower, upper);
   std::vector<double> sample(d), target(d);
   for (std::uint64_t iter = 1;; ++iter) {
     if (iter % 32 == 0 &&
@@ -118,7 +131,7 @@ FastRrtConnectResult FastRrtConnect(const BatchCollisionChecker& checker, const 
     }
     int grow = trees[0].size() <= trees[1].size() ? 0 : 1;
     if (iter % params.larger_tree_period == 0) grow = 1 - grow;
-    for (int k = 0; k < d; ++k) sample[k] = uniform[k](rng);
+    sampler.Sample(sample.data());
     int added = -1;
     if (planner.Extend(&trees[grow], sample.data(), &added) == Grow::kTrapped) continue;
     std::copy(trees[grow].state(added), trees[grow].state(added) + d, target.begin());
