@@ -247,6 +247,7 @@ class Kernel {
     hn::StoreU(v.z, d_, p + 2 * n_);
   }
 
+  M None() const { return hn::FirstN(d_, 0); }
   void Add(M m) { hit_ = hn::Or(hit_, m); }
   bool Any() const { return !hn::AllFalse(d_, hit_); }
   std::uint64_t Bits() const {
@@ -290,7 +291,9 @@ class Kernel {
     if (bound_first && hn::AllFalse(d_, Hits(d_, o, ClusterCenter(cluster, X), hn::Add(hn::Set(d_, cl.radius), pad))))
       return Any();
     EnsureCenters(cluster, X);
-    for (int t = cl.sphere_begin; t < cl.sphere_end; ++t) Add(Hits(d_, o, Center(t), hn::Set(d_, m_.r_obstacle[t])));
+    M hit = None();  // a local mask: the member would carry each test through memory
+    for (int t = cl.sphere_begin; t < cl.sphere_end; ++t) hit = hn::Or(hit, Hits(d_, o, Center(t), hn::Set(d_, m_.r_obstacle[t])));
+    Add(hit);
     return Any();
   }
 
@@ -344,7 +347,9 @@ class Kernel {
         if (Allowed(p.masked, cl.link, prim.link)) continue;
         if (hn::AllFalse(d_, Hits(d_, prim, ClusterCenter(c, XA), hn::Add(hn::Set(d_, cl.radius), pad)))) continue;
         EnsureCenters(c, XA);
-        for (int t = cl.sphere_begin; t < cl.sphere_end; ++t) Add(Hits(d_, prim, Center(t), hn::Set(d_, m_.r_self[t])));
+        M hit = None();
+        for (int t = cl.sphere_begin; t < cl.sphere_end; ++t) hit = hn::Or(hit, Hits(d_, prim, Center(t), hn::Set(d_, m_.r_self[t])));
+        Add(hit);
       }
     }
   }
@@ -370,12 +375,14 @@ class Kernel {
           continue;
         EnsureCenters(c, XA);
         EnsureCenters(e, XB);
+        M hit = None();
         for (int s = cla.sphere_begin; s < cla.sphere_end; ++s) {
           const V3 ps = Center(s);
           const V rs = hn::Set(d_, m_.r_self[s]);
           for (int u = clb.sphere_begin; u < clb.sphere_end; ++u)
-            Add(SpheresHit(ps, rs, Center(u), hn::Set(d_, m_.r_self[u])));
+            hit = hn::Or(hit, SpheresHit(ps, rs, Center(u), hn::Set(d_, m_.r_self[u])));
         }
+        Add(hit);
       }
     }
   }
@@ -407,14 +414,16 @@ class Kernel {
           if (hn::AllFalse(d_, SpheresHit(pa, rca, Broadcast(d_, clb.center), hn::Add(hn::Set(d_, clb.radius), pad))))
             continue;
           EnsureCenters(c, XA);
+          M hit = None();
           for (int s = cla.sphere_begin; s < cla.sphere_end; ++s) {
             const V3 ps = Center(s);
             const V rs = hn::Set(d_, m_.r_self[s]);
             for (int u = clb.sphere_begin; u < clb.sphere_end; ++u) {
               const float pu[3] = {m_.fx[u], m_.fy[u], m_.fz[u]};
-              Add(SpheresHit(ps, rs, Broadcast(d_, pu), hn::Set(d_, m_.f_r_self[u])));
+              hit = hn::Or(hit, SpheresHit(ps, rs, Broadcast(d_, pu), hn::Set(d_, m_.f_r_self[u])));
             }
           }
+          Add(hit);
         }
       }
     }
