@@ -347,13 +347,30 @@ double PathLength(const std::vector<VectorX>& path) {
 double LinkPathLength(const RobotCollisionModel& model, const std::vector<VectorX>& path, int link, double resolution) {
   if (path.size() < 2) return 0;
   if (!(resolution > 0)) Throw("LinkPathLength: resolution = {} m must be > 0", resolution);
+  if (link < 0 || link >= static_cast<int>(model.robot().links().size())) Throw("LinkPathLength: no link with index {}", link);
+  for (const VectorX& q : path)
+    if (q.size() != model.num_joints())
+      Throw("LinkPathLength: a configuration has {} values, the robot has {} movable joints", q.size(), model.num_joints());
+  // Only the bodies from the root to the link's are posed at each sample (thousands of samples per path).
+  const int body = model.body_of_link(link);
+  std::vector<int> chain;
+  for (int b = body; b > 0; b = model.bodies()[b].parent) chain.push_back(b);
+  std::reverse(chain.begin(), chain.end());
+  std::vector<RigidTransform> X_WB;
+  model.BodyPoses(path[0].data(), &X_WB);
+  const Vector3 p_BL = model.X_BL(link).p;
+  VectorX q = path[0];
+  const auto position = [&] {
+    model.UpdateBodyPoses(q.data(), chain, &X_WB);
+    return Vector3(X_WB[body] * p_BL);
+  };
   double length = 0;
-  Vector3 previous = model.LinkPose(path[0], link).translation();
+  Vector3 previous = position();
   for (std::size_t i = 1; i < path.size(); ++i) {
     const int n = std::max(1, static_cast<int>(std::ceil(model.MotionBound(path[i - 1], path[i]) / resolution)));
     for (int k = 1; k <= n; ++k) {
-      const VectorX q = path[i - 1] + (path[i] - path[i - 1]) * (static_cast<double>(k) / n);
-      const Vector3 p = model.LinkPose(q, link).translation();
+      q = path[i - 1] + (path[i] - path[i - 1]) * (static_cast<double>(k) / n);
+      const Vector3 p = position();
       length += (p - previous).norm();
       previous = p;
     }

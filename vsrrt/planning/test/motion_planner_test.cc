@@ -91,6 +91,30 @@ INSTANTIATE_TEST_SUITE_P(Planners, EveryPlanner,
                          ::testing::Values("RRT", "RRTstar", "RRTConnect", "BalancedRRTConnect", "FastRRTConnect",
                                            "InformedRRTstar", "BITstar", "PRMstar"));
 
+// The tip's path length: the same sum of chords as posing the whole robot at each sample (LinkPose); bad
+// input named.
+TEST(LinkPathLength, TheChordsOfTheLinksPathAtTheSamples) {
+  const PlanningScene scene = TabletopScene();
+  const RobotCollisionModel& m = scene.collision_model();
+  const int tip = scene.robot().LinkIndex("left_hand_camera");
+  std::mt19937_64 rng(4);
+  std::vector<VectorX> path;
+  for (int i = 0; i < 4; ++i) path.push_back(test::RandomConfiguration(scene.robot(), rng));
+  const double resolution = 0.01;
+  double expected = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const int n = std::max(1, static_cast<int>(std::ceil(m.MotionBound(path[i - 1], path[i]) / resolution)));
+    for (int k = 1; k <= n; ++k) {
+      const VectorX a = path[i - 1] + (path[i] - path[i - 1]) * (static_cast<double>(k - 1) / n);
+      const VectorX b = path[i - 1] + (path[i] - path[i - 1]) * (static_cast<double>(k) / n);
+      expected += (m.LinkPose(b, tip).translation() - m.LinkPose(a, tip).translation()).norm();
+    }
+  }
+  EXPECT_NEAR(LinkPathLength(m, path, tip, resolution), expected, 1e-9 * expected);
+  EXPECT_THROW(LinkPathLength(m, {VectorX::Zero(3), VectorX::Zero(3)}, tip), Error);
+  EXPECT_THROW(LinkPathLength(m, path, -1), Error);
+}
+
 TEST(Plan, SameSeedSamePath) {
   const PlanningScene scene = TabletopScene();
   for (const std::string planner : {"RRTConnect", "BalancedRRTConnect", "FastRRTConnect", "RRT"}) {
