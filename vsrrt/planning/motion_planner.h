@@ -127,8 +127,9 @@ PlanResult Plan(const PlanningScene& scene, const PlanRequest& request, const Pl
 double PathLength(const std::vector<VectorX>& path);
 
 /// Length [m] of the path of `link` along the polyline, each segment sampled so that the link moves at
-/// most `resolution` [m] between samples (by the model's lever-arm bound).
+/// most `resolution` [m] between samples (by the model's lever-arm bound, 2-6x loose: the chords are a few
+/// mm; on a curve of radius 10 cm a 2 cm chord is 0.2 % shorter than its arc).
 double LinkPathLength(const RobotCollisionModel& model, const std::vector<VectorX>& path, int link,
-                      double resolution = 0.005);
+                      double resolution = 0.02);
 
 }  // namespace vsrrt
