@@ -371,14 +371,18 @@ class Kernel {
       for (int e = B.cluster_begin; e < B.cluster_end; ++e) {
         const BatchCluster& clb = m_.clusters[e];
         if (Allowed(p.masked, cla.link, clb.link)) continue;
-        if (hn::AllFalse(d_, SpheresHit(pa, rca, ClusterCenter(e, XB), hn::Add(hn::Set(d_, clb.radius), pad))))
-          continue;
+        const V3 pb = ClusterCenter(e, XB);
+        const V rcb = hn::Add(hn::Set(d_, clb.radius), pad);
+        if (hn::AllFalse(d_, SpheresHit(pa, rca, pb, rcb))) continue;
         EnsureCenters(c, XA);
         EnsureCenters(e, XB);
         M hit = None();
         for (int s = cla.sphere_begin; s < cla.sphere_end; ++s) {
           const V3 ps = Center(s);
           const V rs = hn::Set(d_, m_.r_self[s]);
+          // The sphere against the other cluster's bound first: the covers of two links a joint or two apart
+          // keep their clusters' bounds overlapping over much of the joint range.
+          if (hn::AllFalse(d_, SpheresHit(ps, rs, pb, rcb))) continue;
           for (int u = clb.sphere_begin; u < clb.sphere_end; ++u)
             hit = hn::Or(hit, SpheresHit(ps, rs, Center(u), hn::Set(d_, m_.r_self[u])));
         }
@@ -411,13 +415,15 @@ class Kernel {
         for (int e = node.cluster_begin; e < node.cluster_end; ++e) {
           const BatchCluster& clb = m_.fixed_clusters[e];
           if (Allowed(p.masked, cla.link, clb.link)) continue;
-          if (hn::AllFalse(d_, SpheresHit(pa, rca, Broadcast(d_, clb.center), hn::Add(hn::Set(d_, clb.radius), pad))))
-            continue;
+          const V3 pb = Broadcast(d_, clb.center);
+          const V rcb = hn::Add(hn::Set(d_, clb.radius), pad);
+          if (hn::AllFalse(d_, SpheresHit(pa, rca, pb, rcb))) continue;
           EnsureCenters(c, XA);
           M hit = None();
           for (int s = cla.sphere_begin; s < cla.sphere_end; ++s) {
             const V3 ps = Center(s);
             const V rs = hn::Set(d_, m_.r_self[s]);
+            if (hn::AllFalse(d_, SpheresHit(ps, rs, pb, rcb))) continue;
             for (int u = clb.sphere_begin; u < clb.sphere_end; ++u) {
               const float pu[3] = {m_.fx[u], m_.fy[u], m_.fz[u]};
               hit = hn::Or(hit, SpheresHit(ps, rs, Broadcast(d_, pu), hn::Set(d_, m_.f_r_self[u])));
