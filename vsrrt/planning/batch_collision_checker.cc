@@ -247,6 +247,7 @@ BatchCollisionChecker::BatchCollisionChecker(const PlanningScene& scene, std::ve
   scratch_->q_from.assign(model_->dim, 0.f);
   scratch_->q_delta.assign(model_->dim, 0.f);
   scratch_->t.assign(lanes_, 0.f);
+  scratch_->sines.assign(model_->bodies.size() * 2 * lanes_, 0.f);
 }
 
 BatchCollisionChecker::~BatchCollisionChecker() = default;

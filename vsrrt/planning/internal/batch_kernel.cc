@@ -141,6 +141,16 @@ class Kernel {
 
   // Poses of the moving bodies in `slots` not posed yet in this query (parents first).
   void Kinematics(const std::vector<int>& slots) {
+    // The joints' sines first, in a loop without dependencies between its turns (their polynomials
+    // overlap in the pipeline instead of each waiting on the chain's previous transform).
+    for (int slot : slots) {
+      const BatchBody& b = m_.bodies[slot];
+      if (s_.posed_stamp[slot] == s_.stamp || b.joint == BatchJoint::kFixed || b.joint == BatchJoint::kPrismatic) continue;
+      V sn, cs;
+      SinCos(d_, JointValue(b.q_row), &sn, &cs);
+      hn::StoreU(sn, d_, s_.sines.data() + static_cast<std::size_t>(slot) * 2 * n_);
+      hn::StoreU(cs, d_, s_.sines.data() + (static_cast<std::size_t>(slot) * 2 + 1) * n_);
+    }
     for (int slot : slots) {
       if (s_.posed_stamp[slot] == s_.stamp) continue;
       s_.posed_stamp[slot] = s_.stamp;
@@ -178,11 +188,16 @@ class Kernel {
     return acc;
   }
 
-  // Applies the joint's motion to X_WJ (in place).
+  // The lanes' values of the joint in row `row`.
+  V JointValue(int row) const {
+    return hn::Add(hn::Set(d_, s_.q_from[row]), hn::Mul(t_, hn::Set(d_, s_.q_delta[row])));
+  }
+
+  // Applies the joint's motion to X_WJ (in place; a revolute joint's sin and cos from Kinematics).
   void Turn(const BatchBody& b, V* X) const {
     if (b.joint == BatchJoint::kFixed) return;
-    const V q = hn::Add(hn::Set(d_, s_.q_from[b.q_row]), hn::Mul(t_, hn::Set(d_, s_.q_delta[b.q_row])));
     if (b.joint == BatchJoint::kPrismatic) {
+      const V q = JointValue(b.q_row);
       for (int r = 0; r < 3; ++r) {
         const V along = Dot3(X[3 * r], X[3 * r + 1], X[3 * r + 2], hn::Set(d_, b.axis[0]), hn::Set(d_, b.axis[1]),
                              hn::Set(d_, b.axis[2]));
@@ -190,8 +205,9 @@ class Kernel {
       }
       return;
     }
-    V s, c;
-    SinCos(d_, q, &s, &c);
+    const std::size_t slot = static_cast<std::size_t>(&b - m_.bodies.data());
+    V s = Ld(s_.sines.data() + slot * 2 * n_);
+    const V c = Ld(s_.sines.data() + (slot * 2 + 1) * n_);
     if (b.joint == BatchJoint::kRevoluteMinusZ) s = hn::Neg(s);
     if (b.joint != BatchJoint::kRevolute) {
       for (int r = 0; r < 3; ++r) {

@@ -130,6 +130,7 @@ struct BatchScratch {
   // posed, so a query that ends in the recent hits interpolates only the joints of their chains).
   std::vector<float> q_from, q_delta;  ///< [dim]
   std::vector<float> t;                ///< [lanes]
+  std::vector<float> sines;            ///< [slot][sin, cos][lanes]: of the slot's joint, in this call
 };
 
 /// Lanes of the dispatched target (float vectors: 16 with AVX-512, 8 with AVX2, 4 with SSE4, 1 scalar).
