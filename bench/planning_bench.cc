@@ -557,27 +557,29 @@ int RunMbmDir(int argc, char** argv) {
       params.simplify_time_s = simplify_time;
       params.simplify = simplify_time > 0;
       const double cpu0 = ThreadCpuSeconds();
-      PlanResult r = Plan(problem.scene, problem.request, params);
-      double cpu_s = ThreadCpuSeconds() - cpu0;
+      bool fell_back = false;
+      double load_cpu_s = 0;  // loading the exact model's files: not part of the call's figure
+      PlanResult r;
+      if (exact_fallback) {
+        // vsrrt plan's policy (PlanSpheresThenExact): the exact model loaded only when the spheres refuse.
+        const auto exact = [&]() -> const PlanningScene& {
+          if (!exact_problem) {
+            const double load0 = ThreadCpuSeconds();
+            CollisionModelParams p = MoveItCollisionParams();
+            p.mesh_max_excess = collision.mesh_max_excess;
+            exact_problem = LoadMoveItProblem(description, scene_path, request_path, p);
+            load_cpu_s = ThreadCpuSeconds() - load0;
+          }
+          return exact_problem->scene;
+        };
+        r = PlanSpheresThenExact(problem.scene, exact, problem.request, params, &fell_back);
+      } else {
+        r = Plan(problem.scene, problem.request, params);
+      }
+      const double cpu_s = ThreadCpuSeconds() - cpu0 - load_cpu_s;
       const auto is_refused = [](const PlanResult& x) {
         return x.status == PlanStatus::kStartInCollision || x.status == PlanStatus::kGoalInCollision;
       };
-      bool fell_back = false;
-      if (exact_fallback && is_refused(r)) {
-        if (!exact_problem) {
-          CollisionModelParams exact = MoveItCollisionParams();
-          exact.mesh_max_excess = collision.mesh_max_excess;
-          exact_problem = LoadMoveItProblem(description, scene_path, request_path, exact);
-        }
-        const double cpu1 = ThreadCpuSeconds();
-        PlanResult e = Plan(exact_problem->scene, exact_problem->request, params);
-        cpu_s += ThreadCpuSeconds() - cpu1;
-        e.planning_time_s += r.planning_time_s;
-        e.planning_cpu_s += r.planning_cpu_s;
-        e.collision_checks += r.collision_checks;
-        r = std::move(e);
-        fell_back = true;
-      }
       const bool refused = valid && is_refused(r);
       for (Stats* st : {&per_planner[planner], &per_type[planner + " | " + type]}) {
         ++st->problems;
@@ -597,7 +599,7 @@ int RunMbmDir(int argc, char** argv) {
                          {"valid", valid},
                          {"exact_model_conflict", conflict},
                          {"status", to_string(r.status)},
-                         {"message", r.ok() ? "" : r.message.substr(0, 300)},
+                         {"message", r.ok() && !fell_back ? "" : r.message.substr(0, 400)},
                          {"planning_time_s", r.planning_time_s},
                          {"simplify_time_s", r.simplify_time_s},
                          {"plan_call_cpu_s", cpu_s},

@@ -1,10 +1,18 @@
 #include "vsrrt/planning/moveit_problem.h"
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
+#include <optional>
+#include <random>
 
+#include <fmt/format.h>
+
+#include "vsrrt/common/cpu_time.h"
+#include "vsrrt/common/elapsed.h"
 #include "vsrrt/common/error.h"
 #include "vsrrt/planning/fcl_collision_checker.h"
+#include "vsrrt/planning/group_collision_checker.h"
 
 namespace vsrrt {
 namespace fs = std::filesystem;
@@ -32,15 +40,100 @@ SpheresThenExact MoveItSpheresThenExact(const CollisionModelParams& base) {
   return two;
 }
 
+namespace {
+
+// A configuration near `q` (group values) that the spheres call free, reached from q by a straight motion
+// free in the exact geometry: random directions at distances growing from 0.05 to 0.5 rad (the covers
+// refuse contacts of a few centimetres at most). nullopt when none of the tries is.
+std::optional<VectorX> EscapeTheCovers(const GroupCollisionChecker& spheres, const GroupCollisionChecker& exact,
+                                       const VectorX& q, const VectorX& lower, const VectorX& upper,
+                                       double resolution, std::mt19937_64& rng) {
+  if (spheres.IsFree(q)) return q;
+  if (!exact.IsFree(q)) return std::nullopt;
+  std::normal_distribution<double> normal;
+  constexpr int kTries = 200;
+  for (int k = 0; k < kTries; ++k) {
+    VectorX u(q.size());
+    for (int i = 0; i < u.size(); ++i) u[i] = normal(rng);
+    const double step = 0.05 + 0.45 * k / (kTries - 1);
+    const VectorX near = (q + step * u.normalized()).cwiseMax(lower).cwiseMin(upper);
+    if (spheres.IsFree(near) && exact.IsMotionFree(q.data(), near.data(), resolution)) return near;
+  }
+  return std::nullopt;
+}
+
+// Plan() on the spheres between configurations near the start and the goal that they accept, each joined to
+// its end by a motion checked in the exact geometry. The path is then valid in the exact geometry (the spheres
+// contain it). False (nothing planned) for pose goals or when no escape is found.
+bool PlanThroughEscapes(const PlanningScene& spheres, const PlanningScene& exact, const PlanRequest& request,
+                        const PlannerParams& params, const PlanResult& refused, PlanResult* out) {
+  if (request.goal_pose || refused.joints.empty()) return false;
+  const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = ThreadCpuSeconds();
+  const RobotModel& model = spheres.robot();
+  const std::vector<int>& joints = refused.joints;
+  const std::vector<std::string> names = model.movable_joint_names();
+  VectorX goal_full = request.start;
+  for (const auto& [name, value] : request.goal_joints) goal_full[model.movable_index(model.JointIndex(name))] = value;
+  VectorX lower(joints.size()), upper(joints.size()), start(joints.size()), goal(joints.size());
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    const Joint& j = model.joints()[model.movable_joints()[joints[i]]];
+    lower[i] = j.lower, upper[i] = j.upper;
+    start[i] = request.start[joints[i]], goal[i] = goal_full[joints[i]];
+  }
+  const GroupCollisionChecker on_spheres(spheres, joints, request.start), on_exact(exact, joints, request.start);
+  std::mt19937_64 rng(static_cast<std::uint64_t>(std::max<std::int64_t>(params.seed, 0)));
+  const auto near_start = EscapeTheCovers(on_spheres, on_exact, start, lower, upper, params.motion_resolution_m, rng);
+  const auto near_goal = near_start ? EscapeTheCovers(on_spheres, on_exact, goal, lower, upper, params.motion_resolution_m, rng)
+                                    : std::nullopt;
+  if (!near_goal) return false;
+  PlanRequest inner = request;
+  inner.start = on_spheres.FullConfiguration(near_start->data());
+  for (std::size_t i = 0; i < joints.size(); ++i) inner.goal_joints[names[joints[i]]] = (*near_goal)[i];
+  const double search_s = SecondsSince(t0), search_cpu_s = ThreadCpuSeconds() - cpu0;
+  PlanResult r = Plan(spheres, inner, params);
+  if (!r.ok()) return false;
+  const auto join = [&](std::vector<VectorX>* path) {
+    if (*near_start != start) path->insert(path->begin(), request.start);
+    if (*near_goal != goal) path->push_back(goal_full);
+  };
+  join(&r.path);
+  join(&r.raw_path);
+  r.path_length_rad = PathLength(r.path);
+  r.raw_path_length_rad = PathLength(r.raw_path);
+  r.ee_path_length_m = LinkPathLength(exact.collision_model(), r.path, model.LinkIndex(r.tip_link));
+  r.goal_states = {goal_full};
+  r.planning_time_s += refused.planning_time_s + search_s;
+  r.planning_cpu_s += refused.planning_cpu_s + search_cpu_s;
+  r.collision_checks += refused.collision_checks;
+  std::string ends;
+  if (*near_start != start) ends = fmt::format("from {:.3f} rad off the start", (*near_start - start).norm());
+  if (*near_goal != goal)
+    ends += fmt::format("{}to {:.3f} rad off the goal", ends.empty() ? "" : " and ", (*near_goal - goal).norm());
+  const std::string note = fmt::format(
+      "the spheres refused it ({}); planned on them {}, joined to the end{} in MoveIt's exact geometry",
+      refused.message, ends, *near_start != start && *near_goal != goal ? "s" : "");
+  r.message = r.message.empty() ? note : r.message + "; " + note;
+  *out = std::move(r);
+  return true;
+}
+
+}  // namespace
+
 PlanResult PlanSpheresThenExact(const PlanningScene& spheres, const std::function<const PlanningScene&()>& exact,
                                 const PlanRequest& request, const PlannerParams& params, bool* used_exact) {
   PlanResult result = Plan(spheres, request, params);
   const bool refused = result.status == PlanStatus::kStartInCollision || result.status == PlanStatus::kGoalInCollision;
   if (used_exact) *used_exact = refused;
   if (!refused) return result;
-  const std::string why = result.message;
+  PlanResult escaped;
+  if (PlanThroughEscapes(spheres, exact(), request, params, result, &escaped)) return escaped;
+  const PlanResult first = result;
   result = Plan(exact(), request, params);
-  const std::string note = "the spheres refused it (" + why + "); planned on MoveIt's exact geometry";
+  result.planning_time_s += first.planning_time_s;
+  result.planning_cpu_s += first.planning_cpu_s;
+  result.collision_checks += first.collision_checks;
+  const std::string note = "the spheres refused it (" + first.message + "); planned on MoveIt's exact geometry";
   result.message = result.message.empty() ? note : result.message + "; " + note;
   return result;
 }

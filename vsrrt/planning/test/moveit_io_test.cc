@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "vsrrt/common/error.h"
+#include "vsrrt/planning/moveit_problem.h"
 #include "vsrrt/planning/test/planning_fixture.h"
 
 namespace vsrrt {
@@ -285,6 +286,39 @@ TEST(MoveItIo, ApproximatePathsBeginAtTheStart) {
     EXPECT_EQ(result.status, PlanStatus::kTimeout) << result.message;
     EXPECT_TRUE(result.path.empty());
   }
+}
+
+// MoveIt's Baxter on a MotionBenchMaker problem whose goal the sphere covers refuse (the forearm
+// cylinders' end spheres overlap by 2 mm; the exact cylinders do not touch): the path is planned on the
+// spheres to a configuration near the goal and joined to the goal in the exact geometry, so it is valid
+// there from the start to the very goal.
+TEST(PlanSpheresThenExact, EscapesACoverRefusalThroughTheExactGeometry) {
+  const std::string dir = test::MbmDir() + "/dev/bookshelf_tall_both_arms_easy_baxter";
+  if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << dir << " is missing";
+  RobotDescriptionSource source;
+  source.urdf = test::SharedData("baxter/baxter.urdf");
+  source.srdf = test::SharedData("baxter/baxter.srdf");
+  const RobotDescription baxter = LoadRobotDescription(source);
+  const std::string scene = dir + "/scene0002.yaml", request = dir + "/request0002.yaml";
+  const MoveItProblem spheres = LoadMoveItProblem(baxter, scene, request, MoveItSphereParams());
+  const MoveItProblem exact = LoadMoveItProblem(baxter, scene, request, MoveItCollisionParams());
+  PlannerParams params = MoveItPlannerParams(spheres.moveit_request);
+  params.seed = 3;
+  ASSERT_EQ(Plan(spheres.scene, spheres.request, params).status, PlanStatus::kGoalInCollision);
+  bool used_exact = false;
+  const PlanResult r = PlanSpheresThenExact(
+      spheres.scene, [&]() -> const PlanningScene& { return exact.scene; }, spheres.request, params, &used_exact);
+  ASSERT_TRUE(r.ok()) << to_string(r.status) << ": " << r.message;
+  EXPECT_TRUE(used_exact);
+  EXPECT_NE(r.message.find("off the goal, joined to the end in MoveIt's exact geometry"), std::string::npos) << r.message;
+  EXPECT_TRUE(r.path.front().isApprox(spheres.request.start, 1e-12));
+  const RobotModel& robot = *baxter.model;
+  for (const auto& [name, value] : spheres.request.goal_joints)
+    EXPECT_DOUBLE_EQ(r.path.back()[robot.movable_index(robot.JointIndex(name))], value) << name;
+  EXPECT_FALSE(spheres.scene.IsCollisionFree(r.path.back()));
+  for (std::size_t i = 1; i < r.path.size(); ++i)
+    ASSERT_TRUE(exact.scene.IsMotionFree(r.path[i - 1], r.path[i], params.motion_resolution_m)) << "segment " << i;
+  EXPECT_NEAR(r.path_length_rad, PathLength(r.path), 1e-12);
 }
 
 }  // namespace
