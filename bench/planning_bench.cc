@@ -13,7 +13,8 @@
 //                                             and DIR/tabletop_reach.json.
 //   planning_bench --mbm-dir=DIR [--urdf=F --srdf=F --package-path=D,...] [--planners=A,B] [--time=1]
 //                  [--range=0.5] [--resolution=0.03] [--mesh-excess=0.01] [--seed=0] [--seeds=1] [--limit=N]
-//                  [--collision=moveit|spheres|spheres+exact] [--simplify-time=0.1 (0: off)] --out=FILE.json
+//                  [--collision=moveit|spheres|spheres+exact] [--simplify-time=0.1 (0: off)]
+//                  [--planner-params=name=value,...] --out=FILE.json
 //                                             Every scene*.yaml / request*.yaml pair under DIR (any robot;
 //                                             default models/baxter): validity of start and goal in the exact
 //                                             model (FCL on the URDF shapes), then each planner; one record per
@@ -511,6 +512,12 @@ int RunMbmDir(int argc, char** argv) {
   const std::size_t limit = std::stoul(Arg(argc, argv, "limit", "0"));
   const double simplify_time = std::stod(Arg(argc, argv, "simplify-time", "0.1"));
   const std::string out = Arg(argc, argv, "out", "mbm.json");
+  std::map<std::string, std::string> planner_params;  // --planner-params=name=value,... (e.g. larger_tree_period=500)
+  for (const std::string& item : Split(Arg(argc, argv, "planner-params", ""))) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos) Throw("--planner-params: '{}' is not name=value", item);
+    planner_params[item.substr(0, eq)] = item.substr(eq + 1);
+  }
   RobotDescription description = BaxterDescription();
   if (!urdf.empty()) {
     RobotDescriptionSource source;
@@ -556,6 +563,7 @@ int RunMbmDir(int argc, char** argv) {
       params.seed = seed + k % seeds;
       params.simplify_time_s = simplify_time;
       params.simplify = simplify_time > 0;
+      params.planner_params = planner_params;
       const double cpu0 = ThreadCpuSeconds();
       bool fell_back = false;
       double load_cpu_s = 0;  // loading the exact model's files: not part of the call's figure

@@ -67,6 +67,23 @@ BatchCluster ToBatch(const SphereCluster& c, const RigidTransform& X) {
   return b;
 }
 
+// Sets body->perm / perm_sign when the rotation of X (snapped by ToFloat) is a signed permutation.
+void SignedPermutation(const Transform12& X, BatchBody* body) {
+  int perm[3];
+  float sign[3];
+  for (int c = 0; c < 3; ++c) {
+    int nonzero = 0;
+    for (int r = 0; r < 3; ++r) {
+      const float v = X.r[3 * r + c];
+      if (v == 0.0f) continue;
+      if (v != 1.0f && v != -1.0f) return;
+      ++nonzero, perm[c] = r, sign[c] = v;
+    }
+    if (nonzero != 1) return;
+  }
+  for (int c = 0; c < 3; ++c) body->perm[c] = perm[c], body->perm_sign[c] = sign[c];
+}
+
 // The moving bodies, parents first, with their joints and spheres.
 void AddMovingBodies(const GroupCollisionChecker& group, BatchModel* out) {
   const RobotCollisionModel& m = group.collision_model();
@@ -91,7 +108,7 @@ void AddMovingBodies(const GroupCollisionChecker& group, BatchModel* out) {
     }
     bb.parent_slot = slot_of[body.parent];
     if (bb.parent_slot < 0) bb.X_WJ = ToFloat(group.FixedBodyPose(body.parent) * X_PJ);
-    else bb.X_PJ = ToFloat(X_PJ);
+    else bb.X_PJ = ToFloat(X_PJ), SignedPermutation(bb.X_PJ, &bb);
     bb.cluster_begin = body.cluster_begin;
     bb.cluster_end = body.cluster_end;
     ToFloat(body.bound_center_B, bb.bound_center);

@@ -43,19 +43,19 @@ SpheresThenExact MoveItSpheresThenExact(const CollisionModelParams& base) {
 namespace {
 
 // A configuration near `q` (group values) that the spheres call free, reached from q by a straight motion
-// free in the exact geometry: random directions at distances growing from 0.05 to 0.5 rad (the covers
-// refuse contacts of a few centimetres at most). nullopt when none of the tries is.
+// free in the exact geometry: random directions at distances growing from 0.05 to 1 rad (the covers
+// refuse contacts of a few centimetres at most; 500 tries escaped 104 of the 105 refused Baxter dev plans). nullopt when none of the tries is.
 std::optional<VectorX> EscapeTheCovers(const GroupCollisionChecker& spheres, const GroupCollisionChecker& exact,
                                        const VectorX& q, const VectorX& lower, const VectorX& upper,
                                        double resolution, std::mt19937_64& rng) {
   if (spheres.IsFree(q)) return q;
   if (!exact.IsFree(q)) return std::nullopt;
   std::normal_distribution<double> normal;
-  constexpr int kTries = 200;
+  constexpr int kTries = 500;
   for (int k = 0; k < kTries; ++k) {
     VectorX u(q.size());
     for (int i = 0; i < u.size(); ++i) u[i] = normal(rng);
-    const double step = 0.05 + 0.45 * k / (kTries - 1);
+    const double step = 0.05 + 0.95 * k / (kTries - 1);
     const VectorX near = (q + step * u.normalized()).cwiseMax(lower).cwiseMin(upper);
     if (spheres.IsFree(near) && exact.IsMotionFree(q.data(), near.data(), resolution)) return near;
   }

@@ -35,7 +35,7 @@ SpheresThenExact MoveItSpheresThenExact(const CollisionModelParams& base);
 /// Plan() on `spheres`; when the covers refuse the start or the goal (kStartInCollision, kGoalInCollision),
 /// the scene `exact()` returns (built only then; same obstacles, the exact model) answers: for a joint goal,
 /// Plan() on the spheres between configurations near the refused ends that they accept (random ones 0.05 to
-/// 0.5 rad away), each joined to its end by a straight motion free in the exact geometry; when none is found
+/// 1 rad away), each joined to its end by a straight motion free in the exact geometry; when none is found
 /// (or for a pose goal), Plan() again on `exact()`. The message says which; the planning time and checks are
 /// those of every attempt. `*used_exact` (optional): the exact geometry answered (the whole path is valid
 /// in it).

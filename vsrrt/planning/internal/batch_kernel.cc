@@ -161,11 +161,7 @@ class Kernel {
       } else {
         V P[12];
         LoadTransform(b.parent_slot, P);
-        const float* J = b.X_PJ.r;
-        for (int r = 0; r < 3; ++r) {
-          for (int c = 0; c < 3; ++c) RJ[3 * r + c] = SparseDot(P + 3 * r, J[c], J[3 + c], J[6 + c], hn::Zero(d_));
-          RJ[9 + r] = SparseDot(P + 3 * r, J[9], J[10], J[11], P[9 + r]);
-        }
+        Compose(b, P, RJ);
       }
       Turn(b, RJ);
       float* out = TransformPtr(slot);
@@ -174,18 +170,23 @@ class Kernel {
     }
   }
 
-  // acc + p[0] j0 + p[1] j1 + p[2] j2, skipping zero terms and multiplications by one: joint frames
-  // are mostly axis-aligned (their zeros are exact: BatchCollisionChecker rounds |v| < 1e-9 to 0).
-  // The same skips on every target, so the lanes' results stay the same everywhere.
-  V SparseDot(const V* p, float j0, float j1, float j2, V acc) const {
-    const float j[3] = {j0, j1, j2};
-    for (int k = 0; k < 3; ++k) {
-      if (j[k] == 0.0f) continue;
-      if (j[k] == 1.0f) acc = hn::Add(acc, p[k]);
-      else if (j[k] == -1.0f) acc = hn::Sub(acc, p[k]);
-      else acc = hn::Add(acc, hn::Mul(p[k], hn::Set(d_, j[k])));
+  // X_WJ = X_WP X_PJ. Each entry is the sum p[0] j0 + p[1] j1 + p[2] j2 in that order with IEEE mul and add
+  // (zero terms add an exact zero, a unit one multiplies exactly), so a signed permutation's columns are the
+  // parent's columns times +-1: the same values with 9 multiplications instead of 27 and no branches.
+  void Compose(const BatchBody& b, const V* P, V* RJ) const {
+    const float* J = b.X_PJ.r;
+    for (int r = 0; r < 3; ++r) {
+      const V* p = P + 3 * r;
+      if (b.perm[0] >= 0) {
+        for (int c = 0; c < 3; ++c) RJ[3 * r + c] = hn::Mul(p[b.perm[c]], hn::Set(d_, b.perm_sign[c]));
+      } else {
+        for (int c = 0; c < 3; ++c)
+          RJ[3 * r + c] = hn::Add(hn::Add(hn::Mul(p[0], hn::Set(d_, J[c])), hn::Mul(p[1], hn::Set(d_, J[3 + c]))),
+                                  hn::Mul(p[2], hn::Set(d_, J[6 + c])));
+      }
+      RJ[9 + r] = hn::Add(hn::Add(hn::Add(P[9 + r], hn::Mul(p[0], hn::Set(d_, J[9]))), hn::Mul(p[1], hn::Set(d_, J[10]))),
+                          hn::Mul(p[2], hn::Set(d_, J[11])));
     }
-    return acc;
   }
 
   // The lanes' values of the joint in row `row`.

@@ -27,6 +27,10 @@ struct BatchBody {
   int parent_slot = -1;      ///< Slot (index in BatchModel::bodies) of a moving parent; -1: a fixed parent.
   Transform12 X_WJ;          ///< With a fixed parent: the joint frame in the world (constant).
   Transform12 X_PJ;          ///< With a moving parent: the joint frame in the parent frame.
+  /// X_PJ's rotation as a signed permutation (URDF frames are mostly axis-aligned): column c is
+  /// perm_sign[c] times the unit vector perm[c]; perm[0] = -1 when it is not one.
+  int perm[3] = {-1, -1, -1};
+  float perm_sign[3] = {1, 1, 1};
   BatchJoint joint = BatchJoint::kFixed;
   int q_row = -1;            ///< Row of the active joint in the lane input.
   float axis[3] = {0, 0, 1};
