@@ -28,29 +28,35 @@ struct V3 {
   V x, y, z;
 };
 
-// sin and cos to ~1e-7 for |x| < 1e4: reduction to [-pi, pi] (2 pi split in two for precision), folding to
-// [-pi/2, pi/2], and the Taylor polynomial of degree 11 (error < 6e-8 there).
-HWY_INLINE V SinFolded(D d, V u) {
-  const V u2 = hn::Mul(u, u);
-  V p = hn::Set(d, -2.5052108e-8f);
-  p = hn::Add(hn::Mul(p, u2), hn::Set(d, 2.7557319e-6f));
-  p = hn::Add(hn::Mul(p, u2), hn::Set(d, -1.9841270e-4f));
-  p = hn::Add(hn::Mul(p, u2), hn::Set(d, 8.3333333e-3f));
-  p = hn::Add(hn::Mul(p, u2), hn::Set(d, -1.6666667e-1f));
-  p = hn::Add(hn::Mul(p, u2), hn::Set(d, 1.0f));
-  return hn::Mul(p, u);
-}
-
+// sin and cos to ~3e-8 for |x| < 1e4: the quadrant j = round(x / (pi/2)), r = x - j pi/2 in [-pi/4, pi/4]
+// (pi/2 split in three parts whose products with j are exact), the Taylor polynomials of sin (degree 9,
+// error < 2e-9 there) and cos (degree 8, < 2.5e-8), and the quadrant's swap and signs.
 HWY_INLINE void SinCos(D d, V x, V* s, V* c) {
-  const V k = hn::Floor(hn::Add(hn::Mul(x, hn::Set(d, 0.15915494f)), hn::Set(d, 0.5f)));
-  const V r = hn::Sub(hn::Sub(x, hn::Mul(k, hn::Set(d, 6.28125f))), hn::Mul(k, hn::Set(d, 1.9353072e-3f)));
-  const V pi = hn::Set(d, 3.14159265f), half_pi = hn::Set(d, 1.57079633f);
-  const V rs = hn::IfThenElse(hn::Gt(r, half_pi), hn::Sub(pi, r),
-                              hn::IfThenElse(hn::Lt(r, hn::Neg(half_pi)), hn::Sub(hn::Neg(pi), r), r));
-  V u = hn::Sub(half_pi, r);  // cos r = sin(pi/2 - r), u in [-pi/2, 3 pi/2]
-  u = hn::IfThenElse(hn::Gt(u, half_pi), hn::Sub(pi, u), u);
-  *s = SinFolded(d, rs);
-  *c = SinFolded(d, u);
+  const hn::RebindToSigned<D> di;
+  const V j = hn::Floor(hn::Add(hn::Mul(x, hn::Set(d, 0.63661977f)), hn::Set(d, 0.5f)));
+  V r = hn::Sub(x, hn::Mul(j, hn::Set(d, 1.5703125f)));
+  r = hn::Sub(r, hn::Mul(j, hn::Set(d, 4.837512969970703125e-4f)));
+  r = hn::Sub(r, hn::Mul(j, hn::Set(d, 7.54978995489188216e-8f)));
+  const V r2 = hn::Mul(r, r);
+  V p = hn::Set(d, 2.7557319e-6f);
+  p = hn::Add(hn::Mul(p, r2), hn::Set(d, -1.9841270e-4f));
+  p = hn::Add(hn::Mul(p, r2), hn::Set(d, 8.3333333e-3f));
+  p = hn::Add(hn::Mul(p, r2), hn::Set(d, -1.6666667e-1f));
+  const V sin_r = hn::Add(r, hn::Mul(hn::Mul(r, r2), p));
+  V q = hn::Set(d, 2.4801587e-5f);
+  q = hn::Add(hn::Mul(q, r2), hn::Set(d, -1.3888889e-3f));
+  q = hn::Add(hn::Mul(q, r2), hn::Set(d, 4.1666667e-2f));
+  q = hn::Add(hn::Mul(q, r2), hn::Set(d, -0.5f));
+  const V cos_r = hn::Add(hn::Set(d, 1.0f), hn::Mul(r2, q));
+  // x = r + j pi/2: (sin, cos) = (sin r, cos r), (cos r, -sin r), (-sin r, -cos r), (-cos r, sin r) for j mod 4.
+  const auto ji = hn::ConvertTo(di, j);
+  const auto one = hn::Set(di, 1), two = hn::Set(di, 2);
+  const auto odd = hn::RebindMask(d, hn::Eq(hn::And(ji, one), one));
+  const auto negate_sin = hn::RebindMask(d, hn::Eq(hn::And(ji, two), two));
+  const auto negate_cos = hn::RebindMask(d, hn::Eq(hn::And(hn::Add(ji, one), two), two));
+  const V sn = hn::IfThenElse(odd, cos_r, sin_r), cs = hn::IfThenElse(odd, sin_r, cos_r);
+  *s = hn::IfThenElse(negate_sin, hn::Neg(sn), sn);
+  *c = hn::IfThenElse(negate_cos, hn::Neg(cs), cs);
 }
 
 HWY_INLINE V Dot3(V a0, V a1, V a2, V b0, V b1, V b2) {
@@ -104,6 +110,7 @@ class Kernel {
   Kernel(const BatchModel& model, BatchScratch* scratch) : m_(model), s_(*scratch), n_(hn::Lanes(d_)) {}
 
   std::uint64_t Run(bool first_hit) {
+    first_hit_ = first_hit;
     ++s_.stamp;
     if (s_.stamp == 0) {  // wrapped: stale stamps could match
       std::fill(s_.cluster_stamp.begin(), s_.cluster_stamp.end(), 0u);
@@ -307,8 +314,8 @@ class Kernel {
     const BatchCluster& cl = m_.clusters[cluster];
     if (bound_first && hn::AllFalse(d_, Hits(d_, o, ClusterCenter(cluster, X), hn::Add(hn::Set(d_, cl.radius), pad))))
       return Any();
-    EnsureCenters(cluster, X);
     M hit = None();  // a local mask: the member would carry each test through memory
+    EnsureCenters(cluster, X);
     for (int t = cl.sphere_begin; t < cl.sphere_end; ++t) hit = hn::Or(hit, Hits(d_, o, Center(t), hn::Set(d_, m_.r_obstacle[t])));
     Add(hit);
     return Any();
@@ -464,6 +471,7 @@ class Kernel {
   std::size_t n_;
   M hit_ = hn::FirstN(D(), 0);
   V t_ = hn::Zero(D());  // the lanes' interpolation parameters
+  bool first_hit_ = false;
 };
 
 std::size_t LanesImpl() { return hn::Lanes(D()); }
