@@ -43,8 +43,9 @@ SpheresThenExact MoveItSpheresThenExact(const CollisionModelParams& base) {
 namespace {
 
 // A configuration near `q` (group values) that the spheres call free, reached from q by a straight motion
-// free in the exact geometry: random directions at distances growing from 0.05 to 1 rad (the covers
-// refuse contacts of a few centimetres at most; 500 tries escaped 104 of the 105 refused Baxter dev plans). nullopt when none of the tries is.
+// free in the exact geometry: random directions at distances growing from 0.05 to 1 rad (the covers refuse
+// contacts of a few centimetres at most; 500 tries escape 104 of the 105 refused Baxter dev plans of seeds
+// 0-4). nullopt when none of the tries does.
 std::optional<VectorX> EscapeTheCovers(const GroupCollisionChecker& spheres, const GroupCollisionChecker& exact,
                                        const VectorX& q, const VectorX& lower, const VectorX& upper,
                                        double resolution, std::mt19937_64& rng) {
@@ -91,7 +92,9 @@ bool PlanThroughEscapes(const PlanningScene& spheres, const PlanningScene& exact
   inner.start = on_spheres.FullConfiguration(near_start->data());
   for (std::size_t i = 0; i < joints.size(); ++i) inner.goal_joints[names[joints[i]]] = (*near_goal)[i];
   const double search_s = SecondsSince(t0), search_cpu_s = ThreadCpuSeconds() - cpu0;
-  PlanResult r = Plan(spheres, inner, params);
+  PlannerParams within = params;  // the budget left
+  within.time_limit_s = std::max(1e-3, params.time_limit_s - refused.planning_time_s - search_s);
+  PlanResult r = Plan(spheres, inner, within);
   if (!r.ok()) return false;
   const auto join = [&](std::vector<VectorX>* path) {
     if (*near_start != start) path->insert(path->begin(), request.start);
@@ -126,12 +129,16 @@ PlanResult PlanSpheresThenExact(const PlanningScene& spheres, const std::functio
   const bool refused = result.status == PlanStatus::kStartInCollision || result.status == PlanStatus::kGoalInCollision;
   if (used_exact) *used_exact = refused;
   if (!refused) return result;
+  const PlanningScene& exact_scene = exact();  // built (the caller's cost) before the clock starts
   PlanResult escaped;
-  if (PlanThroughEscapes(spheres, exact(), request, params, result, &escaped)) return escaped;
+  const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = ThreadCpuSeconds();
+  if (PlanThroughEscapes(spheres, exact_scene, request, params, result, &escaped)) return escaped;
+  const double tried_s = SecondsSince(t0), tried_cpu_s = ThreadCpuSeconds() - cpu0;  // the escapes that failed
   const PlanResult first = result;
-  result = Plan(exact(), request, params);
-  result.planning_time_s += first.planning_time_s;
-  result.planning_cpu_s += first.planning_cpu_s;
+  result = Plan(exact_scene, request, params);
+  result.planning_time_s += first.planning_time_s + tried_s;
+  result.planning_cpu_s += first.planning_cpu_s + tried_cpu_s;
   result.collision_checks += first.collision_checks;
   const std::string note = "the spheres refused it (" + first.message + "); planned on MoveIt's exact geometry";
   result.message = result.message.empty() ? note : result.message + "; " + note;
