@@ -387,12 +387,22 @@ class Kernel {
     V XA[12], XB[12];
     LoadTransform(p.a, XA);
     LoadTransform(p.b_slot, XB);
+    // B's clusters that meet A's bound, once (a pair of bodies with 16 clusters each has 256 cluster pairs).
+    constexpr int kMaxNear = 64;
+    int near_b[kMaxNear], num_near = 0;
+    const bool listed = B.cluster_end - B.cluster_begin <= kMaxNear;
+    if (listed)
+      for (int e = B.cluster_begin; e < B.cluster_end; ++e)
+        if (!hn::AllFalse(d_, SpheresHit(ClusterCenter(e, XB), hn::Add(hn::Set(d_, m_.clusters[e].radius), pad), ca, ra)))
+          near_b[num_near++] = e;
     for (int c = A.cluster_begin; c < A.cluster_end; ++c) {
       const BatchCluster& cla = m_.clusters[c];
       const V3 pa = ClusterCenter(c, XA);
       const V rca = hn::Add(hn::Set(d_, cla.radius), pad);
       if (hn::AllFalse(d_, SpheresHit(pa, rca, cb, rb))) continue;
-      for (int e = B.cluster_begin; e < B.cluster_end; ++e) {
+      const int count = listed ? num_near : B.cluster_end - B.cluster_begin;
+      for (int i = 0; i < count; ++i) {
+        const int e = listed ? near_b[i] : B.cluster_begin + i;
         const BatchCluster& clb = m_.clusters[e];
         if (Allowed(p.masked, cla.link, clb.link)) continue;
         const V3 pb = ClusterCenter(e, XB);
@@ -411,6 +421,7 @@ class Kernel {
             hit = hn::Or(hit, SpheresHit(ps, rs, Center(u), hn::Set(d_, m_.r_self[u])));
         }
         Add(hit);
+        if (first_hit_ && Any()) return;
       }
     }
   }
