@@ -28,7 +28,8 @@ struct V3 {
   V x, y, z;
 };
 
-// sin and cos to ~3e-8 for |x| < 1e4: the quadrant j = round(x / (pi/2)), r = x - j pi/2 in [-pi/4, pi/4]
+// sin and cos to ~1e-7 (float rounding; 1.0e-7 the largest error of an exact emulation over |x| <= 100) for
+// |x| < 1e4: the quadrant j = round(x / (pi/2)), r = x - j pi/2 in [-pi/4, pi/4]
 // (pi/2 split in three parts whose products with j are exact), the Taylor polynomials of sin (degree 9,
 // error < 2e-9 there) and cos (degree 8, < 2.5e-8), and the quadrant's swap and signs.
 HWY_INLINE void SinCos(D d, V x, V* s, V* c) {
