@@ -109,6 +109,9 @@ void CameraSelfCalibrationParams::Validate() const {
   positive(model_spacing, "model_spacing");
   positive(max_translation_m, "max_translation_m");
   positive(max_rotation_deg, "max_rotation_deg");
+  positive(floor_spacing, "floor_spacing");
+  if (!(median_factor >= 0) || !std::isfinite(median_factor))
+    Throw("camera_calibration.median_factor = {} must be >= 0", median_factor);
   if (cloud_stride < 1) Throw("camera_calibration.cloud_stride = {} must be >= 1", cloud_stride);
   if (iterations_per_stage < 1) Throw("camera_calibration.iterations_per_stage = {} must be >= 1", iterations_per_stage);
   if (min_correspondences < 6) Throw("camera_calibration.min_correspondences = {} must be >= 6", min_correspondences);
@@ -121,7 +124,7 @@ CameraSelfCalibrationParams CameraSelfCalibrationParams::FromYaml(const YAML::No
   if (!node) return p;
   CheckFields(node,
               {"links", "model_spacing", "cloud_stride", "correspondence_distances", "iterations_per_stage",
-               "min_correspondences", "max_translation_m", "max_rotation_deg"},
+               "min_correspondences", "max_translation_m", "max_rotation_deg", "floor", "floor_spacing", "median_factor"},
               context);
   p.links = ReadFieldOr(node, "links", context, p.links);
   p.model_spacing = ReadFieldOr(node, "model_spacing", context, p.model_spacing);
@@ -131,6 +134,9 @@ CameraSelfCalibrationParams CameraSelfCalibrationParams::FromYaml(const YAML::No
   p.min_correspondences = ReadFieldOr(node, "min_correspondences", context, p.min_correspondences);
   p.max_translation_m = ReadFieldOr(node, "max_translation_m", context, p.max_translation_m);
   p.max_rotation_deg = ReadFieldOr(node, "max_rotation_deg", context, p.max_rotation_deg);
+  p.floor = ReadFieldOr(node, "floor", context, p.floor);
+  p.floor_spacing = ReadFieldOr(node, "floor_spacing", context, p.floor_spacing);
+  p.median_factor = ReadFieldOr(node, "median_factor", context, p.median_factor);
   WithErrorContext(context, [&] { p.Validate(); });
   return p;
 }
@@ -143,7 +149,10 @@ nlohmann::json CameraSelfCalibrationParams::ToJson() const {
           {"iterations_per_stage", iterations_per_stage},
           {"min_correspondences", min_correspondences},
           {"max_translation_m", max_translation_m},
-          {"max_rotation_deg", max_rotation_deg}};
+          {"max_rotation_deg", max_rotation_deg},
+          {"floor", floor},
+          {"floor_spacing", floor_spacing},
+          {"median_factor", median_factor}};
 }
 
 std::string to_string(CameraCalibrationStatus status) {
@@ -166,8 +175,11 @@ nlohmann::json CameraCalibrationResult::ToJson() const {
           {"camera_pose_believed", vsrrt::ToJson(X_WC_believed)},
           {"camera_pose", vsrrt::ToJson(X_WC)},
           {"model_points", model_points},
+          {"floor_points", floor_points},
+          {"floor_z", std::isfinite(floor_z) ? nlohmann::json(floor_z) : nlohmann::json(nullptr)},
           {"cloud_points", cloud_points},
           {"correspondences", correspondences},
+          {"link_correspondences", link_correspondences},
           {"rms_mm", 1e3 * rms_m},
           {"time_ms", time_ms}};
 }
@@ -198,6 +210,75 @@ void SampleRobotSurface(const RobotModel& model, const VectorX& q, const std::ve
     }
 }
 
+namespace {
+
+using PclCloud = pcl::PointCloud<pcl::PointNormal>;
+
+// Target points on the floor plane z = floor_z (normal +z), a grid of `spacing` over the xy extent of the
+// cloud's usable points within `reach` of that plane (padded by reach): the floor the camera may see.
+void AddFloorTarget(const PointCloud& cloud, const std::vector<std::uint8_t>* usable, int stride, double floor_z,
+                    double reach, double spacing, PclCloud* target) {
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
+  for (int v = 0; v < int(cloud.height); v += stride)
+    for (int u = 0; u < int(cloud.width); u += stride) {
+      const std::size_t i = std::size_t(v) * cloud.width + u;
+      const Eigen::Vector3f& p = cloud.points[i];
+      if (!IsFinitePoint(p) || (usable && !(*usable)[i]) || std::abs(p.z() - floor_z) > reach) continue;
+      lo = lo.cwiseMin(p.head<2>().cast<double>());
+      hi = hi.cwiseMax(p.head<2>().cast<double>());
+    }
+  if (!(lo.x() <= hi.x())) return;
+  lo -= Eigen::Vector2d::Constant(reach);
+  hi += Eigen::Vector2d::Constant(reach);
+  for (double x = lo.x(); x <= hi.x(); x += spacing)
+    for (double y = lo.y(); y <= hi.y(); y += spacing) target->push_back(ToPcl(Vector3(x, y, floor_z), Vector3::UnitZ()));
+}
+
+// The cloud's usable points (one in stride x stride) within `reach` of a target point.
+PclCloud::Ptr SourceNearTarget(const PointCloud& cloud, const std::vector<std::uint8_t>* usable, int stride,
+                               const pcl::KdTreeFLANN<pcl::PointNormal>& tree, double reach) {
+  auto source = pcl::make_shared<PclCloud>();
+  std::vector<int> index(1);
+  std::vector<float> d2(1);
+  for (int v = 0; v < int(cloud.height); v += stride)
+    for (int u = 0; u < int(cloud.width); u += stride) {
+      const std::size_t i = std::size_t(v) * cloud.width + u;
+      const Eigen::Vector3f& p = cloud.points[i];
+      if (!IsFinitePoint(p) || (usable && !(*usable)[i])) continue;
+      pcl::PointNormal s = ToPcl(p.cast<double>(), Vector3::Zero());
+      if (tree.nearestKSearch(s, 1, index, d2) == 1 && d2[0] <= reach * reach) source->push_back(s);
+    }
+  return source;
+}
+
+// Point-to-plane ICP, coarse to fine; each stage starts from the last one's transform. Returns T and the
+// source aligned by it.
+Eigen::Matrix4d RegisterCoarseToFine(const PclCloud::Ptr& source, const PclCloud::Ptr& target,
+                                     const CameraSelfCalibrationParams& params, PclCloud* aligned) {
+  pcl::IterativeClosestPointWithNormals<pcl::PointNormal, pcl::PointNormal, double> icp;
+  icp.setInputSource(source);
+  icp.setInputTarget(target);
+  icp.setMaximumIterations(params.iterations_per_stage);
+  icp.setTransformationEpsilon(1e-12);
+  icp.setEuclideanFitnessEpsilon(1e-12);
+  // Robust to the cloud's other things near the model (objects, the arm's own kinematic error): pairs
+  // farther than median_factor x the median pair distance are dropped at each iteration.
+  if (params.median_factor > 0) {
+    auto rejector = pcl::make_shared<pcl::registration::CorrespondenceRejectorMedianDistance>();
+    rejector->setMedianFactor(params.median_factor);
+    icp.addCorrespondenceRejector(rejector);
+  }
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  for (double distance : params.correspondence_distances) {
+    icp.setMaxCorrespondenceDistance(distance);
+    icp.align(*aligned, T);
+    T = icp.getFinalTransformation();
+  }
+  return T;
+}
+
+}  // namespace
+
 CameraCalibrationResult CalibrateCameraFromRobot(const ImageF& depth, const CameraIntrinsics& K, const Pose& X_WC_believed,
                                                  const RobotModel& model, const VectorX& q,
                                                  const CameraSelfCalibrationParams& params,
@@ -221,64 +302,47 @@ CameraCalibrationResult CalibrateCameraFromRobot(const ImageF& depth, const Came
   // The model's surface facing the believed camera (the far sides cannot be seen).
   std::vector<Vector3> points, normals;
   SampleRobotSurface(model, q, params.links, params.model_spacing, &points, &normals);
-  auto target = pcl::make_shared<pcl::PointCloud<pcl::PointNormal>>();
+  auto target = pcl::make_shared<PclCloud>();
   const Vector3 eye = X_WC_believed.translation();
   for (std::size_t i = 0; i < points.size(); ++i)
     if (normals[i].dot(eye - points[i]) > 0) target->push_back(ToPcl(points[i], normals[i]));
   r.model_points = int(target->size());
   if (target->size() < 3) return done(CameraCalibrationStatus::kNoModelPoints, "no model surface faces the camera");
 
+  // The floor under the lowest point of the chosen links, where the cloud may see it.
+  const PointCloud cloud = PointCloudFromDepth(depth, K, X_WC_believed);
+  const double reach = params.correspondence_distances.front();
+  if (params.floor) {
+    r.floor_z = INFINITY;
+    for (const Vector3& p : points) r.floor_z = std::min(r.floor_z, p.z());
+    AddFloorTarget(cloud, usable, params.cloud_stride, r.floor_z, reach, params.floor_spacing, target.get());
+    r.floor_points = int(target->size()) - r.model_points;
+  }
+
   // The cloud (believed pose) near the model: within the first stage's distance of a model point.
   pcl::KdTreeFLANN<pcl::PointNormal> tree;
   tree.setInputCloud(target);
-  const PointCloud cloud = PointCloudFromDepth(depth, K, X_WC_believed);
-  auto source = pcl::make_shared<pcl::PointCloud<pcl::PointNormal>>();
-  const double reach = params.correspondence_distances.front();
-  std::vector<int> index(1);
-  std::vector<float> d2(1);
-  for (int v = 0; v < int(cloud.height); v += params.cloud_stride)
-    for (int u = 0; u < int(cloud.width); u += params.cloud_stride) {
-      const std::size_t i = std::size_t(v) * cloud.width + u;
-      const Eigen::Vector3f& p = cloud.points[i];
-      if (!IsFinitePoint(p) || (usable && !(*usable)[i])) continue;
-      pcl::PointNormal s = ToPcl(p.cast<double>(), Vector3::Zero());
-      if (tree.nearestKSearch(s, 1, index, d2) == 1 && d2[0] <= reach * reach) source->push_back(s);
-    }
+  const PclCloud::Ptr source = SourceNearTarget(cloud, usable, params.cloud_stride, tree, reach);
   r.cloud_points = int(source->size());
   if (int(source->size()) < params.min_correspondences)
     return done(CameraCalibrationStatus::kTooFewPoints,
                 fmt::format("{} cloud points within {} m of the model (at least {} needed)", source->size(), reach,
                             params.min_correspondences));
 
-  // Point-to-plane ICP, coarse to fine; each stage starts from the last one's transform.
-  pcl::IterativeClosestPointWithNormals<pcl::PointNormal, pcl::PointNormal, double> icp;
-  icp.setInputSource(source);
-  icp.setInputTarget(target);
-  icp.setMaximumIterations(params.iterations_per_stage);
-  icp.setTransformationEpsilon(1e-12);
-  icp.setEuclideanFitnessEpsilon(1e-12);
-  // Robust to the cloud's other things near the model (objects, the arm's own kinematic error): pairs
-  // farther than 3 x the median pair distance are dropped at each iteration.
-  auto rejector = pcl::make_shared<pcl::registration::CorrespondenceRejectorMedianDistance>();
-  rejector->setMedianFactor(3.0);
-  icp.addCorrespondenceRejector(rejector);
-  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
-  pcl::PointCloud<pcl::PointNormal> aligned;
-  for (double distance : params.correspondence_distances) {
-    icp.setMaxCorrespondenceDistance(distance);
-    icp.align(aligned, T);
-    T = icp.getFinalTransformation();
-  }
-  r.correction.matrix() = T;
+  PclCloud aligned;
+  r.correction.matrix() = RegisterCoarseToFine(source, target, params, &aligned);
   // Orthonormalize (float clouds, double estimation: the rotation is within 1e-7 of one).
   r.correction.linear() = Eigen::Quaterniond(r.correction.rotation()).normalized().toRotationMatrix();
 
   // The fit's residual on the last stage's correspondences.
   const double last = params.correspondence_distances.back();
   double sum = 0;
+  std::vector<int> index(1);
+  std::vector<float> d2(1);
   for (const pcl::PointNormal& s : aligned) {
     if (tree.nearestKSearch(s, 1, index, d2) == 1 && d2[0] <= last * last) {
       ++r.correspondences;
+      r.link_correspondences += index[0] < r.model_points;
       sum += d2[0];
     }
   }
@@ -287,12 +351,12 @@ CameraCalibrationResult CalibrateCameraFromRobot(const ImageF& depth, const Came
   // 3 deg about the camera's centre alone has one of ~10 cm at 2 m from it).
   const double moved = ((r.correction * X_WC_believed).translation() - X_WC_believed.translation()).norm();
   const double turned = kRadToDeg * Eigen::AngleAxisd(r.correction.linear()).angle();
-  if (r.correspondences < params.min_correspondences || moved > params.max_translation_m ||
+  if (r.link_correspondences < params.min_correspondences || moved > params.max_translation_m ||
       turned > params.max_rotation_deg) {
     const std::string why = fmt::format("ICP's correction (the camera moved {:.1f} mm, turned {:.2f} deg, {} "
-                                        "correspondences) is beyond the limits ({} m, {} deg, {} correspondences): "
-                                        "the believed pose is kept",
-                                        1e3 * moved, turned, r.correspondences, params.max_translation_m,
+                                        "correspondences on the links) is beyond the limits ({} m, {} deg, {} "
+                                        "correspondences): the believed pose is kept",
+                                        1e3 * moved, turned, r.link_correspondences, params.max_translation_m,
                                         params.max_rotation_deg, params.min_correspondences);
     r.correction = Pose::Identity();
     return done(CameraCalibrationStatus::kRejected, why);

@@ -6,6 +6,7 @@
 // links sit where the model says; its arms only roughly (the kinematic error), so the links to use are
 // the robot config's choice. No PCL type leaves the .cc.
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -31,11 +32,20 @@ struct CameraSelfCalibrationParams {
   /// move points up to ~11 cm, so the first stage reaches past that. @pre positive, at least one.
   std::vector<double> correspondence_distances{0.15, 0.08, 0.04, 0.02, 0.01, 0.005};
   int iterations_per_stage = 20;  ///< ICP iterations at most per stage; @pre >= 1.
-  int min_correspondences = 300;  ///< Fewer cloud points near the model at the last stage: refused; @pre >= 6.
+  /// Fewer cloud points near the model (near the links, with the floor) at the last stage: refused; @pre >= 6.
+  int min_correspondences = 300;
   /// The result is refused (the believed pose kept) when it moves the camera farther than this [m] or turns
   /// it by more [deg]: a registration that ran away, not a calibration. @pre > 0.
   double max_translation_m = 0.10;
   double max_rotation_deg = 10;
+  /// Also register the floor the robot stands on: the horizontal plane (world z up) through the lowest
+  /// point of the chosen links (Baxter's pedestal foot). Fixed links seen only from the side (a torso,
+  /// a column) have no face that fixes the height; the floor does. Use with a mask that keeps the floor.
+  bool floor = false;
+  double floor_spacing = 0.02;   ///< Spacing of the floor's target points [m]; @pre > 0.
+  /// Pairs farther than this x the median pair distance are dropped at each ICP iteration (PCL's
+  /// CorrespondenceRejectorMedianDistance); 0: none. @pre >= 0.
+  double median_factor = 3.0;
 
   /// @throws vsrrt::Error naming the field and value.
   void Validate() const;
@@ -64,8 +74,13 @@ struct CameraCalibrationResult {
   Pose X_WC = Pose::Identity();           ///< The corrected pose (X_WC_believed when not kOk).
   Pose correction = Pose::Identity();     ///< T, world frame: X_WC = T * X_WC_believed.
   int model_points = 0;                   ///< Model surface points facing the camera.
+  int floor_points = 0;                   ///< Of the target, points on the floor (params.floor).
+  double floor_z = NAN;                   ///< The floor's height [m] when params.floor, else NaN.
   int cloud_points = 0;                   ///< Cloud points given to ICP (near the model).
   int correspondences = 0;                ///< Cloud points within the last stage's distance after the fit.
+  /// Of them, those whose nearest target point is on the links (not the floor): at least
+  /// params.min_correspondences, or the result is refused (the floor alone leaves x, y and yaw free).
+  int link_correspondences = 0;
   double rms_m = 0;                       ///< Their RMS distance to the model points [m].
   double time_ms = 0;                     ///< Wall-clock time [ms] (reports only).
   /// {status, message, correction: {translation_mm, rotation_deg (axis-angle vector)}, X_WC, counts, rms}.

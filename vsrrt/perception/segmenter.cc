@@ -215,13 +215,18 @@ SegmentationResult Segmenter::SegmentCandidates(const PointCloudView& cloud, con
   return std::move(r);
 }
 
-std::vector<std::uint8_t> RegistrationMask(const PointCloud& cloud, const SegmentationResult& r, double plane_band_m) {
+std::vector<std::uint8_t> RegistrationMask(const PointCloud& cloud, const SegmentationResult& r, double plane_band_m,
+                                           bool keep_below_plane) {
   std::vector<std::uint8_t> mask(cloud.size(), 0);
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f& p = cloud.points[i];
     if (!IsFinitePoint(p)) continue;
-    mask[i] = !r.ok() || (r.labels[i] != PointLabel::kTable && r.labels[i] != PointLabel::kBelowTable &&
-                          r.table_plane.SignedDistance(p.cast<double>()) > plane_band_m);
+    const double d = r.ok() ? r.table_plane.SignedDistance(p.cast<double>()) : 0;
+    if (keep_below_plane)
+      mask[i] = !r.ok() || (r.labels[i] != PointLabel::kTable && std::abs(d) > plane_band_m);
+    else
+      mask[i] = !r.ok() || (r.labels[i] != PointLabel::kTable && r.labels[i] != PointLabel::kBelowTable &&
+                            d > plane_band_m);
   }
   return mask;
 }

@@ -84,9 +84,11 @@ struct SegmentationResult {
 
 /// The pixels of a segmentation's cloud (`cloud`, the one it segmented) the camera self-calibration may
 /// register (1) or not (0): not the table, nothing below its plane's inlier band (floor, legs, the
-/// table's edge), no invalid point. Without a plane (status != kOk): every finite point.
+/// table's edge), no invalid point. Without a plane (status != kOk): every finite point. With
+/// `keep_below_plane` only the table's points and its plane's band are left out: what lies below (the
+/// floor, the robot's pedestal) is kept, for a registration that has the floor in its target.
 std::vector<std::uint8_t> RegistrationMask(const PointCloud& cloud, const SegmentationResult& r,
-                                           double plane_band_m);
+                                           double plane_band_m, bool keep_below_plane = false);
 
 /// The segmentation pipeline. Keeps scratch buffers between calls (not thread-safe; one per thread).
 class Segmenter {

@@ -172,7 +172,8 @@ PerceptionSimulationResult SegmentPedestalFrame(PedestalFrame frame, Segmenter& 
     // A first segmentation with the believed pose finds the table and the floor, which are left out.
     const SegmentationResult believed = segmenter.SegmentDepth(r.image.depth, r.intrinsics, r.X_WC_reported);
     const std::vector<std::uint8_t> usable =
-        RegistrationMask(segmenter.cloud(), believed, 2 * segmenter.params().plane.distance_threshold);
+        RegistrationMask(segmenter.cloud(), believed, 2 * segmenter.params().plane.distance_threshold,
+                         segmenter.params().camera_calibration.floor);
     r.calibration = CalibrateCameraFromRobot(r.image.depth, r.intrinsics, r.X_WC_reported, model, r.q,
                                              segmenter.params().camera_calibration, &usable);
     r.X_WC_used = r.calibration->X_WC;
