@@ -15,10 +15,38 @@ void CheckFinite(double v, const char* name) {
   if (!std::isfinite(v)) Throw("faults.{} = {} must be finite", name, v);
 }
 
+// SplitMix64 (Steele, Lea, Flood 2014): a stream of doubles in [0, 1) defined by the seed alone.
+struct SplitMix64 {
+  std::uint64_t state;
+  double Uniform() {
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+    return double(z >> 11) * 0x1.0p-53;
+  }
+  // A direction uniform on the unit sphere.
+  Vector3 Direction() {
+    const double z = 2 * Uniform() - 1, phi = 2 * M_PI * Uniform(), rho = std::sqrt(std::max(0.0, 1 - z * z));
+    return Vector3(rho * std::cos(phi), rho * std::sin(phi), z);
+  }
+};
+
 }  // namespace
+
+Pose PedestalPoseErrorForSeed(double t_m, double r_deg, std::uint64_t seed) {
+  SplitMix64 draw{seed * 0x2545f4914f6cdd1dull + 0x5851f42d4c957f2dull};
+  const Vector3 t = t_m * draw.Direction();
+  const Vector3 axis = draw.Direction();
+  Pose X = MakePose(t);
+  X.linear() = Eigen::AngleAxisd(r_deg * kDeg, axis).toRotationMatrix();
+  return X;
+}
 
 void FaultParams::Validate() const {
   for (double v : pedestal_camera_pose_error) CheckFinite(v, "pedestal_camera_pose_error");
+  for (double v : pedestal_camera_pose_error_random)
+    if (!(v >= 0) || !std::isfinite(v)) Throw("faults.pedestal_camera_pose_error_random = {} must be >= 0", v);
   if (!(depth_noise_scale >= 0) || !std::isfinite(depth_noise_scale))
     Throw("faults.depth_noise_scale = {} must be >= 0", depth_noise_scale);
   if (!(depth_dropout >= 0 && depth_dropout < 1)) Throw("faults.depth_dropout = {} must be in [0, 1)", depth_dropout);
@@ -44,7 +72,7 @@ FaultParams FaultParams::FromYaml(const YAML::Node& node, const std::string& con
   FaultParams f;
   if (!node || node.IsNull()) return f;
   CheckFields(node,
-              {"pedestal_camera_pose_error", "depth_noise_scale", "depth_dropout", "wrist_intrinsics_error",
+              {"pedestal_camera_pose_error", "pedestal_camera_pose_error_random", "depth_noise_scale", "depth_dropout", "wrist_intrinsics_error",
                "wrist_image_frozen_after", "actuator_bias_deg", "actuator_lag_s", "stuck_joint", "unreachable_goal",
                "wrist_occluder", "texture_less_target", "depth_frames_dropped"},
               context);
@@ -53,6 +81,11 @@ FaultParams FaultParams::FromYaml(const YAML::Node& node, const std::string& con
     Throw("{}: field 'pedestal_camera_pose_error' has {} numbers, expected 6 ([dx, dy, dz] m, [rx, ry, rz] deg)",
           context, pose_error.size());
   for (size_t i = 0; i < pose_error.size(); ++i) f.pedestal_camera_pose_error[i] = pose_error[i];
+  const auto drawn = ReadFieldOr<std::vector<double>>(node, "pedestal_camera_pose_error_random", context, {});
+  if (!drawn.empty() && drawn.size() != 2)
+    Throw("{}: field 'pedestal_camera_pose_error_random' has {} numbers, expected 2 ([t] m, [r] deg)", context,
+          drawn.size());
+  for (size_t i = 0; i < drawn.size(); ++i) f.pedestal_camera_pose_error_random[i] = drawn[i];
   f.depth_noise_scale = ReadFieldOr(node, "depth_noise_scale", context, f.depth_noise_scale);
   f.depth_dropout = ReadFieldOr(node, "depth_dropout", context, f.depth_dropout);
   f.wrist_intrinsics_error = ReadFieldOr(node, "wrist_intrinsics_error", context, f.wrist_intrinsics_error);
@@ -79,6 +112,7 @@ FaultParams FaultParams::FromYaml(const YAML::Node& node, const std::string& con
 
 nlohmann::json FaultParams::ToJson() const {
   return {{"pedestal_camera_pose_error", pedestal_camera_pose_error},
+          {"pedestal_camera_pose_error_random", pedestal_camera_pose_error_random},
           {"depth_noise_scale", depth_noise_scale},
           {"depth_dropout", depth_dropout},
           {"wrist_intrinsics_error", wrist_intrinsics_error},
@@ -104,6 +138,9 @@ void ApplySceneFaults(const FaultParams& faults, Scene* scene) {
   const auto& e = faults.pedestal_camera_pose_error;
   scene->depth_camera.calibration_error =
       scene->depth_camera.calibration_error * MakePose({e[0], e[1], e[2]}, Vector3(e[3], e[4], e[5]) * kDeg);
+  if (const auto& r = faults.pedestal_camera_pose_error_random; r[0] > 0 || r[1] > 0)
+    scene->depth_camera.calibration_error =
+        scene->depth_camera.calibration_error * PedestalPoseErrorForSeed(r[0], r[1], scene->seed);
   DepthNoise& noise = scene->depth_camera.noise;
   if (faults.depth_noise_scale > 0) {
     noise.enabled = true;

@@ -7,6 +7,7 @@
 // biased or stick from the first command on. A mission on a robot over ROS does not apply them.
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -37,6 +38,10 @@ struct FaultParams {
   /// The pedestal camera's true pose vs the one the software believes: [dx, dy, dz] [m], [rx, ry, rz] [deg]
   /// (X_WC_reported = X_WC * X_error, as DepthCameraSpec::calibration_error).
   std::array<double, 6> pedestal_camera_pose_error{};
+  /// A pedestal camera pose error of exactly [t, r] ([m], [deg]; YAML `pedestal_camera_pose_error_random`):
+  /// a translation of length t and a turn of r about the camera's centre, their directions drawn from the
+  /// scene's seed (one error per seeded scene; see PedestalPoseErrorForSeed); composed after the fixed one.
+  std::array<double, 2> pedestal_camera_pose_error_random{};
   /// 0: the scene's depth noise as it is; k > 0: the noise model on with its sigmas times k.
   double depth_noise_scale = 0;
   /// Fraction of the pedestal depth pixels dropped (NaN), in [0, 1).
@@ -69,6 +74,11 @@ struct FaultParams {
   /// The actuator faults for Simulator::SetActuatorFaults.
   ActuatorFaults actuator() const;
 };
+
+/// The error of `pedestal_camera_pose_error_random` = [t_m, r_deg] for a scene seed: the translation's and
+/// the rotation axis's directions uniform on the sphere (a SplitMix64 stream of the seed, the same on every
+/// platform), lengths exactly t_m [m] and r_deg [deg].
+Pose PedestalPoseErrorForSeed(double t_m, double r_deg, std::uint64_t seed);
 
 /// Applies the scene faults (pedestal camera pose error, depth noise and dropout, unreachable goal, the
 /// texture-less target, and the occluder's slab for wrist_occluder).

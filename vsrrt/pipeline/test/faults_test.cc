@@ -56,6 +56,30 @@ TEST(FaultParamsTest, SceneFaultsChangeTheSceneOnly) {
   EXPECT_DOUBLE_EQ(BelievedWristIntrinsics(f, truth).cx, truth.cx);
 }
 
+// Issue 15 (b)'s errors "up to 3 cm / 3 deg" over many seeds: one error per seed, of exactly the given
+// lengths, in directions that differ from seed to seed and repeat for the same seed.
+TEST(FaultParamsTest, TheDrawnPedestalPoseErrorHasTheGivenSizeAndDependsOnTheSeedOnly) {
+  const FaultParams f = FaultParams::FromYaml(YAML::Load("{pedestal_camera_pose_error_random: [0.03, 3]}"), "f.yaml");
+  EXPECT_DOUBLE_EQ(f.pedestal_camera_pose_error_random[0], 0.03);
+  Vector3 mean_direction = Vector3::Zero();
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    Scene scene;
+    scene.seed = seed;
+    ApplySceneFaults(f, &scene);
+    const Pose& E = scene.depth_camera.calibration_error;
+    EXPECT_NEAR(E.translation().norm(), 0.03, 1e-12) << seed;
+    EXPECT_NEAR(Eigen::AngleAxisd(E.linear()).angle(), 3 * M_PI / 180, 1e-12) << seed;
+    EXPECT_TRUE(E.isApprox(PedestalPoseErrorForSeed(0.03, 3, seed)));
+    mean_direction += E.translation() / 0.03 / 200;
+  }
+  EXPECT_FALSE(PedestalPoseErrorForSeed(0.03, 3, 1).isApprox(PedestalPoseErrorForSeed(0.03, 3, 2)));
+  EXPECT_LT(mean_direction.norm(), 0.2) << "directions spread over the sphere";
+  EXPECT_THROW_WITH(FaultParams::FromYaml(YAML::Load("{pedestal_camera_pose_error_random: [0.03]}"), "f.yaml"),
+                    "'pedestal_camera_pose_error_random' has 1 numbers, expected 2");
+  EXPECT_THROW_WITH(FaultParams::FromYaml(YAML::Load("{pedestal_camera_pose_error_random: [-1, 3]}"), "f.yaml"),
+                    "must be >= 0");
+}
+
 TEST(FaultParamsTest, TheWristFaultsOfIssue15AndTheirSceneParts) {
   const FaultParams f = FaultParams::FromYaml(
       YAML::Load("{wrist_occluder: {start_s: 0.5, duration_s: 1.0, coverage: 0.5}, texture_less_target: true,"
