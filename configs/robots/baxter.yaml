@@ -24,3 +24,9 @@ mission:                                # mission parameter sections it needs, u
       arms:                             # the self-filter removes the points near both arms
         - {base_link: base, tip_link: left_hand}
         - {base_link: base, tip_link: right_hand}
+    # perception: {self_calibrate_camera: true} registers the links fixed to the base (no kinematic error;
+    # the arms' nominal model is off on purpose, and at the start pose they are out of the pedestal
+    # camera's view) and the floor under the pedestal's foot (the torso and the column are seen from the
+    # side only: the floor fixes the height). Without the median rejector: the floor's many close pairs
+    # made it drop the links' pairs (docs/EXPERIMENTS.md, issue 15 (b)).
+    camera_calibration: {links: [torso, pedestal], floor: true, median_factor: 0}
