@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Eigenvalues>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -110,6 +111,8 @@ void CameraSelfCalibrationParams::Validate() const {
   positive(max_translation_m, "max_translation_m");
   positive(max_rotation_deg, "max_rotation_deg");
   positive(floor_spacing, "floor_spacing");
+  if (!(min_conditioning >= 0 && min_conditioning < 1))
+    Throw("camera_calibration.min_conditioning = {} must be in [0, 1)", min_conditioning);
   if (!(median_factor >= 0) || !std::isfinite(median_factor))
     Throw("camera_calibration.median_factor = {} must be >= 0", median_factor);
   if (cloud_stride < 1) Throw("camera_calibration.cloud_stride = {} must be >= 1", cloud_stride);
@@ -124,7 +127,8 @@ CameraSelfCalibrationParams CameraSelfCalibrationParams::FromYaml(const YAML::No
   if (!node) return p;
   CheckFields(node,
               {"links", "model_spacing", "cloud_stride", "correspondence_distances", "iterations_per_stage",
-               "min_correspondences", "max_translation_m", "max_rotation_deg", "floor", "floor_spacing", "median_factor"},
+               "min_correspondences", "max_translation_m", "max_rotation_deg", "floor", "floor_spacing", "median_factor",
+               "min_conditioning"},
               context);
   p.links = ReadFieldOr(node, "links", context, p.links);
   p.model_spacing = ReadFieldOr(node, "model_spacing", context, p.model_spacing);
@@ -137,6 +141,7 @@ CameraSelfCalibrationParams CameraSelfCalibrationParams::FromYaml(const YAML::No
   p.floor = ReadFieldOr(node, "floor", context, p.floor);
   p.floor_spacing = ReadFieldOr(node, "floor_spacing", context, p.floor_spacing);
   p.median_factor = ReadFieldOr(node, "median_factor", context, p.median_factor);
+  p.min_conditioning = ReadFieldOr(node, "min_conditioning", context, p.min_conditioning);
   WithErrorContext(context, [&] { p.Validate(); });
   return p;
 }
@@ -152,7 +157,8 @@ nlohmann::json CameraSelfCalibrationParams::ToJson() const {
           {"max_rotation_deg", max_rotation_deg},
           {"floor", floor},
           {"floor_spacing", floor_spacing},
-          {"median_factor", median_factor}};
+          {"median_factor", median_factor},
+          {"min_conditioning", min_conditioning}};
 }
 
 std::string to_string(CameraCalibrationStatus status) {
@@ -180,6 +186,7 @@ nlohmann::json CameraCalibrationResult::ToJson() const {
           {"cloud_points", cloud_points},
           {"correspondences", correspondences},
           {"link_correspondences", link_correspondences},
+          {"conditioning", conditioning},
           {"rms_mm", 1e3 * rms_m},
           {"time_ms", time_ms}};
 }
@@ -234,9 +241,12 @@ void AddFloorTarget(const PointCloud& cloud, const std::vector<std::uint8_t>* us
     for (double y = lo.y(); y <= hi.y(); y += spacing) target->push_back(ToPcl(Vector3(x, y, floor_z), Vector3::UnitZ()));
 }
 
-// The cloud's usable points (one in stride x stride) within `reach` of a target point.
+// The cloud's usable points (one in stride x stride) within `reach` of a target point; `near_links` counts
+// those whose nearest target point is one of the first `link_points` (the links, not the floor).
 PclCloud::Ptr SourceNearTarget(const PointCloud& cloud, const std::vector<std::uint8_t>* usable, int stride,
-                               const pcl::KdTreeFLANN<pcl::PointNormal>& tree, double reach) {
+                               const pcl::KdTreeFLANN<pcl::PointNormal>& tree, double reach, int link_points,
+                               int* near_links) {
+  *near_links = 0;
   auto source = pcl::make_shared<PclCloud>();
   std::vector<int> index(1);
   std::vector<float> d2(1);
@@ -246,9 +256,33 @@ PclCloud::Ptr SourceNearTarget(const PointCloud& cloud, const std::vector<std::u
       const Eigen::Vector3f& p = cloud.points[i];
       if (!IsFinitePoint(p) || (usable && !(*usable)[i])) continue;
       pcl::PointNormal s = ToPcl(p.cast<double>(), Vector3::Zero());
-      if (tree.nearestKSearch(s, 1, index, d2) == 1 && d2[0] <= reach * reach) source->push_back(s);
+      if (tree.nearestKSearch(s, 1, index, d2) == 1 && d2[0] <= reach * reach) {
+        source->push_back(s);
+        *near_links += index[0] < link_points;
+      }
     }
   return source;
+}
+
+// How well the source's pairs with their nearest target points (within reach) fix the six degrees of freedom
+// of point-to-plane ICP: the smallest over the largest eigenvalue of sum [p x n; n] [p x n; n]^T (0: a
+// direction along which every pair slides, e.g. the height when every normal is horizontal).
+double PointToPlaneConditioning(const PclCloud& source, const PclCloud& target,
+                                const pcl::KdTreeFLANN<pcl::PointNormal>& tree, double reach) {
+  Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
+  std::vector<int> index(1);
+  std::vector<float> d2(1);
+  for (const pcl::PointNormal& s : source) {
+    if (tree.nearestKSearch(s, 1, index, d2) != 1 || d2[0] > reach * reach) continue;
+    const pcl::PointNormal& t = target[index[0]];
+    const Vector3 p(t.x, t.y, t.z), n(t.normal_x, t.normal_y, t.normal_z);
+    Eigen::Matrix<double, 6, 1> row;
+    row << p.cross(n), n;
+    A += row * row.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(A, Eigen::EigenvaluesOnly);
+  const double largest = eig.eigenvalues()(5);
+  return largest > 0 ? eig.eigenvalues()(0) / largest : 0;
 }
 
 // Point-to-plane ICP, coarse to fine; each stage starts from the last one's transform. Returns T and the
@@ -273,6 +307,7 @@ Eigen::Matrix4d RegisterCoarseToFine(const PclCloud::Ptr& source, const PclCloud
     icp.setMaxCorrespondenceDistance(distance);
     icp.align(*aligned, T);
     T = icp.getFinalTransformation();
+    if (!T.allFinite()) break;  // degenerate: the caller refuses it
   }
   return T;
 }
@@ -322,15 +357,31 @@ CameraCalibrationResult CalibrateCameraFromRobot(const ImageF& depth, const Came
   // The cloud (believed pose) near the model: within the first stage's distance of a model point.
   pcl::KdTreeFLANN<pcl::PointNormal> tree;
   tree.setInputCloud(target);
-  const PclCloud::Ptr source = SourceNearTarget(cloud, usable, params.cloud_stride, tree, reach);
+  int near_links = 0;
+  const PclCloud::Ptr source = SourceNearTarget(cloud, usable, params.cloud_stride, tree, reach, r.model_points, &near_links);
   r.cloud_points = int(source->size());
-  if (int(source->size()) < params.min_correspondences)
+  if (near_links < params.min_correspondences)
     return done(CameraCalibrationStatus::kTooFewPoints,
-                fmt::format("{} cloud points within {} m of the model (at least {} needed)", source->size(), reach,
+                fmt::format("{} cloud points within {} m of the links' model{} (at least {} needed)", near_links, reach,
+                            params.floor ? fmt::format(", {} more near the floor", source->size() - near_links) : "",
                             params.min_correspondences));
 
+  // A pose the points in view cannot fix is refused before ICP (whose linear solve would be singular).
+  r.conditioning = PointToPlaneConditioning(*source, *target, tree, reach);
+  if (r.conditioning < params.min_conditioning)
+    return done(CameraCalibrationStatus::kRejected,
+                fmt::format("the points in view do not fix the pose (conditioning {:.2g} < {:.2g}: a direction along "
+                            "which every pair slides; with fixed links seen from the side, add the floor): the "
+                            "believed pose is kept",
+                            r.conditioning, params.min_conditioning));
+
   PclCloud aligned;
-  r.correction.matrix() = RegisterCoarseToFine(source, target, params, &aligned);
+  const Eigen::Matrix4d T = RegisterCoarseToFine(source, target, params, &aligned);
+  if (!T.allFinite())
+    return done(CameraCalibrationStatus::kRejected,
+                "ICP's correction is not finite (a degenerate registration: no correspondences on the links?): the "
+                "believed pose is kept");
+  r.correction.matrix() = T;
   // Orthonormalize (float clouds, double estimation: the rotation is within 1e-7 of one).
   r.correction.linear() = Eigen::Quaterniond(r.correction.rotation()).normalized().toRotationMatrix();
 

@@ -46,6 +46,10 @@ struct CameraSelfCalibrationParams {
   /// Pairs farther than this x the median pair distance are dropped at each ICP iteration (PCL's
   /// CorrespondenceRejectorMedianDistance); 0: none. @pre >= 0.
   double median_factor = 3.0;
+  /// Refused before ICP when the pairs fix some direction of the pose this much worse than the best one
+  /// (PointToPlaneConditioning: smallest over largest eigenvalue of the point-to-plane normal matrix);
+  /// @pre in [0, 1).
+  double min_conditioning = 1e-6;
 
   /// @throws vsrrt::Error naming the field and value.
   void Validate() const;
@@ -59,7 +63,7 @@ enum class CameraCalibrationStatus {
   kOk,               ///< The correction was found and applied.
   kNoModelPoints,    ///< The chosen links have no collision surface facing the camera.
   kTooFewPoints,     ///< Too few cloud points near the model (the robot is not in view).
-  kRejected,         ///< ICP ran but its correction exceeds the limits (the believed pose is kept).
+  kRejected,         ///< The points do not fix the pose, or ICP's correction exceeds the limits (believed pose kept).
 };
 
 /// "ok", "no_model_points", "too_few_points" or "rejected".
@@ -81,6 +85,8 @@ struct CameraCalibrationResult {
   /// Of them, those whose nearest target point is on the links (not the floor): at least
   /// params.min_correspondences, or the result is refused (the floor alone leaves x, y and yaw free).
   int link_correspondences = 0;
+  /// How well the first stage's pairs fix the pose (smallest / largest eigenvalue, 0 when not computed).
+  double conditioning = 0;
   double rms_m = 0;                       ///< Their RMS distance to the model points [m].
   double time_ms = 0;                     ///< Wall-clock time [ms] (reports only).
   /// {status, message, correction: {translation_mm, rotation_deg (axis-angle vector)}, X_WC, counts, rms}.
