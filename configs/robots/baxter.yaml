@@ -28,5 +28,7 @@ mission:                                # mission parameter sections it needs, u
     # the arms' nominal model is off on purpose, and at the start pose they are out of the pedestal
     # camera's view) and the floor under the pedestal's foot (the torso and the column are seen from the
     # side only: the floor fixes the height). Without the median rejector: the floor's many close pairs
-    # made it drop the links' pairs (docs/EXPERIMENTS.md, issue 15 (b)).
-    camera_calibration: {links: [torso, pedestal], floor: true, median_factor: 0}
+    # made it drop the links' pairs. Every second pixel, down to 2 cm pairs: with the depth noise on, finer
+    # stages kept a biased few of the links' points (docs/EXPERIMENTS.md, issue 15 (b)).
+    camera_calibration: {links: [torso, pedestal], floor: true, median_factor: 0, cloud_stride: 2,
+                         correspondence_distances: [0.15, 0.08, 0.04, 0.02]}
