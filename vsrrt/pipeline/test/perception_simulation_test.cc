@@ -139,6 +139,34 @@ TEST(PerceptionSimulationTest, ACalibrationErrorMovesTheCloudNotTheTruth) {
   EXPECT_GT(r.metrics.table_height_error_mm, 5.0) << "a 2 cm calibration error is seen in the scores";
 }
 
+// Issue 15 (b) on MuJoCo's render: the issue's error (30 mm, 3.0 deg) with the arms out of view, Baxter's
+// robot config registering the torso, the column and the floor: the pose recovered within 3 mm / 0.3 deg
+// of the simulator's true camera, and perception's targets met as without the error. Two seeded scenes too,
+// with errors of 3 cm / 3 deg in other directions.
+TEST(PerceptionSimulationTest, SelfCalibrationRecoversThePedestalCameraFromTheFixedLinksAndTheFloor) {
+  SegmentationParams params = BaxterSegmentation();
+  params.self_calibrate_camera = true;
+  Segmenter segmenter(params);
+  const auto check = [&](Scene scene, const Pose& error, const std::string& what) {
+    scene.depth_camera.calibration_error = error;
+    Simulator sim(scene);
+    const PerceptionSimulationResult r = SegmentInSimulation(sim, segmenter);
+    ASSERT_TRUE(r.calibration) << what;
+    ASSERT_TRUE(r.calibration->ok()) << what << ": " << r.calibration->message;
+    EXPECT_LT(1e3 * PositionError(r.X_WC_used, r.X_WC_true), 3.0) << what;
+    EXPECT_LT(OrientationError(r.X_WC_used, r.X_WC_true) * 180 / M_PI, 0.3) << what;
+    EXPECT_NEAR(1e3 * PositionError(r.X_WC_reported, r.X_WC_true), 1e3 * error.translation().norm(), 1e-6) << what;
+    const nlohmann::json j = r.CalibrationJson();
+    EXPECT_EQ(j["status"], "ok");
+    EXPECT_LT(j["error_after_mm"].get<double>(), 3.0);
+    EXPECT_GT(j["error_before_mm"].get<double>(), 29.0);
+    ExpectTargetsMet(r);
+  };
+  check(DefaultScene(), MakePose(Vector3(0.02, -0.02, 0.01), Vector3(2, -2, 1) * M_PI / 180), "the issue's error");
+  check(GenerateScene(3, DefaultScene()), MakePose(Vector3(-0.03, 0, 0), Vector3(0, 0, -3) * M_PI / 180), "seed 3");
+  check(GenerateScene(8, DefaultScene()), MakePose(Vector3(0, 0.03, 0), Vector3(3, 0, 0) * M_PI / 180), "seed 8");
+}
+
 TEST(PerceptionSimulationTest, ObstaclesOnTheRobotAreCounted) {
   Simulator sim(DefaultScene());
   const SyntheticScene truth = SimulationTruthScene(sim);
