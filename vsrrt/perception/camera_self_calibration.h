@@ -4,7 +4,8 @@
 // cloud by PCL's point-to-plane ICP; the rigid correction T (world frame) moves the cloud built with the
 // believed pose onto the model, so the camera really is at X_WC = T * X_WC_believed. The robot's base
 // links sit where the model says; its arms only roughly (the kinematic error), so the links to use are
-// the robot config's choice. No PCL type leaves the .cc.
+// the robot config's choice. Links fixed to the base seen from the side only (a torso, a column) leave the
+// height free: `floor` adds the plane the robot stands on. No PCL type leaves the .cc.
 
 #include <cmath>
 #include <cstdint>
