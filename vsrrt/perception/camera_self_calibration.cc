@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Eigenvalues>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -109,6 +110,11 @@ void CameraSelfCalibrationParams::Validate() const {
   positive(model_spacing, "model_spacing");
   positive(max_translation_m, "max_translation_m");
   positive(max_rotation_deg, "max_rotation_deg");
+  positive(floor_spacing, "floor_spacing");
+  if (!(min_conditioning >= 0 && min_conditioning < 1))
+    Throw("camera_calibration.min_conditioning = {} must be in [0, 1)", min_conditioning);
+  if (!(median_factor >= 0) || !std::isfinite(median_factor))
+    Throw("camera_calibration.median_factor = {} must be >= 0", median_factor);
   if (cloud_stride < 1) Throw("camera_calibration.cloud_stride = {} must be >= 1", cloud_stride);
   if (iterations_per_stage < 1) Throw("camera_calibration.iterations_per_stage = {} must be >= 1", iterations_per_stage);
   if (min_correspondences < 6) Throw("camera_calibration.min_correspondences = {} must be >= 6", min_correspondences);
@@ -121,7 +127,8 @@ CameraSelfCalibrationParams CameraSelfCalibrationParams::FromYaml(const YAML::No
   if (!node) return p;
   CheckFields(node,
               {"links", "model_spacing", "cloud_stride", "correspondence_distances", "iterations_per_stage",
-               "min_correspondences", "max_translation_m", "max_rotation_deg"},
+               "min_correspondences", "max_translation_m", "max_rotation_deg", "floor", "floor_spacing", "median_factor",
+               "min_conditioning"},
               context);
   p.links = ReadFieldOr(node, "links", context, p.links);
   p.model_spacing = ReadFieldOr(node, "model_spacing", context, p.model_spacing);
@@ -131,6 +138,10 @@ CameraSelfCalibrationParams CameraSelfCalibrationParams::FromYaml(const YAML::No
   p.min_correspondences = ReadFieldOr(node, "min_correspondences", context, p.min_correspondences);
   p.max_translation_m = ReadFieldOr(node, "max_translation_m", context, p.max_translation_m);
   p.max_rotation_deg = ReadFieldOr(node, "max_rotation_deg", context, p.max_rotation_deg);
+  p.floor = ReadFieldOr(node, "floor", context, p.floor);
+  p.floor_spacing = ReadFieldOr(node, "floor_spacing", context, p.floor_spacing);
+  p.median_factor = ReadFieldOr(node, "median_factor", context, p.median_factor);
+  p.min_conditioning = ReadFieldOr(node, "min_conditioning", context, p.min_conditioning);
   WithErrorContext(context, [&] { p.Validate(); });
   return p;
 }
@@ -143,7 +154,11 @@ nlohmann::json CameraSelfCalibrationParams::ToJson() const {
           {"iterations_per_stage", iterations_per_stage},
           {"min_correspondences", min_correspondences},
           {"max_translation_m", max_translation_m},
-          {"max_rotation_deg", max_rotation_deg}};
+          {"max_rotation_deg", max_rotation_deg},
+          {"floor", floor},
+          {"floor_spacing", floor_spacing},
+          {"median_factor", median_factor},
+          {"min_conditioning", min_conditioning}};
 }
 
 std::string to_string(CameraCalibrationStatus status) {
@@ -166,8 +181,12 @@ nlohmann::json CameraCalibrationResult::ToJson() const {
           {"camera_pose_believed", vsrrt::ToJson(X_WC_believed)},
           {"camera_pose", vsrrt::ToJson(X_WC)},
           {"model_points", model_points},
+          {"floor_points", floor_points},
+          {"floor_z", std::isfinite(floor_z) ? nlohmann::json(floor_z) : nlohmann::json(nullptr)},
           {"cloud_points", cloud_points},
           {"correspondences", correspondences},
+          {"link_correspondences", link_correspondences},
+          {"conditioning", conditioning},
           {"rms_mm", 1e3 * rms_m},
           {"time_ms", time_ms}};
 }
@@ -198,6 +217,103 @@ void SampleRobotSurface(const RobotModel& model, const VectorX& q, const std::ve
     }
 }
 
+namespace {
+
+using PclCloud = pcl::PointCloud<pcl::PointNormal>;
+
+// Target points on the floor plane z = floor_z (normal +z), a grid of `spacing` over the xy extent of the
+// cloud's usable points within `reach` of that plane (padded by reach): the floor the camera may see.
+void AddFloorTarget(const PointCloud& cloud, const std::vector<std::uint8_t>* usable, int stride, double floor_z,
+                    double reach, double spacing, PclCloud* target) {
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
+  for (int v = 0; v < int(cloud.height); v += stride)
+    for (int u = 0; u < int(cloud.width); u += stride) {
+      const std::size_t i = std::size_t(v) * cloud.width + u;
+      const Eigen::Vector3f& p = cloud.points[i];
+      if (!IsFinitePoint(p) || (usable && !(*usable)[i]) || std::abs(p.z() - floor_z) > reach) continue;
+      lo = lo.cwiseMin(p.head<2>().cast<double>());
+      hi = hi.cwiseMax(p.head<2>().cast<double>());
+    }
+  if (!(lo.x() <= hi.x())) return;
+  lo -= Eigen::Vector2d::Constant(reach);
+  hi += Eigen::Vector2d::Constant(reach);
+  for (double x = lo.x(); x <= hi.x(); x += spacing)
+    for (double y = lo.y(); y <= hi.y(); y += spacing) target->push_back(ToPcl(Vector3(x, y, floor_z), Vector3::UnitZ()));
+}
+
+// The cloud's usable points (one in stride x stride) within `reach` of a target point; `near_links` counts
+// those whose nearest target point is one of the first `link_points` (the links, not the floor).
+PclCloud::Ptr SourceNearTarget(const PointCloud& cloud, const std::vector<std::uint8_t>* usable, int stride,
+                               const pcl::KdTreeFLANN<pcl::PointNormal>& tree, double reach, int link_points,
+                               int* near_links) {
+  *near_links = 0;
+  auto source = pcl::make_shared<PclCloud>();
+  std::vector<int> index(1);
+  std::vector<float> d2(1);
+  for (int v = 0; v < int(cloud.height); v += stride)
+    for (int u = 0; u < int(cloud.width); u += stride) {
+      const std::size_t i = std::size_t(v) * cloud.width + u;
+      const Eigen::Vector3f& p = cloud.points[i];
+      if (!IsFinitePoint(p) || (usable && !(*usable)[i])) continue;
+      pcl::PointNormal s = ToPcl(p.cast<double>(), Vector3::Zero());
+      if (tree.nearestKSearch(s, 1, index, d2) == 1 && d2[0] <= reach * reach) {
+        source->push_back(s);
+        *near_links += index[0] < link_points;
+      }
+    }
+  return source;
+}
+
+// How well the source's pairs with their nearest target points (within reach) fix the six degrees of freedom
+// of point-to-plane ICP: the smallest over the largest eigenvalue of sum [p x n; n] [p x n; n]^T (0: a
+// direction along which every pair slides, e.g. the height when every normal is horizontal).
+double PointToPlaneConditioning(const PclCloud& source, const PclCloud& target,
+                                const pcl::KdTreeFLANN<pcl::PointNormal>& tree, double reach) {
+  Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
+  std::vector<int> index(1);
+  std::vector<float> d2(1);
+  for (const pcl::PointNormal& s : source) {
+    if (tree.nearestKSearch(s, 1, index, d2) != 1 || d2[0] > reach * reach) continue;
+    const pcl::PointNormal& t = target[index[0]];
+    const Vector3 p(t.x, t.y, t.z), n(t.normal_x, t.normal_y, t.normal_z);
+    Eigen::Matrix<double, 6, 1> row;
+    row << p.cross(n), n;
+    A += row * row.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(A, Eigen::EigenvaluesOnly);
+  const double largest = eig.eigenvalues()(5);
+  return largest > 0 ? eig.eigenvalues()(0) / largest : 0;
+}
+
+// Point-to-plane ICP, coarse to fine; each stage starts from the last one's transform. Returns T and the
+// source aligned by it.
+Eigen::Matrix4d RegisterCoarseToFine(const PclCloud::Ptr& source, const PclCloud::Ptr& target,
+                                     const CameraSelfCalibrationParams& params, PclCloud* aligned) {
+  pcl::IterativeClosestPointWithNormals<pcl::PointNormal, pcl::PointNormal, double> icp;
+  icp.setInputSource(source);
+  icp.setInputTarget(target);
+  icp.setMaximumIterations(params.iterations_per_stage);
+  icp.setTransformationEpsilon(1e-12);
+  icp.setEuclideanFitnessEpsilon(1e-12);
+  // Robust to the cloud's other things near the model (objects, the arm's own kinematic error): pairs
+  // farther than median_factor x the median pair distance are dropped at each iteration.
+  if (params.median_factor > 0) {
+    auto rejector = pcl::make_shared<pcl::registration::CorrespondenceRejectorMedianDistance>();
+    rejector->setMedianFactor(params.median_factor);
+    icp.addCorrespondenceRejector(rejector);
+  }
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  for (double distance : params.correspondence_distances) {
+    icp.setMaxCorrespondenceDistance(distance);
+    icp.align(*aligned, T);
+    T = icp.getFinalTransformation();
+    if (!T.allFinite()) break;  // degenerate: the caller refuses it
+  }
+  return T;
+}
+
+}  // namespace
+
 CameraCalibrationResult CalibrateCameraFromRobot(const ImageF& depth, const CameraIntrinsics& K, const Pose& X_WC_believed,
                                                  const RobotModel& model, const VectorX& q,
                                                  const CameraSelfCalibrationParams& params,
@@ -221,54 +337,50 @@ CameraCalibrationResult CalibrateCameraFromRobot(const ImageF& depth, const Came
   // The model's surface facing the believed camera (the far sides cannot be seen).
   std::vector<Vector3> points, normals;
   SampleRobotSurface(model, q, params.links, params.model_spacing, &points, &normals);
-  auto target = pcl::make_shared<pcl::PointCloud<pcl::PointNormal>>();
+  auto target = pcl::make_shared<PclCloud>();
   const Vector3 eye = X_WC_believed.translation();
   for (std::size_t i = 0; i < points.size(); ++i)
     if (normals[i].dot(eye - points[i]) > 0) target->push_back(ToPcl(points[i], normals[i]));
   r.model_points = int(target->size());
   if (target->size() < 3) return done(CameraCalibrationStatus::kNoModelPoints, "no model surface faces the camera");
 
+  // The floor under the lowest point of the chosen links, where the cloud may see it.
+  const PointCloud cloud = PointCloudFromDepth(depth, K, X_WC_believed);
+  const double reach = params.correspondence_distances.front();
+  if (params.floor) {
+    r.floor_z = INFINITY;
+    for (const Vector3& p : points) r.floor_z = std::min(r.floor_z, p.z());
+    AddFloorTarget(cloud, usable, params.cloud_stride, r.floor_z, reach, params.floor_spacing, target.get());
+    r.floor_points = int(target->size()) - r.model_points;
+  }
+
   // The cloud (believed pose) near the model: within the first stage's distance of a model point.
   pcl::KdTreeFLANN<pcl::PointNormal> tree;
   tree.setInputCloud(target);
-  const PointCloud cloud = PointCloudFromDepth(depth, K, X_WC_believed);
-  auto source = pcl::make_shared<pcl::PointCloud<pcl::PointNormal>>();
-  const double reach = params.correspondence_distances.front();
-  std::vector<int> index(1);
-  std::vector<float> d2(1);
-  for (int v = 0; v < int(cloud.height); v += params.cloud_stride)
-    for (int u = 0; u < int(cloud.width); u += params.cloud_stride) {
-      const std::size_t i = std::size_t(v) * cloud.width + u;
-      const Eigen::Vector3f& p = cloud.points[i];
-      if (!IsFinitePoint(p) || (usable && !(*usable)[i])) continue;
-      pcl::PointNormal s = ToPcl(p.cast<double>(), Vector3::Zero());
-      if (tree.nearestKSearch(s, 1, index, d2) == 1 && d2[0] <= reach * reach) source->push_back(s);
-    }
+  int near_links = 0;
+  const PclCloud::Ptr source = SourceNearTarget(cloud, usable, params.cloud_stride, tree, reach, r.model_points, &near_links);
   r.cloud_points = int(source->size());
-  if (int(source->size()) < params.min_correspondences)
+  if (near_links < params.min_correspondences)
     return done(CameraCalibrationStatus::kTooFewPoints,
-                fmt::format("{} cloud points within {} m of the model (at least {} needed)", source->size(), reach,
+                fmt::format("{} cloud points within {} m of the links' model{} (at least {} needed)", near_links, reach,
+                            params.floor ? fmt::format(", {} more near the floor", source->size() - near_links) : "",
                             params.min_correspondences));
 
-  // Point-to-plane ICP, coarse to fine; each stage starts from the last one's transform.
-  pcl::IterativeClosestPointWithNormals<pcl::PointNormal, pcl::PointNormal, double> icp;
-  icp.setInputSource(source);
-  icp.setInputTarget(target);
-  icp.setMaximumIterations(params.iterations_per_stage);
-  icp.setTransformationEpsilon(1e-12);
-  icp.setEuclideanFitnessEpsilon(1e-12);
-  // Robust to the cloud's other things near the model (objects, the arm's own kinematic error): pairs
-  // farther than 3 x the median pair distance are dropped at each iteration.
-  auto rejector = pcl::make_shared<pcl::registration::CorrespondenceRejectorMedianDistance>();
-  rejector->setMedianFactor(3.0);
-  icp.addCorrespondenceRejector(rejector);
-  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
-  pcl::PointCloud<pcl::PointNormal> aligned;
-  for (double distance : params.correspondence_distances) {
-    icp.setMaxCorrespondenceDistance(distance);
-    icp.align(aligned, T);
-    T = icp.getFinalTransformation();
-  }
+  // A pose the points in view cannot fix is refused before ICP (whose linear solve would be singular).
+  r.conditioning = PointToPlaneConditioning(*source, *target, tree, reach);
+  if (r.conditioning < params.min_conditioning)
+    return done(CameraCalibrationStatus::kRejected,
+                fmt::format("the points in view do not fix the pose (conditioning {:.2g} < {:.2g}: a direction along "
+                            "which every pair slides; with fixed links seen from the side, add the floor): the "
+                            "believed pose is kept",
+                            r.conditioning, params.min_conditioning));
+
+  PclCloud aligned;
+  const Eigen::Matrix4d T = RegisterCoarseToFine(source, target, params, &aligned);
+  if (!T.allFinite())
+    return done(CameraCalibrationStatus::kRejected,
+                "ICP's correction is not finite (a degenerate registration: no correspondences on the links?): the "
+                "believed pose is kept");
   r.correction.matrix() = T;
   // Orthonormalize (float clouds, double estimation: the rotation is within 1e-7 of one).
   r.correction.linear() = Eigen::Quaterniond(r.correction.rotation()).normalized().toRotationMatrix();
@@ -276,9 +388,12 @@ CameraCalibrationResult CalibrateCameraFromRobot(const ImageF& depth, const Came
   // The fit's residual on the last stage's correspondences.
   const double last = params.correspondence_distances.back();
   double sum = 0;
+  std::vector<int> index(1);
+  std::vector<float> d2(1);
   for (const pcl::PointNormal& s : aligned) {
     if (tree.nearestKSearch(s, 1, index, d2) == 1 && d2[0] <= last * last) {
       ++r.correspondences;
+      r.link_correspondences += index[0] < r.model_points;
       sum += d2[0];
     }
   }
@@ -287,12 +402,12 @@ CameraCalibrationResult CalibrateCameraFromRobot(const ImageF& depth, const Came
   // 3 deg about the camera's centre alone has one of ~10 cm at 2 m from it).
   const double moved = ((r.correction * X_WC_believed).translation() - X_WC_believed.translation()).norm();
   const double turned = kRadToDeg * Eigen::AngleAxisd(r.correction.linear()).angle();
-  if (r.correspondences < params.min_correspondences || moved > params.max_translation_m ||
+  if (r.link_correspondences < params.min_correspondences || moved > params.max_translation_m ||
       turned > params.max_rotation_deg) {
     const std::string why = fmt::format("ICP's correction (the camera moved {:.1f} mm, turned {:.2f} deg, {} "
-                                        "correspondences) is beyond the limits ({} m, {} deg, {} correspondences): "
-                                        "the believed pose is kept",
-                                        1e3 * moved, turned, r.correspondences, params.max_translation_m,
+                                        "correspondences on the links) is beyond the limits ({} m, {} deg, {} "
+                                        "correspondences): the believed pose is kept",
+                                        1e3 * moved, turned, r.link_correspondences, params.max_translation_m,
                                         params.max_rotation_deg, params.min_correspondences);
     r.correction = Pose::Identity();
     return done(CameraCalibrationStatus::kRejected, why);

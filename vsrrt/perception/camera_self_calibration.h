@@ -4,8 +4,10 @@
 // cloud by PCL's point-to-plane ICP; the rigid correction T (world frame) moves the cloud built with the
 // believed pose onto the model, so the camera really is at X_WC = T * X_WC_believed. The robot's base
 // links sit where the model says; its arms only roughly (the kinematic error), so the links to use are
-// the robot config's choice. No PCL type leaves the .cc.
+// the robot config's choice. Links fixed to the base seen from the side only (a torso, a column) leave the
+// height free: `floor` adds the plane the robot stands on. No PCL type leaves the .cc.
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -31,11 +33,24 @@ struct CameraSelfCalibrationParams {
   /// move points up to ~11 cm, so the first stage reaches past that. @pre positive, at least one.
   std::vector<double> correspondence_distances{0.15, 0.08, 0.04, 0.02, 0.01, 0.005};
   int iterations_per_stage = 20;  ///< ICP iterations at most per stage; @pre >= 1.
-  int min_correspondences = 300;  ///< Fewer cloud points near the model at the last stage: refused; @pre >= 6.
+  /// Fewer cloud points near the model (near the links, with the floor) at the last stage: refused; @pre >= 6.
+  int min_correspondences = 300;
   /// The result is refused (the believed pose kept) when it moves the camera farther than this [m] or turns
   /// it by more [deg]: a registration that ran away, not a calibration. @pre > 0.
   double max_translation_m = 0.10;
   double max_rotation_deg = 10;
+  /// Also register the floor the robot stands on: the horizontal plane (world z up) through the lowest
+  /// point of the chosen links (Baxter's pedestal foot). Fixed links seen only from the side (a torso,
+  /// a column) have no face that fixes the height; the floor does. Use with a mask that keeps the floor.
+  bool floor = false;
+  double floor_spacing = 0.02;   ///< Spacing of the floor's target points [m]; @pre > 0.
+  /// Pairs farther than this x the median pair distance are dropped at each ICP iteration (PCL's
+  /// CorrespondenceRejectorMedianDistance); 0: none. @pre >= 0.
+  double median_factor = 3.0;
+  /// Refused before ICP when the pairs fix some direction of the pose this much worse than the best one
+  /// (PointToPlaneConditioning: smallest over largest eigenvalue of the point-to-plane normal matrix);
+  /// @pre in [0, 1).
+  double min_conditioning = 1e-6;
 
   /// @throws vsrrt::Error naming the field and value.
   void Validate() const;
@@ -49,7 +64,7 @@ enum class CameraCalibrationStatus {
   kOk,               ///< The correction was found and applied.
   kNoModelPoints,    ///< The chosen links have no collision surface facing the camera.
   kTooFewPoints,     ///< Too few cloud points near the model (the robot is not in view).
-  kRejected,         ///< ICP ran but its correction exceeds the limits (the believed pose is kept).
+  kRejected,         ///< The points do not fix the pose, or ICP's correction exceeds the limits (believed pose kept).
 };
 
 /// "ok", "no_model_points", "too_few_points" or "rejected".
@@ -64,8 +79,15 @@ struct CameraCalibrationResult {
   Pose X_WC = Pose::Identity();           ///< The corrected pose (X_WC_believed when not kOk).
   Pose correction = Pose::Identity();     ///< T, world frame: X_WC = T * X_WC_believed.
   int model_points = 0;                   ///< Model surface points facing the camera.
+  int floor_points = 0;                   ///< Of the target, points on the floor (params.floor).
+  double floor_z = NAN;                   ///< The floor's height [m] when params.floor, else NaN.
   int cloud_points = 0;                   ///< Cloud points given to ICP (near the model).
   int correspondences = 0;                ///< Cloud points within the last stage's distance after the fit.
+  /// Of them, those whose nearest target point is on the links (not the floor): at least
+  /// params.min_correspondences, or the result is refused (the floor alone leaves x, y and yaw free).
+  int link_correspondences = 0;
+  /// How well the first stage's pairs fix the pose (smallest / largest eigenvalue, 0 when not computed).
+  double conditioning = 0;
   double rms_m = 0;                       ///< Their RMS distance to the model points [m].
   double time_ms = 0;                     ///< Wall-clock time [ms] (reports only).
   /// {status, message, correction: {translation_mm, rotation_deg (axis-angle vector)}, X_WC, counts, rms}.
