@@ -14,6 +14,13 @@ namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
 
+// Kinect-like depth noise and dropout on a synthetic camera.
+void AddKinectLikeNoise(SyntheticCamera* camera) {
+  camera->sigma_base = 0.0005;
+  camera->sigma_quadratic = 0.0015;
+  camera->dropout = 0.01;
+}
+
 // The tabletop with Baxter reaching over it, seen by the (noisy) pedestal camera at its TRUE pose.
 struct RobotView {
   const RobotModel& model = test::Baxter();
@@ -21,9 +28,7 @@ struct RobotView {
   SyntheticCamera camera = SyntheticCamera::DefaultPedestal();
   SyntheticFrame frame;
   explicit RobotView(bool with_robot = true) {
-    camera.sigma_base = 0.0005;
-    camera.sigma_quadratic = 0.0015;
-    camera.dropout = 0.01;
+    AddKinectLikeNoise(&camera);
     SyntheticScene scene = SyntheticScene::DefaultTabletop();
     if (with_robot) scene.AddRobot(model, q);
     frame = RenderSynthetic(scene, camera);
@@ -102,9 +107,7 @@ struct StartPoseView {
   explicit StartPoseView(bool noisy = false, bool with_robot = true) {
     camera.X_WC = LookAtPose(Vector3(1.75, 0.0, 0.95), Vector3(0.80, 0.0, -0.19));
     if (noisy) {
-      camera.sigma_base = 0.0005;
-      camera.sigma_quadratic = 0.0015;
-      camera.dropout = 0.01;
+      AddKinectLikeNoise(&camera);
       camera.seed = 2;
     }
     SyntheticScene scene = SyntheticScene::DefaultTabletop();
