@@ -11,6 +11,7 @@
 #include "vsrrt/common/cpu_time.h"
 #include "vsrrt/common/elapsed.h"
 #include "vsrrt/common/error.h"
+#include "vsrrt/planning/batch_collision_checker.h"
 #include "vsrrt/planning/fcl_collision_checker.h"
 #include "vsrrt/planning/group_collision_checker.h"
 
@@ -46,10 +47,10 @@ namespace {
 // free in the exact geometry: random directions at distances growing from 0.05 to 1 rad (the covers refuse
 // contacts of a few centimetres at most; 500 tries escape 104 of the 105 refused Baxter dev plans of seeds
 // 0-4). nullopt when none of the tries does.
-std::optional<VectorX> EscapeTheCovers(const GroupCollisionChecker& spheres, const GroupCollisionChecker& exact,
+std::optional<VectorX> EscapeTheCovers(const BatchCollisionChecker& spheres, const GroupCollisionChecker& exact,
                                        const VectorX& q, const VectorX& lower, const VectorX& upper,
                                        double resolution, std::mt19937_64& rng) {
-  if (spheres.IsFree(q)) return q;
+  if (spheres.IsFree(q.data())) return q;
   if (!exact.IsFree(q)) return std::nullopt;
   std::normal_distribution<double> normal;
   constexpr int kTries = 500;
@@ -58,7 +59,7 @@ std::optional<VectorX> EscapeTheCovers(const GroupCollisionChecker& spheres, con
     for (int i = 0; i < u.size(); ++i) u[i] = normal(rng);
     const double step = 0.05 + 0.95 * k / (kTries - 1);
     const VectorX near = (q + step * u.normalized()).cwiseMax(lower).cwiseMin(upper);
-    if (spheres.IsFree(near) && exact.IsMotionFree(q.data(), near.data(), resolution)) return near;
+    if (spheres.IsFree(near.data()) && exact.IsMotionFree(q.data(), near.data(), resolution)) return near;
   }
   return std::nullopt;
 }
@@ -82,14 +83,17 @@ bool PlanThroughEscapes(const PlanningScene& spheres, const PlanningScene& exact
     lower[i] = j.lower, upper[i] = j.upper;
     start[i] = request.start[joints[i]], goal[i] = goal_full[joints[i]];
   }
-  const GroupCollisionChecker on_spheres(spheres, joints, request.start), on_exact(exact, joints, request.start);
+  // The spheres asked as the planner asks them (float lanes and their margin), so an escape it accepts is one
+  // the planner accepts too.
+  const BatchCollisionChecker on_spheres(spheres, joints, request.start);
+  const GroupCollisionChecker on_exact(exact, joints, request.start);
   std::mt19937_64 rng(static_cast<std::uint64_t>(std::max<std::int64_t>(params.seed, 0)));
   const auto near_start = EscapeTheCovers(on_spheres, on_exact, start, lower, upper, params.motion_resolution_m, rng);
   const auto near_goal = near_start ? EscapeTheCovers(on_spheres, on_exact, goal, lower, upper, params.motion_resolution_m, rng)
                                     : std::nullopt;
   if (!near_goal) return false;
   PlanRequest inner = request;
-  inner.start = on_spheres.FullConfiguration(near_start->data());
+  inner.start = on_exact.FullConfiguration(near_start->data());
   for (std::size_t i = 0; i < joints.size(); ++i) inner.goal_joints[names[joints[i]]] = (*near_goal)[i];
   const double search_s = SecondsSince(t0), search_cpu_s = ThreadCpuSeconds() - cpu0;
   PlannerParams within = params;  // the budget left
