@@ -5,23 +5,21 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "vsrrt/common/split_mix64.h"
+
 namespace vsrrt {
 namespace {
 
-// splitmix64: a small, portable, seedable generator (same sequence on every platform).
+// SplitMix64 with an index below n (same sequence on every platform).
 class Rng {
  public:
-  explicit Rng(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t Next() {
-    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
+  explicit Rng(std::uint64_t seed) : mix_(seed) {}
+  std::uint64_t Next() { return mix_.Next(); }
   std::size_t Below(std::size_t n) { return std::size_t(Next() % n); }
-  double Uniform() { return double(Next() >> 11) * (1.0 / 9007199254740992.0); }
+  double Uniform() { return mix_.Uniform(); }
+
  private:
-  std::uint64_t state_;
+  SplitMix64 mix_;
 };
 
 // Counts |a x + b y + c z + d| < t over structure-of-arrays points (vectorizes).

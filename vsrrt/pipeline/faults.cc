@@ -5,6 +5,7 @@
 
 #include "vsrrt/common/error.h"
 #include "vsrrt/common/file_io.h"
+#include "vsrrt/common/split_mix64.h"
 
 namespace vsrrt {
 namespace {
@@ -15,29 +16,18 @@ void CheckFinite(double v, const char* name) {
   if (!std::isfinite(v)) Throw("faults.{} = {} must be finite", name, v);
 }
 
-// SplitMix64 (Steele, Lea, Flood 2014): a stream of doubles in [0, 1) defined by the seed alone.
-struct SplitMix64 {
-  std::uint64_t state;
-  double Uniform() {
-    std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
-    return double(z >> 11) * 0x1.0p-53;
-  }
-  // A direction uniform on the unit sphere.
-  Vector3 Direction() {
-    const double z = 2 * Uniform() - 1, phi = 2 * M_PI * Uniform(), rho = std::sqrt(std::max(0.0, 1 - z * z));
-    return Vector3(rho * std::cos(phi), rho * std::sin(phi), z);
-  }
-};
+// A direction uniform on the unit sphere.
+Vector3 UniformDirection(SplitMix64& draw) {
+  const double z = 2 * draw.Uniform() - 1, phi = 2 * M_PI * draw.Uniform(), rho = std::sqrt(std::max(0.0, 1 - z * z));
+  return Vector3(rho * std::cos(phi), rho * std::sin(phi), z);
+}
 
 }  // namespace
 
 Pose PedestalPoseErrorForSeed(double t_m, double r_deg, std::uint64_t seed) {
-  SplitMix64 draw{seed * 0x2545f4914f6cdd1dull + 0x5851f42d4c957f2dull};
-  const Vector3 t = t_m * draw.Direction();
-  const Vector3 axis = draw.Direction();
+  SplitMix64 draw(seed * 0x2545f4914f6cdd1dull + 0x5851f42d4c957f2dull);
+  const Vector3 t = t_m * UniformDirection(draw);
+  const Vector3 axis = UniformDirection(draw);
   Pose X = MakePose(t);
   X.linear() = Eigen::AngleAxisd(r_deg * kDeg, axis).toRotationMatrix();
   return X;

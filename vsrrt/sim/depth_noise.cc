@@ -5,17 +5,10 @@
 #include <random>
 
 #include "vsrrt/common/error.h"
+#include "vsrrt/common/split_mix64.h"
 
 namespace vsrrt {
 namespace {
-
-// splitmix64: a seed mixer and a small, fast, portable generator.
-std::uint64_t SplitMix(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
 
 double Uniform01(std::mt19937_64& rng) { return double(rng() >> 11) * 0x1.0p-53; }
 
@@ -27,8 +20,7 @@ void ApplyDepthNoise(const DepthNoise& noise, std::uint64_t frame, ImageF* depth
     Throw("depth noise sigma_base {} and sigma_quadratic {} must be >= 0", noise.sigma_base, noise.sigma_quadratic);
   }
   if (!(noise.dropout >= 0 && noise.dropout <= 1)) Throw("depth noise dropout {} must be in [0, 1]", noise.dropout);
-  std::uint64_t state = noise.seed ^ (0xD1B54A32D192ED03ull * (frame + 1));
-  std::mt19937_64 rng(SplitMix(state));
+  std::mt19937_64 rng(SplitMix64(noise.seed ^ (0xD1B54A32D192ED03ull * (frame + 1))).Next());  // seed mixed
   const float nan = std::numeric_limits<float>::quiet_NaN();
   // Gaussian samples by Box-Muller (portable: std::normal_distribution differs between libraries).
   bool have_spare = false;

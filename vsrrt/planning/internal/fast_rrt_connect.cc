@@ -6,6 +6,7 @@
 #include <random>
 
 #include "vsrrt/common/elapsed.h"
+#include "vsrrt/common/split_mix64.h"
 #include "vsrrt/planning/internal/nearest_kernel.h"
 
 namespace vsrrt::internal {
@@ -44,26 +45,18 @@ class Tree {
   NearestBlocks blocks_;
 };
 
-// Uniform samples in the joint limits from SplitMix64 (Steele et al. 2014: a 64-bit counter through a
-// bijective mixer): a few cycles per joint, where std::mt19937_64 with uniform_real_distribution was 5 % of
-// planning.
+// Uniform samples in the joint limits from SplitMix64: a few cycles per joint, where std::mt19937_64 with
+// uniform_real_distribution was 5 % of planning.
 class UniformSampler {
  public:
   UniformSampler(std::uint64_t seed, const VectorX& lower, const VectorX& upper)
-      : state_(seed), lower_(lower), width_(upper - lower) {}
+      : rng_(seed), lower_(lower), width_(upper - lower) {}
   void Sample(double* q) {
-    for (int k = 0, d = static_cast<int>(lower_.size()); k < d; ++k)
-      q[k] = lower_[k] + width_[k] * (static_cast<double>(Next() >> 11) * 0x1.0p-53);
+    for (int k = 0, d = static_cast<int>(lower_.size()); k < d; ++k) q[k] = lower_[k] + width_[k] * rng_.Uniform();
   }
 
  private:
-  std::uint64_t Next() {
-    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  std::uint64_t state_;
+  SplitMix64 rng_;
   VectorX lower_, width_;
 };
 

@@ -1,0 +1,25 @@
+#pragma once
+// SplitMix64 (Steele, Lea, Flood 2014): a 64-bit counter through a bijective mixer. A small, fast,
+// portable generator (the same sequence on every platform and standard library) and a seed mixer.
+
+#include <cstdint>
+
+namespace vsrrt {
+
+class SplitMix64 {
+ public:
+  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t Next() {
+    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
+  /// Uniform in [0, 1) with 53 random bits.
+  double Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
+
+ private:
+  std::uint64_t state_;
+};
+
+}  // namespace vsrrt
