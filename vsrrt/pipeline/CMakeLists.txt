@@ -25,7 +25,7 @@ target_link_libraries(vsrrt_pipeline PUBLIC vsrrt_perception)
 vsrrt_add_test(pipeline_perception_test SOURCES test/perception_simulation_test.cc LIBS vsrrt_pipeline)
 
 # The whole mission: calibration -> perception -> planning (OMPL) -> open-loop execution -> servo -> scoring.
-target_sources(vsrrt_pipeline PRIVATE mission.cc path_drawing.cc obstacle_depth.cc robot_config.cc simulated_robot.cc)
+target_sources(vsrrt_pipeline PRIVATE mission.cc frame_average.cc path_drawing.cc obstacle_depth.cc robot_config.cc simulated_robot.cc)
 target_link_libraries(vsrrt_pipeline PUBLIC vsrrt_planning)
 
 # Batch summary (vsrrt batch): run.json records -> success counts, failures by stage, percentiles, targets.
@@ -41,6 +41,9 @@ vsrrt_add_test(pipeline_report_test SOURCES test/report_test.cc LIBS vsrrt_pipel
 vsrrt_add_test(pipeline_mission_test SOURCES test/mission_test.cc test/robot_config_test.cc test/simulated_robot_test.cc
   test/occlusion_test.cc
   LIBS vsrrt_pipeline)
+
+# Pedestal depth frames averaged per pixel (the noise of n frames falls as 1 / sqrt(n)).
+vsrrt_add_test(pipeline_frame_average_test SOURCES test/frame_average_test.cc LIBS vsrrt_pipeline)
 
 # The reference view's depth from perception's boxes (the servo's Z* without the simulator's truth).
 vsrrt_add_test(pipeline_obstacle_depth_test SOURCES test/obstacle_depth_test.cc LIBS vsrrt_pipeline)
