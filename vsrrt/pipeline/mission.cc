@@ -11,6 +11,7 @@
 #include "vsrrt/common/error.h"
 #include "vsrrt/common/file_io.h"
 #include "vsrrt/perception/segmentation_drawing.h"
+#include "vsrrt/pipeline/frame_average.h"
 #include "vsrrt/pipeline/obstacle_depth.h"
 #include "vsrrt/pipeline/path_drawing.h"
 #include "vsrrt/pipeline/simulated_robot.h"
@@ -154,6 +155,8 @@ void MissionParams::Validate() const {
   positive(servo_handover_distance_m, "execution.servo_handover_distance_m");
   if (pedestal_frame_attempts < 1)
     Throw("execution.pedestal_frame_attempts = {} must be >= 1", pedestal_frame_attempts);
+  if (pedestal_frames_averaged < 1)
+    Throw("execution.pedestal_frames_averaged = {} must be >= 1", pedestal_frames_averaged);
   if (!std::isfinite(servo_guard_link_padding) || servo_guard_link_padding < 0)
     Throw("execution.servo_guard_link_padding = {} m must be >= 0", servo_guard_link_padding);
   positive(success_position_mm, "success.max_position_error_mm");
@@ -188,7 +191,7 @@ MissionParams MissionParams::FromYaml(const YAML::Node& given, const std::string
     CheckFields(s,
                 {"settle_time_s", "guard_servo_steps", "servo_step_resolution_m", "servo_guard_link_padding",
                  "servo_depth_from_perception", "servo_during_execution", "servo_handover_distance_m",
-                 "pedestal_frame_attempts"},
+                 "pedestal_frame_attempts", "pedestal_frames_averaged"},
                 c);
     p.execution_settle_time = ReadFieldOr(s, "settle_time_s", c, p.execution_settle_time);
     p.guard_servo_steps = ReadFieldOr(s, "guard_servo_steps", c, p.guard_servo_steps);
@@ -198,6 +201,7 @@ MissionParams MissionParams::FromYaml(const YAML::Node& given, const std::string
     p.servo_during_execution = ReadFieldOr(s, "servo_during_execution", c, p.servo_during_execution);
     p.servo_handover_distance_m = ReadFieldOr(s, "servo_handover_distance_m", c, p.servo_handover_distance_m);
     p.pedestal_frame_attempts = ReadFieldOr(s, "pedestal_frame_attempts", c, p.pedestal_frame_attempts);
+    p.pedestal_frames_averaged = ReadFieldOr(s, "pedestal_frames_averaged", c, p.pedestal_frames_averaged);
   }
   if (section("faults")) p.faults = FaultParams::FromYaml(section("faults"), where("faults"));
   if (const YAML::Node s = section("success")) {
@@ -234,7 +238,8 @@ nlohmann::json MissionParams::ToJson() const {
                          {"servo_depth_from_perception", servo_depth_from_perception},
                          {"servo_during_execution", servo_during_execution},
                          {"servo_handover_distance_m", servo_handover_distance_m},
-                         {"pedestal_frame_attempts", pedestal_frame_attempts}}},
+                         {"pedestal_frame_attempts", pedestal_frame_attempts},
+                         {"pedestal_frames_averaged", pedestal_frames_averaged}}},
           {"success", {{"max_position_error_mm", success_position_mm},
                        {"max_orientation_error_deg", success_orientation_deg}}},
           {"faults", faults.ToJson()}};
@@ -291,9 +296,10 @@ class MissionStages {
   // Perception: the pedestal camera's view of the table with the arm at its start.
   std::string Perceive() {
     Segmenter segmenter(params_.segmentation);
-    result_.perception = SegmentPedestalFrame(CaptureFrameWithDepth(robot_, params_.pedestal_frame_attempts,
-                                                                   &result_.pedestal_frames_lost),
-                                             segmenter, *model_, params_.scoring);
+    std::vector<PedestalFrame> frames;
+    for (int i = 0; i < params_.pedestal_frames_averaged; ++i)
+      frames.push_back(CaptureFrameWithDepth(robot_, params_.pedestal_frame_attempts, &result_.pedestal_frames_lost));
+    result_.perception = SegmentPedestalFrame(AverageDepthFrames(std::move(frames)), segmenter, *model_, params_.scoring);
     const PerceptionSimulationResult& p = *result_.perception;
     result_.segmentation_image =
         DrawSegmentation(p.cloud, p.segmentation, DrawingCamera{p.intrinsics, p.X_WC_used});

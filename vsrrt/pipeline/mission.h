@@ -78,6 +78,10 @@ struct MissionParams {
   /// Perception takes up to this many pedestal frames until one has depth (a lost frame has none:
   /// every pixel NaN); after that many lost ones the stage fails by name; @pre >= 1.
   int pedestal_frame_attempts = 3;
+  /// Perception averages this many pedestal frames with depth per pixel (AverageDepthFrames; the camera and
+  /// the robot stand still): a depth sensor's noise falls as 1 / sqrt(n), which the camera's
+  /// self-calibration needs under noise (docs/EXPERIMENTS.md, issue 15 (b)); 1: one frame; @pre >= 1.
+  int pedestal_frames_averaged = 1;
   double success_position_mm = 2.0;     ///< Success: final position error at most this [mm]; @pre > 0.
   double success_orientation_deg = 0.5; ///< ...and final orientation error at most this [deg]; @pre > 0.
 
@@ -93,7 +97,7 @@ struct MissionParams {
   /// Reads the sections `perception`, `perception_scoring`, `collision`, `planner`, `timing`, `servo`,
   /// `execution` {settle_time_s, guard_servo_steps, servo_step_resolution_m, servo_guard_link_padding,
   /// servo_depth_from_perception, servo_during_execution, servo_handover_distance_m,
-  /// pedestal_frame_attempts} and `success`
+  /// pedestal_frame_attempts, pedestal_frames_averaged} and `success`
   /// {max_position_error_mm, max_orientation_error_deg}; absent ones keep their defaults. `base` (a
   /// robot config's mission section) is read first: `node`'s fields are merged over it (MergeYaml).
   /// @throws vsrrt::Error naming `context`, the section and the field on an unknown or bad value.

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "vsrrt/common/error.h"
+#include "vsrrt/pipeline/frame_average.h"
 #include "vsrrt/pipeline/robot_config.h"
 #include "vsrrt/sim/scene_generator.h"
 
@@ -165,6 +166,31 @@ TEST(PerceptionSimulationTest, SelfCalibrationRecoversThePedestalCameraFromTheFi
   check(DefaultScene(), MakePose(Vector3(0.02, -0.02, 0.01), Vector3(2, -2, 1) * M_PI / 180), "the issue's error");
   check(GenerateScene(3, DefaultScene()), MakePose(Vector3(-0.03, 0, 0), Vector3(0, 0, -3) * M_PI / 180), "seed 3");
   check(GenerateScene(8, DefaultScene()), MakePose(Vector3(0, 0.03, 0), Vector3(3, 0, 0) * M_PI / 180), "seed 8");
+}
+
+// With the depth camera's noise on (the fault depth_noise_scale: 1) one frame leaves the camera a few mm off
+// about the column's axis (docs/EXPERIMENTS.md, issue 15 (b)); four frames of the still scene averaged
+// (execution.pedestal_frames_averaged: 4) bring it within 3 mm / 0.3 deg, nearer than the single frame.
+TEST(PerceptionSimulationTest, WithDepthNoiseFourAveragedFramesRecoverThePedestalCamera) {
+  SegmentationParams params = BaxterSegmentation();
+  params.self_calibrate_camera = true;
+  Segmenter segmenter(params);
+  Scene scene = DefaultScene();
+  scene.depth_camera.calibration_error = MakePose(Vector3(0.02, -0.02, 0.01), Vector3(2, -2, 1) * M_PI / 180);
+  scene.depth_camera.noise.enabled = true;
+  Simulator sim(scene);
+  std::vector<PedestalFrame> frames;
+  for (int i = 0; i < 4; ++i) frames.push_back(CapturePedestalFrame(sim));
+  const PerceptionSimulationResult one = SegmentPedestalFrame(frames.front(), segmenter, sim.nominal_robot());
+  const PerceptionSimulationResult four = SegmentPedestalFrame(AverageDepthFrames(frames), segmenter, sim.nominal_robot());
+  ASSERT_TRUE(one.calibration && one.calibration->ok());
+  ASSERT_TRUE(four.calibration && four.calibration->ok()) << four.calibration->message;
+  const double one_mm = 1e3 * PositionError(one.X_WC_used, one.X_WC_true);
+  const double four_mm = 1e3 * PositionError(four.X_WC_used, four.X_WC_true);
+  EXPECT_LT(four_mm, 3.0);
+  EXPECT_LT(OrientationError(four.X_WC_used, four.X_WC_true) * 180 / M_PI, 0.3);
+  EXPECT_LT(four_mm, one_mm) << "one frame: " << one_mm << " mm";
+  ExpectTargetsMet(four);
 }
 
 TEST(PerceptionSimulationTest, ObstaclesOnTheRobotAreCounted) {
