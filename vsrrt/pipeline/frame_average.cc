@@ -7,7 +7,7 @@
 namespace vsrrt {
 namespace {
 
-// Per-pixel mean of the finite values of `n` equally long sequences, read through `at(frame, pixel)`.
+// Per-pixel mean of the finite values over `frames` equally long sequences, read through `at(frame, pixel)`.
 template <typename Value, typename At, typename Write>
 void MeanOfFinite(std::size_t frames, std::size_t pixels, At at, Write write) {
   for (std::size_t p = 0; p < pixels; ++p) {

@@ -155,8 +155,9 @@ void MissionParams::Validate() const {
   positive(servo_handover_distance_m, "execution.servo_handover_distance_m");
   if (pedestal_frame_attempts < 1)
     Throw("execution.pedestal_frame_attempts = {} must be >= 1", pedestal_frame_attempts);
-  if (pedestal_frames_averaged < 1)
-    Throw("execution.pedestal_frames_averaged = {} must be >= 1", pedestal_frames_averaged);
+  if (pedestal_frames_averaged < 1 || pedestal_frames_averaged > kMaxPedestalFramesAveraged)
+    Throw("execution.pedestal_frames_averaged = {} must be in [1, {}]", pedestal_frames_averaged,
+          kMaxPedestalFramesAveraged);
   if (!std::isfinite(servo_guard_link_padding) || servo_guard_link_padding < 0)
     Throw("execution.servo_guard_link_padding = {} m must be >= 0", servo_guard_link_padding);
   positive(success_position_mm, "success.max_position_error_mm");

@@ -80,8 +80,10 @@ struct MissionParams {
   int pedestal_frame_attempts = 3;
   /// Perception averages this many pedestal frames with depth per pixel (AverageDepthFrames; the camera and
   /// the robot stand still): a depth sensor's noise falls as 1 / sqrt(n), which the camera's
-  /// self-calibration needs under noise (docs/EXPERIMENTS.md, issue 15 (b)); 1: one frame; @pre >= 1.
+  /// self-calibration needs under noise (docs/EXPERIMENTS.md, issue 15 (b)); 1: one frame;
+  /// @pre in [1, kMaxPedestalFramesAveraged] (the frames are held at once).
   int pedestal_frames_averaged = 1;
+  static constexpr int kMaxPedestalFramesAveraged = 64;
   double success_position_mm = 2.0;     ///< Success: final position error at most this [mm]; @pre > 0.
   double success_orientation_deg = 0.5; ///< ...and final orientation error at most this [deg]; @pre > 0.
 

@@ -296,7 +296,8 @@ TEST(MissionTest, ParametersFromYamlAreCheckedByName) {
   EXPECT_THROW(MissionParams::FromYaml(YAML::Load("planer: {planner: RRT}"), "cfg.yaml"), Error);
   EXPECT_THROW(MissionParams::FromYaml(YAML::Load("execution: {settle_time_s: -1}"), "cfg.yaml"), Error);
   EXPECT_THROW(MissionParams::FromYaml(YAML::Load("success: {max_position_mm: 1}"), "cfg.yaml"), Error);
-  EXPECT_THROW(MissionParams::FromYaml(YAML::Load("execution: {pedestal_frames_averaged: 0}"), "cfg.yaml"), Error);
+  for (const char* n : {"0", "65"})
+    EXPECT_THROW(MissionParams::FromYaml(YAML::Load(fmt::format("execution: {{pedestal_frames_averaged: {}}}", n)), "cfg.yaml"), Error);
   EXPECT_EQ(MissionParams::FromYaml(YAML::Load("execution: {pedestal_frames_averaged: 4}"), "cfg.yaml").pedestal_frames_averaged, 4);
   try {
     MissionParams::FromYaml(YAML::Load("execution: {settle_time_s: -1}"), "cfg.yaml");
