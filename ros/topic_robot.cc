@@ -137,6 +137,7 @@ struct TopicRobot::State {
   // ---- the mission thread's own --------------------------------------------------------------
   std::optional<VectorX> commanded;
   ros::Time last_command_stamp;
+  ros::Time last_cloud_stamp;  // of the last cloud a capture returned: the next capture takes a newer one
   ros::Time next_tick;
   double command_period = 0.01;
   bool stream_active = false;
@@ -530,6 +531,8 @@ PedestalFrame TopicRobot::CapturePedestalFrame() {
   const TopicRobotOptions& o = s.options;
   const auto t0 = WallClock::now();
   std::unique_lock<std::mutex> lock(s.mutex);
+  // A cloud taken after the last command (the arm where the encoders say), and not one a capture already
+  // returned (a retry after a lost frame, or the frames perception averages, each want a new one).
   const ros::Time since = s.last_command_stamp;
   // The truth scene of a cloud comes right after it; the first cloud after subscribing may come without
   // one (the scene's subscription was not connected yet): then the next cloud is taken.
@@ -539,19 +542,22 @@ PedestalFrame TopicRobot::CapturePedestalFrame() {
     return nullptr;
   };
   const auto ready = [&] {
-    return s.cloud && s.cloud->header.stamp >= since && (!o.ground_truth || scene_of(s.cloud) != nullptr);
+    return s.cloud && s.cloud->header.stamp >= since && (s.last_cloud_stamp.isZero() || s.cloud->header.stamp > s.last_cloud_stamp) &&
+           (!o.ground_truth || scene_of(s.cloud) != nullptr);
   };
   if (!ready()) {
     lock.unlock();
     s.SubscribeCloud();
     lock.lock();
     if (!s.WaitFor(lock, o.topic_timeout, ready)) {
-      if (!s.cloud || s.cloud->header.stamp < since)
-        Throw("no cloud on {} stamped after {:.3f} s within {} s", o.cloud, since.toSec(), o.topic_timeout);
+      if (!s.cloud || s.cloud->header.stamp < since || (!s.last_cloud_stamp.isZero() && s.cloud->header.stamp <= s.last_cloud_stamp))
+        Throw("no cloud on {} stamped after {:.3f} s within {} s", o.cloud, std::max(since, s.last_cloud_stamp).toSec(),
+              o.topic_timeout);
       Throw("no truth scene on {} for the clouds within {} s", s.Truth("pedestal_scene"), o.topic_timeout);
     }
   }
   const sensor_msgs::PointCloud2ConstPtr cloud = s.cloud;
+  s.last_cloud_stamp = cloud->header.stamp;
   const sensor_msgs::CameraInfoConstPtr info = s.cloud_info;
   VectorX q = s.JointsAt(cloud->header.stamp);
   std::optional<PedestalTruth> truth;

@@ -90,7 +90,9 @@ class TopicRobot : public RobotInterface {
   /// command) or max_time of robot time. Subscribes the wrist camera (the servo comes next).
   bool SettleAt(const VectorX& q, double max_time, double* elapsed = nullptr) override;
   /// The newest cloud taken since the last command (the one from WaitForTopics when the arm has not
-  /// moved since), else the next one; its pose from tf at its stamp, q from the joint state at it.
+  /// moved since) and newer than the one the last capture returned, else the next one (so a retry after
+  /// a lost frame, and each frame perception averages, is a new cloud); its pose from tf at its stamp,
+  /// q from the joint state at it.
   /// @throws vsrrt::Error when none comes within topic_timeout or its pose is unknown.
   PedestalFrame CapturePedestalFrame() override;
   /// Subscribes the wrist camera; the first image is the first one stamped after this call.
