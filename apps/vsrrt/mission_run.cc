@@ -74,7 +74,8 @@ void AddMissionRunOptions(CLI::App& sub, MissionRunOptions* o, bool out_required
   sub.add_flag("--self-calibrate-camera", o->self_calibrate_camera,
                "Correct the pedestal camera's pose before segmenting by registering the robot's own model points to "
                "the cloud (point-to-plane ICP; the links and the floor of the robot config's "
-               "perception.camera_calibration); perception: {self_calibrate_camera}");
+               "perception.camera_calibration); perception: {self_calibrate_camera}; with a noisy depth sensor average "
+               "frames too: execution: {pedestal_frames_averaged: 4}");
   sub.add_option("--servo-occlusion-hold", o->servo_occlusion_hold,
                  "Servo through occlusion: with too few matches the arm holds up to S seconds for the view to clear "
                  "(held images do not count towards the iteration limit), then resumes; 0: the default patience of "
