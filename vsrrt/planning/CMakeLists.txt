@@ -15,6 +15,7 @@ add_library(vsrrt_planning
   batch_collision_checker.cc
   internal/batch_kernel.cc
   internal/nearest_kernel.cc
+  internal/pair_table.cc
   fcl_collision_checker.cc
   planning_group.cc
   motion_planner.cc
@@ -44,6 +45,7 @@ vsrrt_add_test(planning_test
     test/group_collision_checker_test.cc
     test/batch_collision_checker_test.cc
     test/nearest_kernel_test.cc
+    test/pair_table_test.cc
     test/fcl_collision_checker_test.cc
     test/planning_group_test.cc
     test/motion_planner_test.cc

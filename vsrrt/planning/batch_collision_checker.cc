@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "vsrrt/planning/internal/batch_kernel.h"
+#include "vsrrt/planning/internal/pair_table.h"
 
 namespace vsrrt {
 
@@ -129,6 +130,10 @@ void AddMovingBodies(const GroupCollisionChecker& group, BatchModel* out) {
     p.masked = t.masked;
     const bool b_has_spheres = m.bodies()[t.b].bound_radius >= 0;
     if (p.a < 0 || m.bodies()[t.a].bound_radius < 0 || (!p.b_static && !b_has_spheres)) continue;
+    if (p.b_slot >= 0) {
+      auto table = internal::BuildPairTable(m, group.active(), group.q_fixed(), t.a, t.b, BatchCollisionChecker::kFloatMargin);
+      if (table) p.table = static_cast<int>(out->pair_tables.size()), out->pair_tables.push_back(std::move(*table));
+    }
     out->pairs.push_back(p);
   }
 }

@@ -385,6 +385,7 @@ class Kernel {
     const V3 cb = Bound(p.b_slot);
     const V rb = hn::Add(hn::Set(d_, B.bound_radius), pad);
     if (hn::AllFalse(d_, SpheresHit(ca, ra, cb, rb))) return;
+    if (p.table >= 0 && TableClears(m_.pair_tables[p.table])) return;
     V XA[12], XB[12];
     LoadTransform(p.a, XA);
     LoadTransform(p.b_slot, XB);
@@ -425,6 +426,23 @@ class Kernel {
         if (first_hit_ && Any()) return;
       }
     }
+  }
+
+  // True when every lane's cell of the pair's table is marked clear (its spheres cannot meet there).
+  bool TableClears(const BatchPairTable& t) const {
+    V index = hn::Zero(d_);  // exact in float: fewer than 2^24 cells
+    for (int j = 0; j < t.num_joints; ++j) {
+      const V cell = hn::Floor(hn::Mul(hn::Sub(JointValue(t.q_row[j]), hn::Set(d_, t.lo[j])), hn::Set(d_, t.inv_cell[j])));
+      const V cells = hn::Set(d_, static_cast<float>(t.cells[j]));
+      if (!hn::AllTrue(d_, hn::And(hn::Ge(cell, hn::Zero(d_)), hn::Lt(cell, cells)))) return false;
+      index = hn::Add(hn::Mul(index, cells), cell);
+    }
+    const hn::RebindToSigned<D> di;
+    HWY_ALIGN std::int32_t at[hn::MaxLanes(D())];
+    hn::Store(hn::ConvertTo(di, index), di, at);
+    for (std::size_t i = 0; i < n_; ++i)
+      if (t.may_collide[static_cast<std::size_t>(at[i])]) return false;
+    return true;
   }
 
   void PairWithFixed(const BatchPair& p, const V3& ca, V ra, V pad) {

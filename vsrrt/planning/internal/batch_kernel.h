@@ -82,6 +82,19 @@ struct BatchPair {
   int b_body = -1;         ///< Body index of b.
   bool b_static = false;   ///< b is checked through static primitives (statics with body == b_body).
   bool masked = false;     ///< Some link pairs of the two are allowed (link_allowed).
+  int table = -1;          ///< BatchModel::pair_tables index (two moving bodies of one chain), or -1.
+};
+
+/// Where a self pair of one chain cannot collide, over the one or two active joints between its bodies
+/// (internal/pair_table.h): a lane's cell along joint j is floor((q - lo[j]) * inv_cell[j]); cells outside
+/// [0, cells[j]) and cells marked in `may_collide` (row-major, joint 0 slowest) are tested sphere by sphere.
+struct BatchPairTable {
+  int num_joints = 0;
+  int q_row[2] = {-1, -1};
+  float lo[2] = {0, 0};
+  float inv_cell[2] = {0, 0};
+  int cells[2] = {1, 1};
+  std::vector<std::uint8_t> may_collide;
 };
 
 /// Everything the kernel reads. Paddings are folded into the radii (plus the float margin).
@@ -99,6 +112,7 @@ struct BatchModel {
   std::vector<BatchPrimitive> obstacles;
   std::vector<BatchPrimitive> statics;
   std::vector<BatchPair> pairs;
+  std::vector<BatchPairTable> pair_tables;
   std::vector<int> statics_begin, statics_end;  ///< Per body index: its range in `statics`.
   // Bodies that do not move, by body index: their clusters and spheres in the world.
   std::vector<BatchFixedBody> fixed_bodies;
