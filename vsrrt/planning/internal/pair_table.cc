@@ -2,12 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
+#include <mutex>
 
 namespace vsrrt::internal {
 
 namespace {
 
 constexpr double kCellSlack = 0.002;   // [m] a far sphere moves at most this per joint from a cell's centre
+constexpr std::size_t kMaxBuiltTables = 64;  // kept per process
 constexpr double kLimitSlack = 1e-3;   // [rad] the grid reaches past the joint limits (float rounding)
 constexpr double kIndexSlack = 1e-5;   // [rad] a lane's float cell index may be off by less
 constexpr double kGapSlack = 1e-5;     // [m] beyond the float kernel's error: a cleared pair it would call free
@@ -73,6 +77,27 @@ class PairGeometry {
       for (int n = near_.sphere_begin; n < near_.sphere_end; ++n)
         if (!m_.link_allowed(m_.spheres()[n].link, m_.spheres()[f].link)) out.push_back({n, f});
     return out;
+  }
+
+  // Every value the table depends on but the active joints' rows and limits (the key of built tables).
+  std::vector<double> Key() const {
+    std::vector<double> key{pad_};
+    for (const RigidBody* body : {&near_, &far_})
+      for (int s = body->sphere_begin; s < body->sphere_end; ++s) {
+        const CollisionSphere& c = m_.spheres()[s];
+        key.insert(key.end(), {c.p_BS.x(), c.p_BS.y(), c.p_BS.z(), c.radius, static_cast<double>(c.link)});
+      }
+    for (int a : near_.links)
+      for (int b : far_.links) key.push_back(m_.link_allowed(a, b));
+    for (std::size_t i = 0; i < path_.size(); ++i) {
+      const RigidBody& b = m_.bodies()[path_[i]];
+      key.insert(key.end(), b.X_PJ.R.data(), b.X_PJ.R.data() + 9);
+      key.insert(key.end(), {b.X_PJ.p.x(), b.X_PJ.p.y(), b.X_PJ.p.z(), b.axis.x(), b.axis.y(), b.axis.z(),
+                             static_cast<double>(b.prismatic)});
+      const bool active = std::find(active_at_.begin(), active_at_.end(), static_cast<int>(i)) != active_at_.end();
+      key.push_back(active ? std::numeric_limits<double>::infinity() : q_fixed_[b.joint]);
+    }
+    return key;
   }
 
   // The far body in the near body's frame with the active joints at q.
@@ -209,9 +234,18 @@ std::optional<BatchPairTable> BuildPairTable(const RobotCollisionModel& model, c
   }
   if (active_at.empty()) return std::nullopt;
   const PairGeometry g(model, q_fixed, near, far, std::move(path), std::move(active_at), margin);
+  // Built once per process and geometry (a checker is built per plan, the Panda's table takes ~15 ms).
+  std::vector<double> key = g.Key();
+  key.insert(key.end(), {static_cast<double>(t.q_row[0]), static_cast<double>(t.q_row[1]), t.lo[0], t.lo[1], range[0], range[1]});
+  static std::mutex mutex;
+  static std::map<std::vector<double>, BatchPairTable> built;
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (const auto it = built.find(key); it != built.end()) return it->second;
   const Grid grid = MakeGrid(g, range, &t);
   const int b[2] = {0, 0}, e[2] = {grid.cells[0], grid.cells[1]};
   Clear(g, grid, b, e, g.CheckedPairs(), &t);
+  if (built.size() >= kMaxBuiltTables) built.clear();  // e.g. a fixed finger opening per problem
+  built.emplace(std::move(key), t);
   return t;
 }
 

@@ -25,7 +25,8 @@ namespace vsrrt::internal {
 /// revolute joints between them (`active`: the checker's joints; the others keep their q_fixed values),
 /// both with spheres; else nullopt. `margin` is added to every padded radius (as the kernel adds it).
 /// Cells: a joint's cell is 2 * slack / R wide (slack 2 mm: the pair's sphere tests are skipped where the
-/// spheres are more than ~4 mm apart), at most kMaxPairTableCells cells in all.
+/// spheres are more than ~4 mm apart), at most kMaxPairTableCells cells in all. Built once per process for
+/// the same geometry, joints and fixed values (a table kept by its inputs; thread-safe).
 std::optional<BatchPairTable> BuildPairTable(const RobotCollisionModel& model, const std::vector<int>& active,
                                              const VectorX& q_fixed, int body_a, int body_b, double margin);
 
