@@ -7,53 +7,35 @@
 namespace vsrrt {
 namespace {
 
-// Per-pixel mean of the finite values over `frames` equally long sequences, read through `at(frame, pixel)`.
-template <typename Value, typename At, typename Write>
-void MeanOfFinite(std::size_t frames, std::size_t pixels, At at, Write write) {
-  for (std::size_t p = 0; p < pixels; ++p) {
-    Value sum = Value::Zero();
-    int count = 0;
-    for (std::size_t f = 0; f < frames; ++f) {
-      const Value v = at(f, p);
-      if (!v.allFinite()) continue;
-      sum += v;
-      ++count;
-    }
-    write(p, count > 0 ? Value(sum / float(count)) : Value::Constant(NAN));
-  }
+// The kind and size of a frame's depth, for the messages.
+std::string DepthShape(const PedestalFrame& f) {
+  return f.depth.empty() ? fmt::format("a cloud of {} points", f.cloud_C.size())
+                         : fmt::format("{} x {}", f.depth.width, f.depth.height);
 }
 
 }  // namespace
 
 PedestalFrame AverageDepthFrames(std::vector<PedestalFrame> frames) {
   if (frames.empty()) Throw("averaging pedestal frames: no frame given");
-  if (frames.size() == 1) return std::move(frames.front());
   PedestalFrame& first = frames.front();
+  for (std::size_t f = 1; f < frames.size(); ++f)
+    if (DepthShape(frames[f]) != DepthShape(first))
+      Throw("averaging pedestal frames: frame {} is {} where frame 0 is {}", f, DepthShape(frames[f]), DepthShape(first));
+  if (frames.size() == 1) return std::move(first);
   const bool depth = !first.depth.empty();
-  for (std::size_t f = 1; f < frames.size(); ++f) {
-    const PedestalFrame& other = frames[f];
-    if (depth != !other.depth.empty())
-      Throw("averaging pedestal frames: frame {} has {} where frame 0 has {}", f, depth ? "a cloud" : "a depth image",
-            depth ? "a depth image" : "a cloud");
-    if (depth ? other.depth.width != first.depth.width || other.depth.height != first.depth.height
-              : other.cloud_C.size() != first.cloud_C.size())
-      Throw("averaging pedestal frames: frame {} is {} where frame 0 is {}", f,
-            depth ? fmt::format("{} x {}", other.depth.width, other.depth.height) : fmt::format("{} points", other.cloud_C.size()),
-            depth ? fmt::format("{} x {}", first.depth.width, first.depth.height) : fmt::format("{} points", first.cloud_C.size()));
-  }
-  using Depth = Eigen::Matrix<float, 1, 1>;
-  if (depth) {
-    ImageF mean = first.depth;
-    MeanOfFinite<Depth>(
-        frames.size(), mean.data.size(), [&](std::size_t f, std::size_t p) { return Depth(frames[f].depth.data[p]); },
-        [&](std::size_t p, const Depth& v) { mean.data[p] = v[0]; });
-    first.depth = std::move(mean);
-  } else {
-    std::vector<Eigen::Vector3f> mean(first.cloud_C.size());
-    MeanOfFinite<Eigen::Vector3f>(
-        frames.size(), mean.size(), [&](std::size_t f, std::size_t p) { return frames[f].cloud_C.points[p]; },
-        [&](std::size_t p, const Eigen::Vector3f& v) { mean[p] = v; });
-    first.cloud_C.points = std::move(mean);
+  const std::size_t pixels = depth ? first.depth.data.size() : first.cloud_C.size();
+  for (std::size_t p = 0; p < pixels; ++p) {
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();  // a depth in x, a point in x, y, z
+    int seen = 0;
+    for (const PedestalFrame& f : frames) {
+      const Eigen::Vector3f v = depth ? Eigen::Vector3f(f.depth.data[p], 0, 0) : f.cloud_C.points[p];
+      if (v.allFinite()) sum += v, ++seen;
+    }
+    const Eigen::Vector3f mean = seen > 0 ? Eigen::Vector3f(sum / float(seen)) : Eigen::Vector3f::Constant(NAN);
+    if (depth)
+      first.depth.data[p] = mean.x();
+    else
+      first.cloud_C.points[p] = mean;
   }
   return std::move(first);
 }

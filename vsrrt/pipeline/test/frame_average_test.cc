@@ -13,12 +13,11 @@ namespace {
 constexpr float kWall = 1.5f;  // [m] a flat wall in front of the camera
 
 // A frame of the wall through the simulator's depth noise model, frame number `frame` (new noise each).
-PedestalFrame NoisyWallFrame(std::uint64_t frame, double dropout = 0) {
+PedestalFrame NoisyWallFrame(std::uint64_t frame) {
   PedestalFrame f;
   f.depth = ImageF(80, 60, 1, kWall);
   DepthNoise noise;
   noise.enabled = true;
-  noise.dropout = dropout;
   noise.seed = 7;
   ApplyDepthNoise(noise, frame, &f.depth);
   f.q = VectorX::Constant(3, double(frame));  // which frame it was: the average keeps the first's
@@ -76,9 +75,15 @@ TEST(AverageDepthFrames, FramesOfAnotherSizeOrKindAreRefusedByNumber) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("frame 1 is 40 x 30 where frame 0 is 80 x 60"), std::string::npos) << e.what();
   }
-  frames[1] = PedestalFrame{};
+  frames.resize(1);
+  frames.push_back(PedestalFrame{});
   frames[1].cloud_C.points = {{0, 0, 1}};
-  EXPECT_THROW(AverageDepthFrames(frames), Error);
+  try {
+    AverageDepthFrames(frames);
+    ADD_FAILURE() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 1 is a cloud of 1 points where frame 0 is 80 x 60"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
