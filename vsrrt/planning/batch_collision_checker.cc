@@ -285,12 +285,12 @@ void BatchCollisionChecker::SetSegment(const double* a, const double* b) const {
   }
 }
 
-bool BatchCollisionChecker::LanesFree(int count) const {
+bool BatchCollisionChecker::LanesFree(int count, bool recent_hits_first) const {
   num_states_ += count;
   if (!group_->fixed_part_free()) return false;
   float* t = scratch_->t.data();
   std::fill(t + count, t + lanes_, t[count - 1]);
-  return internal::CollidingLanes(*model_, scratch_.get(), /*first_hit=*/true) == 0;
+  return internal::CollidingLanes(*model_, scratch_.get(), /*first_hit=*/true, recent_hits_first) == 0;
 }
 
 bool BatchCollisionChecker::IsFree(const double* q_active) const {
@@ -307,6 +307,9 @@ bool BatchCollisionChecker::IsMotionFree(const double* a, const double* b, doubl
     return group_->IsMotionFree(a, b, resolution);
   }
   // States k = 1..n; call j takes k = 1 + j + i * calls in lane i: each call spans the whole motion.
+  // Only the first call tries the recent hits: once its states all missed them, the later calls' states
+  // (each next to one of those) miss them too in nearly every motion (by 2 in 1,000 on the Panda's
+  // problems), and trying them again cost a fifth of a free call.
   const int n = group_->MotionSteps(a, b, resolution);
   const int calls = (n + lanes_ - 1) / lanes_;
   SetSegment(a, b);
@@ -318,7 +321,7 @@ bool BatchCollisionChecker::IsMotionFree(const double* a, const double* b, doubl
       if (k > n) break;
       t[count++] = static_cast<float>(k) / static_cast<float>(n);
     }
-    if (!LanesFree(count)) return false;
+    if (!LanesFree(count, /*recent_hits_first=*/j == 0)) return false;
   }
   return true;
 }

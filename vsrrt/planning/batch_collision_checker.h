@@ -64,8 +64,8 @@ class BatchCollisionChecker {
   // The segment a -> b the next LanesFree calls interpolate (in float).
   void SetSegment(const double* a, const double* b) const;
   // Checks the states a + t_i (b - a) of the first `count` lanes, t_i in the scratch (the unused lanes
-  // repeat the last).
-  bool LanesFree(int count) const;
+  // repeat the last); the recent hits first when `recent_hits_first`.
+  bool LanesFree(int count, bool recent_hits_first = true) const;
 
   std::unique_ptr<GroupCollisionChecker> group_;
   std::unique_ptr<internal::BatchModel> model_;  // null: not vectorized

@@ -110,7 +110,7 @@ class Kernel {
  public:
   Kernel(const BatchModel& model, BatchScratch* scratch) : m_(model), s_(*scratch), n_(hn::Lanes(d_)) {}
 
-  std::uint64_t Run(bool first_hit) {
+  std::uint64_t Run(bool first_hit, bool recent_hits_first) {
     first_hit_ = first_hit;
     ++s_.stamp;
     if (s_.stamp == 0) {  // wrapped: stale stamps could match
@@ -123,7 +123,7 @@ class Kernel {
     t_ = Ld(s_.t.data());
     // Consecutive queries tend to meet the same obstacle: the last one hit is tried first, with the
     // kinematics of its body's chain only.
-    if (first_hit) {
+    if (first_hit && recent_hits_first) {
       for (int i = 0; i < kRecentHits && s_.recent[i].kind == 1; ++i) {
         Kinematics(m_.chains[s_.recent[i].a]);
         if (RecentHit(i)) {
@@ -506,8 +506,9 @@ class Kernel {
 
 std::size_t LanesImpl() { return hn::Lanes(D()); }
 const char* TargetNameImpl() { return hwy::TargetName(HWY_TARGET); }
-std::uint64_t CollidingLanesImpl(const BatchModel& model, BatchScratch* scratch, bool first_hit) {
-  return Kernel(model, scratch).Run(first_hit);
+std::uint64_t CollidingLanesImpl(const BatchModel& model, BatchScratch* scratch, bool first_hit,
+                                 bool recent_hits_first) {
+  return Kernel(model, scratch).Run(first_hit, recent_hits_first);
 }
 
 }  // namespace HWY_NAMESPACE
@@ -533,8 +534,9 @@ void UseBatchTargetNamed(const char* name) {
   for (std::int64_t t : BatchTargets())
     if (std::string(hwy::TargetName(t)) == name) UseBatchTargetForTest(t);
 }
-std::uint64_t CollidingLanes(const BatchModel& model, BatchScratch* scratch, bool first_hit) {
-  return HWY_DYNAMIC_DISPATCH(CollidingLanesImpl)(model, scratch, first_hit);
+std::uint64_t CollidingLanes(const BatchModel& model, BatchScratch* scratch, bool first_hit,
+                             bool recent_hits_first) {
+  return HWY_DYNAMIC_DISPATCH(CollidingLanesImpl)(model, scratch, first_hit, recent_hits_first);
 }
 
 }  // namespace vsrrt::internal

@@ -163,7 +163,9 @@ void UseBatchTargetForTest(std::int64_t target);
 /// no change). BatchCollisionChecker calls it with $VSRRT_SIMD_TARGET, for benchmarks of the widths.
 void UseBatchTargetNamed(const char* name);
 /// Bit i set when lane i's configuration (scratch.q_from + scratch.t[i] * scratch.q_delta) collides; with
-/// `first_hit`, returns as soon as some lane collides (the mask then may not have every colliding lane).
-std::uint64_t CollidingLanes(const BatchModel& model, BatchScratch* scratch, bool first_hit);
+/// `first_hit`, returns as soon as some lane collides (the mask then may not have every colliding lane),
+/// and tries the recent hits before the full check when `recent_hits_first`.
+std::uint64_t CollidingLanes(const BatchModel& model, BatchScratch* scratch, bool first_hit,
+                             bool recent_hits_first = true);
 
 }  // namespace vsrrt::internal
