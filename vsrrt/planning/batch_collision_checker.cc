@@ -203,9 +203,51 @@ void AddSpheres(const GroupCollisionChecker& group, BatchModel* out) {
   }
 }
 
+// Where a moving body's bounding sphere can be: within `radius` of `center` (world) at every configuration.
+// Its chain's first joint frame is fixed in the world (its parent does not move) and each joint frame below
+// is at a fixed distance from its parent's (a rotation keeps lengths), so the sphere stays within the sum of
+// those distances, its centre's and its radius of the first joint's origin. A prismatic joint in the chain
+// moves the frames by any amount: no bound (radius infinite).
+struct Reach {
+  Vector3 center = Vector3::Zero();
+  double radius = 0;
+};
+
+Reach BodyReach(const BatchModel& model, int slot) {
+  const auto norm = [](const float* v) { return std::sqrt(double(v[0]) * v[0] + double(v[1]) * v[1] + double(v[2]) * v[2]); };
+  Reach reach;
+  const BatchBody& body = model.bodies[slot];
+  reach.radius = norm(body.bound_center) + body.bound_radius;
+  for (int s : model.chains[slot]) {
+    const BatchBody& b = model.bodies[s];
+    if (b.joint == internal::BatchJoint::kPrismatic) reach.radius = HUGE_VAL;
+    if (b.parent_slot < 0) reach.center = Vector3(b.X_WJ.r[9], b.X_WJ.r[10], b.X_WJ.r[11]);
+    else reach.radius += norm(b.X_PJ.r + 9);
+  }
+  return reach;
+}
+
+// Per moving slot, the obstacles whose padded bounding sphere meets the body's padded reach, with 1 mm to
+// spare for the float rounding of the kernel's own bound tests (which this only ever skips when they fail).
+void AddSlotObstacles(double link_padding, BatchModel* out) {
+  constexpr double kSpare = 1e-3;
+  for (std::size_t slot = 0; slot < out->bodies.size(); ++slot) {
+    const Reach reach = BodyReach(*out, static_cast<int>(slot));
+    std::vector<int> near;
+    for (std::size_t i = 0; i < out->obstacles.size(); ++i) {
+      const BatchPrimitive& o = out->obstacles[i];
+      const double gap = (Vector3(o.p_WO[0], o.p_WO[1], o.p_WO[2]) - reach.center).norm() - reach.radius -
+                         link_padding - out->margin - o.bound_radius - o.padding;
+      if (gap < kSpare) near.push_back(static_cast<int>(i));
+    }
+    out->slot_obstacles.push_back(std::move(near));
+  }
+}
+
 void AddPrimitives(const PlanningScene& scene, BatchModel* out) {
   const RobotCollisionModel& m = scene.collision_model();
   for (const CollisionObject& o : scene.obstacles()) out->obstacles.push_back(ToBatch(o));
+  AddSlotObstacles(m.params().link_padding, out);
   const std::size_t nb = m.bodies().size();
   out->statics_begin.assign(nb, 0);
   out->statics_end.assign(nb, 0);

@@ -294,13 +294,14 @@ class Kernel {
       const V3 bc = Bound(static_cast<int>(slot));
       const bool several = b.cluster_end - b.cluster_begin > 1;
       const V rb = hn::Add(hn::Set(d_, b.bound_radius), pad);
-      for (const BatchPrimitive& o : m_.obstacles) {
+      for (int index : m_.slot_obstacles[slot]) {
+        const BatchPrimitive& o = m_.obstacles[index];
         // The obstacle's bounding sphere first (cheaper than the exact test), then the exact test.
         if (hn::AllFalse(d_, SpheresHit(bc, rb, Broadcast(d_, o.p_WO), hn::Set(d_, o.bound_radius + o.padding)))) continue;
         if (hn::AllFalse(d_, Hits(d_, o, bc, rb))) continue;
         for (int c = b.cluster_begin; c < b.cluster_end; ++c) {
           if (ClusterMeetsObstacle(c, X, o, /*bound_first=*/several, pad) && first_hit) {
-            Remember({1, static_cast<int>(slot), static_cast<int>(&o - m_.obstacles.data()), c});
+            Remember({1, static_cast<int>(slot), index, c});
             return true;
           }
         }

@@ -110,6 +110,9 @@ struct BatchModel {
   std::vector<int> sphere_link;
   float link_padding = 0, self_padding = 0, margin = 0;
   std::vector<BatchPrimitive> obstacles;
+  /// Per moving slot: the obstacles its bounding sphere can meet at some configuration (indices in
+  /// `obstacles`); the others are never tested against it.
+  std::vector<std::vector<int>> slot_obstacles;
   std::vector<BatchPrimitive> statics;
   std::vector<BatchPair> pairs;
   std::vector<BatchPairTable> pair_tables;
