@@ -159,6 +159,8 @@ class Kernel {
       hn::StoreU(sn, d_, s_.sines.data() + static_cast<std::size_t>(slot) * 2 * n_);
       hn::StoreU(cs, d_, s_.sines.data() + (static_cast<std::size_t>(slot) * 2 + 1) * n_);
     }
+    V last[12];  // the transform posed last: a chain's next body starts from it without a reload
+    int last_slot = -1;
     for (int slot : slots) {
       if (s_.posed_stamp[slot] == s_.stamp) continue;
       s_.posed_stamp[slot] = s_.stamp;
@@ -166,15 +168,63 @@ class Kernel {
       V RJ[12];
       if (b.parent_slot < 0) {
         for (int i = 0; i < 12; ++i) RJ[i] = hn::Set(d_, b.X_WJ.r[i]);
+        Turn(b, RJ);
       } else {
         V P[12];
-        LoadTransform(b.parent_slot, P);
-        Compose(b, P, RJ);
+        if (b.parent_slot == last_slot) {
+          for (int i = 0; i < 12; ++i) P[i] = last[i];
+        } else {
+          LoadTransform(b.parent_slot, P);
+        }
+        ComposeAndTurn(b, P, RJ);
       }
-      Turn(b, RJ);
       float* out = TransformPtr(slot);
-      for (int i = 0; i < 12; ++i) hn::StoreU(RJ[i], d_, out + i * n_);
+      for (int i = 0; i < 12; ++i) hn::StoreU(RJ[i], d_, out + i * n_), last[i] = RJ[i];
+      last_slot = slot;
       if (b.bound_radius >= 0) Store(Apply(d_, RJ, b.bound_center), s_.bounds.data() + static_cast<std::size_t>(slot) * 3 * n_);
+    }
+  }
+
+  // RJ = P X_PJ then the joint's motion (Compose, Turn); for a signed-permutation X_PJ and a joint about
+  // +-z in one pass over registers (the permutation a template argument, not an index into memory).
+  void ComposeAndTurn(const BatchBody& b, const V* P, V* RJ) const {
+    if (b.perm[0] >= 0 && (b.joint == BatchJoint::kRevoluteZ || b.joint == BatchJoint::kRevoluteMinusZ)) {
+      switch (b.perm[0] * 3 + b.perm[1]) {
+        case 1: return ComposeTurnZ<0, 1, 2>(b, P, RJ);
+        case 2: return ComposeTurnZ<0, 2, 1>(b, P, RJ);
+        case 3: return ComposeTurnZ<1, 0, 2>(b, P, RJ);
+        case 5: return ComposeTurnZ<1, 2, 0>(b, P, RJ);
+        case 6: return ComposeTurnZ<2, 0, 1>(b, P, RJ);
+        case 7: return ComposeTurnZ<2, 1, 0>(b, P, RJ);
+      }
+    }
+    Compose(b, P, RJ);
+    Turn(b, RJ);
+  }
+
+  // Compose then Turn for X_PJ's columns the parent's columns P0, P1, P2 times perm_sign and a joint about
+  // +-z, with the same values: c (sign p) = (sign c) p exactly, as a product with +-1 is exact.
+  template <int P0, int P1, int P2>
+  void ComposeTurnZ(const BatchBody& b, const V* P, V* RJ) const {
+    const std::size_t slot = static_cast<std::size_t>(&b - m_.bodies.data());
+    V s = Ld(s_.sines.data() + slot * 2 * n_);
+    const V c = Ld(s_.sines.data() + (slot * 2 + 1) * n_);
+    if (b.joint == BatchJoint::kRevoluteMinusZ) s = hn::Neg(s);
+    const auto sign = [](float sign, V v) { return sign < 0 ? hn::Neg(v) : v; };
+    const V c0 = sign(b.perm_sign[0], c), s0 = sign(b.perm_sign[0], s);
+    const V c1 = sign(b.perm_sign[1], c), s1 = sign(b.perm_sign[1], s);
+    for (int r = 0; r < 3; ++r) {
+      const V a = P[3 * r + P0], e = P[3 * r + P1];
+      RJ[3 * r] = hn::Add(hn::Mul(c0, a), hn::Mul(s1, e));
+      RJ[3 * r + 1] = hn::Sub(hn::Mul(c1, e), hn::Mul(s0, a));
+      RJ[3 * r + 2] = sign(b.perm_sign[2], P[3 * r + P2]);
+    }
+    const float* J = b.X_PJ.r;
+    for (int r = 0; r < 3; ++r) {  // as Compose's, its zero terms left out (adding an exact zero changes nothing)
+      V t = P[9 + r];
+      for (int k = 0; k < 3; ++k)
+        if (J[9 + k] != 0.0f) t = hn::Add(t, hn::Mul(P[3 * r + k], hn::Set(d_, J[9 + k])));
+      RJ[9 + r] = t;
     }
   }
 
