@@ -227,18 +227,19 @@ Reach BodyReach(const BatchModel& model, int slot) {
   return reach;
 }
 
-// Per moving slot, the obstacles whose padded bounding sphere meets the body's padded reach, with 1 mm to
-// spare for the float rounding of the kernel's own bound tests (which this only ever skips when they fail).
-void AddSlotObstacles(double link_padding, BatchModel* out) {
+// Per moving slot, the obstacles that can meet its padded bounding sphere: those nearer its reach than the
+// paddings, with 1 mm to spare for the float rounding of the kernel's own test of that sphere against the
+// obstacle (all the kernel would skip: it tests the body's clusters only where that test passes).
+void AddSlotObstacles(const PlanningScene& scene, BatchModel* out) {
   constexpr double kSpare = 1e-3;
+  const double pad = scene.collision_model().params().link_padding + out->margin;
   for (std::size_t slot = 0; slot < out->bodies.size(); ++slot) {
     const Reach reach = BodyReach(*out, static_cast<int>(slot));
     std::vector<int> near;
-    for (std::size_t i = 0; i < out->obstacles.size(); ++i) {
-      const BatchPrimitive& o = out->obstacles[i];
-      const double gap = (Vector3(o.p_WO[0], o.p_WO[1], o.p_WO[2]) - reach.center).norm() - reach.radius -
-                         link_padding - out->margin - o.bound_radius - o.padding;
-      if (gap < kSpare) near.push_back(static_cast<int>(i));
+    for (std::size_t i = 0; i < scene.obstacles().size(); ++i) {
+      const CollisionObject& o = scene.obstacles()[i];
+      if (DistanceToCollisionObject(o, reach.center) - reach.radius - pad - o.padding < kSpare)
+        near.push_back(static_cast<int>(i));
     }
     out->slot_obstacles.push_back(std::move(near));
   }
@@ -247,7 +248,7 @@ void AddSlotObstacles(double link_padding, BatchModel* out) {
 void AddPrimitives(const PlanningScene& scene, BatchModel* out) {
   const RobotCollisionModel& m = scene.collision_model();
   for (const CollisionObject& o : scene.obstacles()) out->obstacles.push_back(ToBatch(o));
-  AddSlotObstacles(m.params().link_padding, out);
+  AddSlotObstacles(scene, out);
   const std::size_t nb = m.bodies().size();
   out->statics_begin.assign(nb, 0);
   out->statics_end.assign(nb, 0);
