@@ -311,7 +311,6 @@ BatchCollisionChecker::BatchCollisionChecker(const PlanningScene& scene, std::ve
   scratch_->posed_stamp.assign(model_->bodies.size(), 0);
   scratch_->q_from.assign(model_->dim, 0.f);
   scratch_->q_delta.assign(model_->dim, 0.f);
-  scratch_->t.assign(lanes_, 0.f);
   scratch_->sines.assign(model_->bodies.size() * 2 * lanes_, 0.f);
 }
 
@@ -331,8 +330,7 @@ void BatchCollisionChecker::SetSegment(const double* a, const double* b) const {
 bool BatchCollisionChecker::LanesFree(int count, bool recent_hits_first) const {
   num_states_ += count;
   if (!group_->fixed_part_free()) return false;
-  float* t = scratch_->t.data();
-  std::fill(t + count, t + lanes_, t[count - 1]);
+  scratch_->count = count;
   return internal::CollidingLanes(*model_, scratch_.get(), /*first_hit=*/true, recent_hits_first) == 0;
 }
 
@@ -341,7 +339,7 @@ bool BatchCollisionChecker::IsFree(const double* q_active) const {
     return group_->IsFree(q_active);
   }
   SetSegment(q_active, q_active);
-  scratch_->t[0] = 1.0f;
+  scratch_->first = 1, scratch_->stride = 0, scratch_->steps = 1;
   return LanesFree(1);
 }
 
@@ -356,15 +354,10 @@ bool BatchCollisionChecker::IsMotionFree(const double* a, const double* b, doubl
   const int n = group_->MotionSteps(a, b, resolution);
   const int calls = (n + lanes_ - 1) / lanes_;
   SetSegment(a, b);
-  float* t = scratch_->t.data();
+  scratch_->stride = calls, scratch_->steps = n;
   for (int j = 0; j < calls; ++j) {
-    int count = 0;
-    for (int i = 0; i < lanes_; ++i) {
-      const int k = 1 + j + i * calls;
-      if (k > n) break;
-      t[count++] = static_cast<float>(k) / static_cast<float>(n);
-    }
-    if (!LanesFree(count, /*recent_hits_first=*/j == 0)) return false;
+    scratch_->first = 1 + j;  // lanes i with 1 + j + i * calls <= n
+    if (!LanesFree(std::min(lanes_, (n - 1 - j) / calls + 1), /*recent_hits_first=*/j == 0)) return false;
   }
   return true;
 }

@@ -120,7 +120,9 @@ class Kernel {
       s_.stamp = 1;
     }
     hit_ = hn::FirstN(d_, 0);
-    t_ = Ld(s_.t.data());
+    const V lane = hn::Min(hn::Iota(d_, 0.0f), hn::Set(d_, static_cast<float>(s_.count - 1)));
+    t_ = hn::Div(hn::Add(hn::Set(d_, static_cast<float>(s_.first)), hn::Mul(lane, hn::Set(d_, static_cast<float>(s_.stride)))),
+                 hn::Set(d_, static_cast<float>(s_.steps)));
     // Consecutive queries tend to meet the same obstacle: the last one hit is tried first, with the
     // kinematics of its body's chain only.
     if (first_hit && recent_hits_first) {

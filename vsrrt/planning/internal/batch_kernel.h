@@ -147,10 +147,12 @@ struct BatchScratch {
   std::vector<std::uint32_t> posed_stamp;  ///< Per moving slot: posed in this call.
   BatchHit recent[kRecentHits];            ///< The last hits, latest first: tried first by first_hit queries.
   std::uint32_t stamp = 0;
-  // Input: lane i's configuration is q_from + t[i] * q_delta (each joint's value computed where its body is
-  // posed, so a query that ends in the recent hits interpolates only the joints of their chains).
+  // Input: lane i's configuration is q_from + t_i * q_delta (each joint's value computed where its body is
+  // posed, so a query that ends in the recent hits interpolates only the joints of their chains), with
+  // t_i = (first + min(i, count - 1) * stride) / steps in float (the kernel computes the lanes' t in a vector:
+  // a vector load of values just stored one by one would wait for the stores).
   std::vector<float> q_from, q_delta;  ///< [dim]
-  std::vector<float> t;                ///< [lanes]
+  int first = 1, stride = 0, count = 1, steps = 1;
   std::vector<float> sines;            ///< [slot][sin, cos][lanes]: of the slot's joint, in this call
 };
 
@@ -165,7 +167,7 @@ void UseBatchTargetForTest(std::int64_t target);
 /// As UseBatchTargetForTest, by name ("AVX3", "AVX2", "SSE4", "SSSE3", "EMU128" or "SCALAR"; other names:
 /// no change). BatchCollisionChecker calls it with $VSRRT_SIMD_TARGET, for benchmarks of the widths.
 void UseBatchTargetNamed(const char* name);
-/// Bit i set when lane i's configuration (scratch.q_from + scratch.t[i] * scratch.q_delta) collides; with
+/// Bit i set when lane i's configuration (scratch.q_from + t_i * scratch.q_delta) collides; with
 /// `first_hit`, returns as soon as some lane collides (the mask then may not have every colliding lane),
 /// and tries the recent hits before the full check when `recent_hits_first`.
 std::uint64_t CollidingLanes(const BatchModel& model, BatchScratch* scratch, bool first_hit,
