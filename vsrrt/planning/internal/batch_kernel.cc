@@ -351,8 +351,10 @@ class Kernel {
         // The obstacle's bounding sphere first (cheaper than the exact test), then the exact test.
         if (hn::AllFalse(d_, SpheresHit(bc, rb, Broadcast(d_, o.p_WO), hn::Set(d_, o.bound_radius + o.padding)))) continue;
         if (hn::AllFalse(d_, Hits(d_, o, bc, rb))) continue;
+        V L[12];
+        InObstacleFrame(o, X, L);
         for (int c = b.cluster_begin; c < b.cluster_end; ++c) {
-          if (ClusterMeetsObstacle(c, X, o, /*bound_first=*/several, pad) && first_hit) {
+          if (ClusterMeetsObstacle(c, L, o, /*bound_first=*/several, pad) && first_hit) {
             Remember({1, static_cast<int>(slot), index, c});
             return true;
           }
@@ -362,26 +364,64 @@ class Kernel {
     return Any();
   }
 
-  // Adds the lanes where the spheres of `cluster` (of the body posed by X) meet obstacle o, after the
-  // cluster's bounding sphere when `bound_first`; true when some lane has hit so far.
-  bool ClusterMeetsObstacle(int cluster, const V* X, const BatchPrimitive& o, bool bound_first, V pad) {
+  // Adds the lanes where the spheres of `cluster` meet obstacle o, after the cluster's bounding sphere when
+  // `bound_first`; L: the cluster's body in o's frame (InObstacleFrame). True when some lane has hit so far.
+  bool ClusterMeetsObstacle(int cluster, const V* L, const BatchPrimitive& o, bool bound_first, V pad) {
     const BatchCluster& cl = m_.clusters[cluster];
-    if (bound_first && hn::AllFalse(d_, Hits(d_, o, ClusterCenter(cluster, X), hn::Add(hn::Set(d_, cl.radius), pad))))
-      return Any();
+    if (bound_first && hn::AllFalse(d_, HitsLocal(o, L, cl.center, hn::Add(hn::Set(d_, cl.radius), pad)))) return Any();
     M hit = None();  // a local mask: the member would carry each test through memory
-    EnsureCenters(cluster, X);
-    for (int t = cl.sphere_begin; t < cl.sphere_end; ++t) hit = hn::Or(hit, Hits(d_, o, Center(t), hn::Set(d_, m_.r_obstacle[t])));
+    for (int t = cl.sphere_begin; t < cl.sphere_end; ++t) {
+      const float p[3] = {m_.sx[t], m_.sy[t], m_.sz[t]};
+      hit = hn::Or(hit, HitsLocal(o, L, p, hn::Set(d_, m_.r_obstacle[t])));
+    }
     Add(hit);
     return Any();
+  }
+
+  // The body posed by X in obstacle o's frame: rotation R_OW R_WB, translation R_OW (p_WB - p_WO) (the
+  // spheres' coordinates there are one transform away, instead of the world's and then o's).
+  void InObstacleFrame(const BatchPrimitive& o, const V* X, V* L) const {
+    const float* R = o.R_OW;
+    const V dx = hn::Sub(X[9], hn::Set(d_, o.p_WO[0]));
+    const V dy = hn::Sub(X[10], hn::Set(d_, o.p_WO[1]));
+    const V dz = hn::Sub(X[11], hn::Set(d_, o.p_WO[2]));
+    for (int r = 0; r < 3; ++r) {
+      const V a = hn::Set(d_, R[3 * r]), b = hn::Set(d_, R[3 * r + 1]), c = hn::Set(d_, R[3 * r + 2]);
+      for (int k = 0; k < 3; ++k) L[3 * r + k] = Dot3(a, b, c, X[k], X[3 + k], X[6 + k]);
+      L[9 + r] = Dot3(a, b, c, dx, dy, dz);
+    }
+  }
+
+  // Lanes where a sphere at p (body frame; L its body in o's frame) of radius `reach` (the robot's padding
+  // included) meets the padded primitive: Hits in o's frame.
+  M HitsLocal(const BatchPrimitive& o, const V* L, const float* p, V reach) const {
+    const V3 l = Apply(d_, L, p);
+    const V r = hn::Add(reach, hn::Set(d_, o.padding));
+    const V zero = hn::Zero(d_);
+    if (o.type == 2) {
+      const V s = hn::Add(r, hn::Set(d_, o.half[0]));
+      return hn::Lt(Dot3(l.x, l.y, l.z, l.x, l.y, l.z), hn::Mul(s, s));
+    }
+    if (o.type == 0) {
+      const V ex = hn::Max(hn::Sub(hn::Abs(l.x), hn::Set(d_, o.half[0])), zero);
+      const V ey = hn::Max(hn::Sub(hn::Abs(l.y), hn::Set(d_, o.half[1])), zero);
+      const V ez = hn::Max(hn::Sub(hn::Abs(l.z), hn::Set(d_, o.half[2])), zero);
+      return hn::Lt(Dot3(ex, ey, ez, ex, ey, ez), hn::Mul(r, r));
+    }
+    const V rho = hn::Sqrt(hn::Add(hn::Mul(l.x, l.x), hn::Mul(l.y, l.y)));
+    const V er = hn::Max(hn::Sub(rho, hn::Set(d_, o.half[0])), zero);
+    const V ez = hn::Max(hn::Sub(hn::Abs(l.z), hn::Set(d_, o.half[1])), zero);
+    return hn::Lt(hn::Add(hn::Mul(er, er), hn::Mul(ez, ez)), hn::Mul(r, r));
   }
 
   // The spheres of the cluster that met an obstacle in the last query, against that obstacle.
   bool RecentHit(int i) {
     const BatchHit& h = s_.recent[i];
-    V X[12];
+    V X[12], L[12];
     LoadTransform(h.a, X);
-    return ClusterMeetsObstacle(h.cluster, X, m_.obstacles[h.b], /*bound_first=*/true,
-                                hn::Set(d_, m_.link_padding + m_.margin));
+    const BatchPrimitive& o = m_.obstacles[h.b];
+    InObstacleFrame(o, X, L);
+    return ClusterMeetsObstacle(h.cluster, L, o, /*bound_first=*/true, hn::Set(d_, m_.link_padding + m_.margin));
   }
 
   // Puts a hit at the front of the recent ones (the last falls off).
