@@ -373,6 +373,7 @@ class Kernel {
     for (int t = cl.sphere_begin; t < cl.sphere_end; ++t) {
       const float p[3] = {m_.sx[t], m_.sy[t], m_.sz[t]};
       hit = hn::Or(hit, HitsLocal(o, L, p, hn::Set(d_, m_.r_obstacle[t])));
+      if (first_hit_ && !hn::AllFalse(d_, hit)) break;  // the query ends at this hit
     }
     Add(hit);
     return Any();
