@@ -72,6 +72,19 @@ GroupCollisionChecker::GroupCollisionChecker(const PlanningScene& scene, std::ve
       if (std::find(chain.begin(), chain.end(), active_[i]) != chain.end()) rows.push_back(static_cast<int>(i));
     if (!rows.empty()) chains_.push_back(rows);
   }
+  // A chain whose rows are all in another chain never gives the larger bound (levers are >= 0, and a float
+  // sum of more non-negative terms in the same order is never smaller): dropped (the Panda's hand and two
+  // fingers had three identical chains, summed on every motion).
+  const auto within = [](const std::vector<int>& a, const std::vector<int>& b) {
+    return std::includes(b.begin(), b.end(), a.begin(), a.end());
+  };
+  for (std::size_t i = 0; i < chains_.size();) {
+    bool redundant = false;
+    for (std::size_t j = 0; j < chains_.size() && !redundant; ++j)
+      redundant = j != i && within(chains_[i], chains_[j]) && (chains_[i] != chains_[j] || j < i);
+    if (redundant) chains_.erase(chains_.begin() + static_cast<std::ptrdiff_t>(i));
+    else ++i;
+  }
 
   // Confirmation of sphere hits on the exact shapes: which links, and the memo of one query.
   const int nl = static_cast<int>(m.robot().links().size());
