@@ -40,16 +40,10 @@ int NearestImpl(const float* blocks, int num_blocks, int dim, const float* q) {
       index = hn::Add(index, step);
     }
   }
-  HWY_ALIGN float dist[kNearestBlock], at[kNearestBlock];
-  hn::Store(best, d, dist);
-  hn::Store(best_index, d, at);
-  int out = static_cast<int>(at[0]);
-  float out_d2 = dist[0];
-  for (int j = 1; j < n; ++j) {
-    const int i = static_cast<int>(at[j]);
-    if (dist[j] < out_d2 || (dist[j] == out_d2 && i < out)) out_d2 = dist[j], out = i;
-  }
-  return out;
+  // The lanes' nearest, ties to the lowest index, in the vector (a scalar loop over the lanes mispredicted).
+  const auto nearest = hn::Eq(best, hn::MinOfLanes(d, best));
+  const V candidates = hn::IfThenElse(nearest, best_index, hn::Set(d, std::numeric_limits<float>::infinity()));
+  return static_cast<int>(hn::GetLane(hn::MinOfLanes(d, candidates)));
 }
 
 }  // namespace HWY_NAMESPACE
