@@ -1,7 +1,7 @@
 // The batch collision kernel, compiled once per SIMD target (Google Highway's foreach_target) and
 // dispatched at run time to the best this CPU has. One configuration per lane.
 //
-// Same answer on every target: each lane runs the same IEEE float operations (add, sub, mul, sqrt,
+// Same answer on every target: each lane runs the same IEEE float operations (add, sub, mul, div, sqrt,
 // floor, min/max, compares; no fused multiply-add, and this file is compiled with -ffp-contract=off),
 // so a configuration's verdict does not depend on the vector width it ran in.
 
