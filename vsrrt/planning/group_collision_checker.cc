@@ -66,25 +66,18 @@ GroupCollisionChecker::GroupCollisionChecker(const PlanningScene& scene, std::ve
     r_self_.push_back(s.radius + m.params().self_padding);
   }
   for (int k : active_) lever_.push_back(m.lever_arm(k));
+  // The model's chains in the group's rows; one whose rows all lie in another's never gives the larger bound
+  // (levers are >= 0, and a float sum of more non-negative terms in the same order is never smaller), so only
+  // the maximal ones are summed (the Panda's hand and finger chains are the same 7 rows once the fingers are
+  // not in the group).
+  std::vector<std::vector<int>> chains;
   for (const auto& chain : m.joint_chains()) {
     std::vector<int> rows;
     for (std::size_t i = 0; i < active_.size(); ++i)
       if (std::find(chain.begin(), chain.end(), active_[i]) != chain.end()) rows.push_back(static_cast<int>(i));
-    if (!rows.empty()) chains_.push_back(rows);
+    chains.push_back(std::move(rows));
   }
-  // A chain whose rows are all in another chain never gives the larger bound (levers are >= 0, and a float
-  // sum of more non-negative terms in the same order is never smaller): dropped (the Panda's hand and two
-  // fingers had three identical chains, summed on every motion).
-  const auto within = [](const std::vector<int>& a, const std::vector<int>& b) {
-    return std::includes(b.begin(), b.end(), a.begin(), a.end());
-  };
-  for (std::size_t i = 0; i < chains_.size();) {
-    bool redundant = false;
-    for (std::size_t j = 0; j < chains_.size() && !redundant; ++j)
-      redundant = j != i && within(chains_[i], chains_[j]) && (chains_[i] != chains_[j] || j < i);
-    if (redundant) chains_.erase(chains_.begin() + static_cast<std::ptrdiff_t>(i));
-    else ++i;
-  }
+  chains_ = MaximalSets(std::move(chains));
 
   // Confirmation of sphere hits on the exact shapes: which links, and the memo of one query.
   const int nl = static_cast<int>(m.robot().links().size());

@@ -138,9 +138,6 @@ nlohmann::json ToJson(const CollisionModelParams& p) {
           {"srdf_disabled_collisions", p.srdf_disabled_collisions}};
 }
 
-namespace {
-
-// The sets no other set contains (each sorted).
 std::vector<std::vector<int>> MaximalSets(std::vector<std::vector<int>> sets) {
   for (auto& s : sets) std::sort(s.begin(), s.end());
   std::sort(sets.begin(), sets.end(), [](const auto& a, const auto& b) { return a.size() > b.size() || (a.size() == b.size() && a < b); });
@@ -154,6 +151,8 @@ std::vector<std::vector<int>> MaximalSets(std::vector<std::vector<int>> sets) {
   }
   return out;
 }
+
+namespace {
 
 // Rotation about a unit axis by angle q (Rodrigues), with the common z-axis case fast.
 inline Eigen::Matrix3d AxisRotation(const Vector3& axis, double q) {

@@ -20,6 +20,10 @@
 
 namespace vsrrt {
 
+/// The sets no other set contains, each sorted, an equal pair kept once (a tree's joint chains: only the
+/// leaves' matter to a bound that sums over a chain).
+std::vector<std::vector<int>> MaximalSets(std::vector<std::vector<int>> sets);
+
 /// Which sphere hits are confirmed on the exact link geometry before a state counts as colliding.
 enum class ExactConfirmation {
   kNone,    ///< Spheres are the answer (conservative by their excess).
