@@ -73,31 +73,37 @@ HWY_INLINE V3 Apply(D d, const V* T, const float* p) {
 
 HWY_INLINE V3 Broadcast(D d, const float* p) { return {hn::Set(d, p[0]), hn::Set(d, p[1]), hn::Set(d, p[2])}; }
 
-// Lanes where a sphere (centre c, radius `reach` including the robot's padding) meets the padded primitive.
-HWY_INLINE M Hits(D d, const BatchPrimitive& o, const V3& c, V reach) {
-  const V dx = hn::Sub(c.x, hn::Set(d, o.p_WO[0]));
-  const V dy = hn::Sub(c.y, hn::Set(d, o.p_WO[1]));
-  const V dz = hn::Sub(c.z, hn::Set(d, o.p_WO[2]));
+// Lanes where a sphere at l (the primitive's frame; a sphere primitive's: any frame centred on it) of
+// radius `reach` (the robot's padding included) meets the padded primitive.
+HWY_INLINE M HitsInFrame(D d, const BatchPrimitive& o, const V3& l, V reach) {
   const V r = hn::Add(reach, hn::Set(d, o.padding));
+  const V zero = hn::Zero(d);
   if (o.type == 2) {
     const V s = hn::Add(r, hn::Set(d, o.half[0]));
-    return hn::Lt(Dot3(dx, dy, dz, dx, dy, dz), hn::Mul(s, s));
+    return hn::Lt(Dot3(l.x, l.y, l.z, l.x, l.y, l.z), hn::Mul(s, s));
   }
-  const float* R = o.R_OW;
-  const V lx = Dot3(hn::Set(d, R[0]), hn::Set(d, R[1]), hn::Set(d, R[2]), dx, dy, dz);
-  const V ly = Dot3(hn::Set(d, R[3]), hn::Set(d, R[4]), hn::Set(d, R[5]), dx, dy, dz);
-  const V lz = Dot3(hn::Set(d, R[6]), hn::Set(d, R[7]), hn::Set(d, R[8]), dx, dy, dz);
-  const V zero = hn::Zero(d);
   if (o.type == 0) {
-    const V ex = hn::Max(hn::Sub(hn::Abs(lx), hn::Set(d, o.half[0])), zero);
-    const V ey = hn::Max(hn::Sub(hn::Abs(ly), hn::Set(d, o.half[1])), zero);
-    const V ez = hn::Max(hn::Sub(hn::Abs(lz), hn::Set(d, o.half[2])), zero);
+    const V ex = hn::Max(hn::Sub(hn::Abs(l.x), hn::Set(d, o.half[0])), zero);
+    const V ey = hn::Max(hn::Sub(hn::Abs(l.y), hn::Set(d, o.half[1])), zero);
+    const V ez = hn::Max(hn::Sub(hn::Abs(l.z), hn::Set(d, o.half[2])), zero);
     return hn::Lt(Dot3(ex, ey, ez, ex, ey, ez), hn::Mul(r, r));
   }
-  const V rho = hn::Sqrt(hn::Add(hn::Mul(lx, lx), hn::Mul(ly, ly)));
+  const V rho = hn::Sqrt(hn::Add(hn::Mul(l.x, l.x), hn::Mul(l.y, l.y)));
   const V er = hn::Max(hn::Sub(rho, hn::Set(d, o.half[0])), zero);
-  const V ez = hn::Max(hn::Sub(hn::Abs(lz), hn::Set(d, o.half[1])), zero);
+  const V ez = hn::Max(hn::Sub(hn::Abs(l.z), hn::Set(d, o.half[1])), zero);
   return hn::Lt(hn::Add(hn::Mul(er, er), hn::Mul(ez, ez)), hn::Mul(r, r));
+}
+
+// Lanes where a sphere (world centre c, radius `reach` including the robot's padding) meets the padded
+// primitive: c relative to the primitive, rotated into its frame (a sphere primitive needs no rotation).
+HWY_INLINE M Hits(D d, const BatchPrimitive& o, const V3& c, V reach) {
+  const V3 rel{hn::Sub(c.x, hn::Set(d, o.p_WO[0])), hn::Sub(c.y, hn::Set(d, o.p_WO[1])), hn::Sub(c.z, hn::Set(d, o.p_WO[2]))};
+  if (o.type == 2) return HitsInFrame(d, o, rel, reach);
+  const float* R = o.R_OW;
+  const auto row = [&](int k) {
+    return Dot3(hn::Set(d, R[3 * k]), hn::Set(d, R[3 * k + 1]), hn::Set(d, R[3 * k + 2]), rel.x, rel.y, rel.z);
+  };
+  return HitsInFrame(d, o, V3{row(0), row(1), row(2)}, reach);
 }
 
 HWY_INLINE M SpheresHit(const V3& a, V ra, const V3& b, V rb) {
@@ -393,26 +399,9 @@ class Kernel {
     }
   }
 
-  // Lanes where a sphere at p (body frame; L its body in o's frame) of radius `reach` (the robot's padding
-  // included) meets the padded primitive: Hits in o's frame.
+  // Lanes where a sphere at p (body frame; L its body in o's frame) of radius `reach` meets the primitive.
   M HitsLocal(const BatchPrimitive& o, const V* L, const float* p, V reach) const {
-    const V3 l = Apply(d_, L, p);
-    const V r = hn::Add(reach, hn::Set(d_, o.padding));
-    const V zero = hn::Zero(d_);
-    if (o.type == 2) {
-      const V s = hn::Add(r, hn::Set(d_, o.half[0]));
-      return hn::Lt(Dot3(l.x, l.y, l.z, l.x, l.y, l.z), hn::Mul(s, s));
-    }
-    if (o.type == 0) {
-      const V ex = hn::Max(hn::Sub(hn::Abs(l.x), hn::Set(d_, o.half[0])), zero);
-      const V ey = hn::Max(hn::Sub(hn::Abs(l.y), hn::Set(d_, o.half[1])), zero);
-      const V ez = hn::Max(hn::Sub(hn::Abs(l.z), hn::Set(d_, o.half[2])), zero);
-      return hn::Lt(Dot3(ex, ey, ez, ex, ey, ez), hn::Mul(r, r));
-    }
-    const V rho = hn::Sqrt(hn::Add(hn::Mul(l.x, l.x), hn::Mul(l.y, l.y)));
-    const V er = hn::Max(hn::Sub(rho, hn::Set(d_, o.half[0])), zero);
-    const V ez = hn::Max(hn::Sub(hn::Abs(l.z), hn::Set(d_, o.half[1])), zero);
-    return hn::Lt(hn::Add(hn::Mul(er, er), hn::Mul(ez, ez)), hn::Mul(r, r));
+    return HitsInFrame(d_, o, Apply(d_, L, p), reach);
   }
 
   // The spheres of the cluster that met an obstacle in the last query, against that obstacle.
