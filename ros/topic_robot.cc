@@ -541,16 +541,17 @@ PedestalFrame TopicRobot::CapturePedestalFrame() {
       if (!m->markers.empty() && m->markers.front().header.stamp == cloud->header.stamp) return m;
     return nullptr;
   };
-  const auto ready = [&] {
-    return s.cloud && s.cloud->header.stamp >= since && (s.last_cloud_stamp.isZero() || s.cloud->header.stamp > s.last_cloud_stamp) &&
-           (!o.ground_truth || scene_of(s.cloud) != nullptr);
+  const auto fresh = [&] {
+    return s.cloud && s.cloud->header.stamp >= since &&
+           (s.last_cloud_stamp.isZero() || s.cloud->header.stamp > s.last_cloud_stamp);
   };
+  const auto ready = [&] { return fresh() && (!o.ground_truth || scene_of(s.cloud) != nullptr); };
   if (!ready()) {
     lock.unlock();
     s.SubscribeCloud();
     lock.lock();
     if (!s.WaitFor(lock, o.topic_timeout, ready)) {
-      if (!s.cloud || s.cloud->header.stamp < since || (!s.last_cloud_stamp.isZero() && s.cloud->header.stamp <= s.last_cloud_stamp))
+      if (!fresh())
         Throw("no cloud on {} stamped after {:.3f} s within {} s", o.cloud, std::max(since, s.last_cloud_stamp).toSec(),
               o.topic_timeout);
       Throw("no truth scene on {} for the clouds within {} s", s.Truth("pedestal_scene"), o.topic_timeout);
